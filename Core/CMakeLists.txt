@@ -1,0 +1,27 @@
+# The codec: C++17 and the standard library, nothing else.
+add_library(dynapack_core
+  src/status.cc
+  src/sinks.cc
+  src/crc32.cc
+  src/quantizer.cc
+  src/corner_table.cc
+  src/edgebreaker.cc
+  src/traversal.cc
+  src/range_coder.cc
+  src/container.cc
+  src/connectivity_codec.cc
+  src/frame_codec.cc
+  src/encoder.cc
+  src/decoder.cc
+)
+add_library(dynapack::core ALIAS dynapack_core)
+target_include_directories(dynapack_core
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  PRIVATE src)
+target_compile_features(dynapack_core PUBLIC cxx_std_17)
+set_target_properties(dynapack_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# Replica's floating-point maths must round identically in encoder and
+# decoder on every build: no contraction into FMA, no fast-math.
+target_compile_options(dynapack_core PRIVATE
+  $<$<CXX_COMPILER_ID:GNU,Clang>:-ffp-contract=off -fno-fast-math -Wall -Wextra>)

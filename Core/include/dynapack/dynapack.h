@@ -1,0 +1,268 @@
+// Dynapack: space-time compression of animated triangle meshes with fixed
+// connectivity (Ibarria and Rossignac, SCA 2003).
+//
+// The public API of the Core library. It depends on the C++17 standard library
+// only. No call throws across this API: failures come back as a Status (or a
+// Result holding one) with a message that names what was wrong.
+#ifndef DYNAPACK_DYNAPACK_H_
+#define DYNAPACK_DYNAPACK_H_
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace dynapack {
+
+// ---------------------------------------------------------------------------
+// Status and Result
+
+enum class StatusCode {
+  kOk = 0,
+  kInvalidArgument,  // the caller passed something unusable
+  kIoError,          // the operating system refused a read or write
+  kCorruptData,      // a file or buffer is not a valid Dynapack stream
+  kUnsupported,      // a valid stream uses a feature this build lacks
+  kOutOfRange,       // an index (frame, chunk) past the end
+};
+
+class Status {
+ public:
+  Status() = default;
+  Status(StatusCode code, std::string message)
+      : code_(code), message_(std::move(message)) {}
+  static Status Ok() { return Status(); }
+
+  bool ok() const { return code_ == StatusCode::kOk; }
+  StatusCode code() const { return code_; }
+  const std::string& message() const { return message_; }
+
+ private:
+  StatusCode code_ = StatusCode::kOk;
+  std::string message_;
+};
+
+// A value or the Status saying why there is none.
+template <typename T>
+class Result {
+ public:
+  Result(T value) : value_(std::move(value)) {}  // NOLINT: implicit on purpose
+  Result(Status status) : status_(std::move(status)) {}  // NOLINT
+  bool ok() const { return status_.ok(); }
+  const Status& status() const { return status_; }
+  T& value() { return *value_; }
+  const T& value() const { return *value_; }
+  T&& take() { return std::move(*value_); }
+
+ private:
+  Status status_;
+  std::optional<T> value_;
+};
+
+// ---------------------------------------------------------------------------
+// Options
+
+enum class Predictor : uint8_t {
+  kSpace = 0,    // parallelogram n + p - o in the same frame
+  kTime = 1,     // the vertex's own position in the previous frame
+  kElp = 2,      // Extended Lorenzo: exact for translations
+  kReplica = 3,  // local frame of the opposite triangle: exact for rigid
+                 // motion with uniform scaling
+};
+const char* PredictorName(Predictor predictor);
+// Parses "space", "time", "elp" or "replica".
+std::optional<Predictor> ParsePredictor(const std::string& name);
+
+// The floating-point type the caller's points had; the decoder reports it so
+// that readers can give points back in the type they came in.
+enum class PointType : uint8_t { kFloat32 = 0, kFloat64 = 1 };
+
+struct Bounds {
+  std::array<double, 3> min{0, 0, 0};
+  std::array<double, 3> max{0, 0, 0};
+  double LargestExtent() const;
+};
+
+struct EncoderOptions {
+  Predictor predictor = Predictor::kElp;
+  // Quantization. When step > 0 it is the absolute step (max error step/2 on
+  // every coordinate) and wins. Otherwise step = largest extent / (2^bits - 1)
+  // of `bounds` when given (the whole sequence's box, the paper's definition),
+  // else of the first frame's box; the step then stays fixed for the file.
+  double step = 0;
+  int bits = 12;  // 1..30
+  std::optional<Bounds> bounds;
+  // Every keyframe_interval-th frame is coded space-only with fresh models,
+  // so a seek decodes at most that many frames. 0: only frame 0 is a keyframe.
+  uint32_t keyframe_interval = 0;
+  PointType point_type = PointType::kFloat32;
+};
+
+// The connectivity, given once. Triangles index vertices 0..num_vertices-1.
+// Anything an indexed triangle list can hold is accepted: several components,
+// borders, non-manifold edges and vertices, degenerate triangles and vertices
+// that no triangle uses. The decoder returns exactly these triangles, in this
+// order, with this vertex numbering.
+struct Mesh {
+  uint32_t num_vertices = 0;
+  std::vector<uint32_t> triangles;  // 3 indices per triangle
+  uint32_t num_triangles() const {
+    return static_cast<uint32_t>(triangles.size() / 3);
+  }
+};
+
+// A four-character chunk type, e.g. ChunkTag("CELL").
+constexpr uint32_t ChunkTag(const char (&s)[5]) {
+  return uint32_t(uint8_t(s[0])) | uint32_t(uint8_t(s[1])) << 8 |
+         uint32_t(uint8_t(s[2])) << 16 | uint32_t(uint8_t(s[3])) << 24;
+}
+
+// ---------------------------------------------------------------------------
+// Output sinks
+
+class Sink {
+ public:
+  virtual ~Sink() = default;
+  virtual Status Write(const void* data, size_t size) = 0;
+  // Called after each frame: a sink that can make the bytes durable so far
+  // (a live capture) does it here.
+  virtual Status Flush() { return Status::Ok(); }
+  // Makes everything written so far durable and, for a file, visible under its
+  // final name. Called by Encoder::Finish.
+  virtual Status Commit() { return Status::Ok(); }
+};
+
+// Bytes collected in memory.
+class MemorySink : public Sink {
+ public:
+  Status Write(const void* data, size_t size) override;
+  const std::vector<uint8_t>& bytes() const { return bytes_; }
+  std::vector<uint8_t> TakeBytes() { return std::move(bytes_); }
+
+ private:
+  std::vector<uint8_t> bytes_;
+};
+
+// A file. With atomic = true the bytes go to a temporary file beside `path`
+// that replaces `path` only on Commit, so a failed or abandoned write never
+// leaves a partial file in place of a good one. With atomic = false the file
+// is written in place and flushed after every frame: a writer that dies
+// leaves a file readable up to its last complete frame (live capture).
+class FileSink : public Sink {
+ public:
+  static Result<std::unique_ptr<FileSink>> Open(const std::string& path,
+                                                bool atomic);
+  ~FileSink() override;  // removes the temporary file when not committed
+  Status Write(const void* data, size_t size) override;
+  Status Commit() override;
+  Status Flush() override;  // only for atomic = false: nobody reads a temporary
+
+ private:
+  FileSink() = default;
+  std::string final_path_, write_path_;
+  std::FILE* file_ = nullptr;
+  bool atomic_ = false, committed_ = false;
+};
+
+// ---------------------------------------------------------------------------
+// Encoder: streaming, holds two frames whatever the animation's length.
+
+class Encoder {
+ public:
+  // Codes the connectivity and writes the header. `sink` must outlive the
+  // encoder.
+  static Result<std::unique_ptr<Encoder>> Open(Sink* sink, const Mesh& mesh,
+                                               const EncoderOptions& options);
+  ~Encoder();
+
+  // An extra typed chunk placed before the frames (e.g. cell structure or
+  // arrays of a VTK writer). Tags of the codec's own chunks are refused.
+  Status AddChunk(uint32_t tag, const std::vector<uint8_t>& payload);
+
+  // One frame: 3 x num_vertices coordinates (x0 y0 z0 x1 ...) and its time.
+  // Times must increase. `extra` (may be empty) is stored with the frame and
+  // given back by Decoder::FrameExtra, e.g. time-varying point data.
+  Status PushFrame(const float* xyz, double time,
+                   const std::vector<uint8_t>& extra = {});
+  Status PushFrame(const double* xyz, double time,
+                   const std::vector<uint8_t>& extra = {});
+
+  // Writes the frame index and trailer, then commits the sink.
+  Status Finish();
+
+  uint32_t frames_written() const;
+  double step() const;  // 0 until known (before the first frame with bits)
+  uint64_t bytes_written() const;
+
+ private:
+  Encoder();
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// ---------------------------------------------------------------------------
+// Decoder
+
+struct FileInfo {
+  uint16_t version_major = 0, version_minor = 0;
+  uint32_t num_vertices = 0;
+  uint32_t num_triangles = 0;
+  uint32_t num_components = 0;  // of the manifold the codec traversed
+  uint32_t num_frames = 0;      // complete frames present
+  Predictor predictor = Predictor::kElp;
+  PointType point_type = PointType::kFloat32;
+  int bits = 0;                 // 0 when an absolute step was asked for
+  double step = 0;
+  double max_error = 0;         // step / 2: bound on every coordinate
+  std::array<double, 3> origin{0, 0, 0};
+  uint32_t keyframe_interval = 0;
+  uint64_t file_bytes = 0;
+  uint64_t connectivity_bytes = 0;
+  bool complete = false;  // false: no index, recovered up to the last frame
+  // bits per coordinate = 8 x file bytes / (3 x vertices x frames)
+  double BitsPerCoordinate() const;
+};
+
+class Decoder {
+ public:
+  static Result<std::unique_ptr<Decoder>> OpenFile(const std::string& path);
+  static Result<std::unique_ptr<Decoder>> OpenBuffer(std::vector<uint8_t> bytes);
+  ~Decoder();
+
+  const FileInfo& info() const;
+  // The input's triangles, in their order and numbering.
+  const std::vector<uint32_t>& triangles() const;
+  const std::vector<double>& times() const;
+  // Extra chunks the writer added (AddChunk); nullptr when absent.
+  const std::vector<uint8_t>* Chunk(uint32_t tag) const;
+
+  // Decodes frame `frame` into 3 x num_vertices values, original vertex
+  // order. Any order of calls works; in-order reads decode each frame once,
+  // a jump decodes at most keyframe_interval frames.
+  Status DecodeFrame(uint32_t frame, float* xyz);
+  Status DecodeFrame(uint32_t frame, double* xyz);
+  // The quantized integers (what the codec stores losslessly).
+  Status DecodeFrameQuantized(uint32_t frame, int32_t* xyz);
+  // The per-frame bytes given to PushFrame.
+  Result<std::vector<uint8_t>> FrameExtra(uint32_t frame);
+
+  // Frames actually run through the entropy decoder so far (for tests of the
+  // seek bound).
+  uint64_t frames_decoded() const;
+
+ private:
+  Decoder();
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// Library version string, e.g. "1.0.0".
+const char* Version();
+
+}  // namespace dynapack
+
+#endif  // DYNAPACK_DYNAPACK_H_

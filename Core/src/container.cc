@@ -1,0 +1,281 @@
+#include "container.h"
+
+#include <cerrno>
+#include <cmath>
+#include <optional>
+#include <string>
+#include <cstring>
+
+#include "bytes.h"
+#include "crc32.h"
+#include "format.h"
+
+namespace dynapack {
+namespace {
+
+class FileSource : public ByteSource {
+ public:
+  FileSource(std::FILE* f, uint64_t size) : file_(f), size_(size) {}
+  ~FileSource() override { std::fclose(file_); }
+  uint64_t size() const override { return size_; }
+  bool Read(uint64_t offset, size_t n, uint8_t* out) override {
+    if (offset > size_ || n > size_ - offset) return false;
+    if (std::fseek(file_, long(offset), SEEK_SET) != 0) return false;
+    return std::fread(out, 1, n, file_) == n;
+  }
+
+ private:
+  std::FILE* file_;
+  uint64_t size_;
+};
+
+class BufferSource : public ByteSource {
+ public:
+  explicit BufferSource(std::vector<uint8_t> bytes) : bytes_(std::move(bytes)) {}
+  uint64_t size() const override { return bytes_.size(); }
+  bool Read(uint64_t offset, size_t n, uint8_t* out) override {
+    if (offset > bytes_.size() || n > bytes_.size() - offset) return false;
+    if (n) std::memcpy(out, bytes_.data() + offset, n);
+    return true;
+  }
+
+ private:
+  std::vector<uint8_t> bytes_;
+};
+
+Status Corrupt(const std::string& why) { return Status(StatusCode::kCorruptData, why); }
+
+}  // namespace
+
+Result<std::unique_ptr<ByteSource>> OpenFileSource(const std::string& path) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) return Status(StatusCode::kIoError, "cannot open '" + path + "': " + std::strerror(errno));
+  if (std::fseek(f, 0, SEEK_END) != 0) {
+    std::fclose(f);
+    return Status(StatusCode::kIoError, "cannot seek in '" + path + "'");
+  }
+  const long size = std::ftell(f);
+  if (size < 0) {
+    std::fclose(f);
+    return Status(StatusCode::kIoError, "cannot size '" + path + "'");
+  }
+  return std::unique_ptr<ByteSource>(new FileSource(f, uint64_t(size)));
+}
+
+std::unique_ptr<ByteSource> MakeBufferSource(std::vector<uint8_t> bytes) {
+  return std::unique_ptr<ByteSource>(new BufferSource(std::move(bytes)));
+}
+
+std::string TagName(uint32_t tag) {
+  std::string s;
+  for (int i = 0; i < 4; ++i) {
+    const char c = char(tag >> (8 * i));
+    s += (c >= 32 && c < 127) ? c : '?';
+  }
+  return s;
+}
+
+std::vector<uint8_t> FileHeader::Serialize() const {
+  std::vector<uint8_t> out;
+  ByteWriter w(&out);
+  w.U32(num_vertices);
+  w.U32(num_triangles);
+  w.U8(uint8_t(predictor));
+  w.U8(uint8_t(point_type));
+  w.U8(bits);
+  w.U8(0);
+  w.F64(step);
+  for (double o : origin) w.F64(o);
+  w.U32(keyframe_interval);
+  w.U32(required_features);
+  w.U32(num_components);
+  return out;
+}
+
+Result<FileHeader> FileHeader::Parse(const std::vector<uint8_t>& payload) {
+  ByteReader r(payload.data(), payload.size());
+  FileHeader h;
+  uint8_t predictor, point_type, reserved;
+  r.U32(&h.num_vertices);
+  r.U32(&h.num_triangles);
+  r.U8(&predictor);
+  r.U8(&point_type);
+  r.U8(&h.bits);
+  r.U8(&reserved);
+  r.F64(&h.step);
+  for (double& o : h.origin) r.F64(&o);
+  r.U32(&h.keyframe_interval);
+  r.U32(&h.required_features);
+  r.U32(&h.num_components);
+  // Later minor versions may append fields: extra bytes are fine.
+  if (r.failed()) return Corrupt("header chunk too short");
+  if (h.required_features & ~format::kKnownRequiredFeatures)
+    return Status(StatusCode::kUnsupported, "file needs features this reader lacks");
+  if (predictor > uint8_t(Predictor::kReplica)) return Corrupt("unknown predictor");
+  if (point_type > uint8_t(PointType::kFloat64)) return Corrupt("unknown point type");
+  h.predictor = Predictor(predictor);
+  h.point_type = PointType(point_type);
+  if (h.num_vertices > format::kMaxVertices || h.num_triangles > format::kMaxTriangles)
+    return Corrupt("vertex or triangle count out of range");
+  if (h.bits > format::kMaxBits) return Corrupt("bits out of range");
+  if (!std::isfinite(h.step) || !(h.step > 0)) return Corrupt("quantization step is not positive");
+  for (double o : h.origin)
+    if (!std::isfinite(o)) return Corrupt("origin is not finite");
+  return h;
+}
+
+std::vector<uint8_t> FrameChunk::Serialize(uint32_t index, double time, uint8_t flags,
+                                           const std::vector<uint8_t>& extra,
+                                           const std::vector<std::vector<uint8_t>>& streams) {
+  std::vector<uint8_t> out;
+  size_t total = 32 + extra.size();
+  for (const auto& stream : streams) total += 4 + stream.size();
+  out.reserve(total);
+  ByteWriter w(&out);
+  w.U32(index);
+  w.F64(time);
+  w.U8(flags);
+  w.U32(uint32_t(extra.size()));
+  w.Bytes(extra.data(), extra.size());
+  w.U8(uint8_t(streams.size()));
+  for (const auto& stream : streams) {
+    w.U32(uint32_t(stream.size()));
+    w.Bytes(stream.data(), stream.size());
+  }
+  return out;
+}
+
+Result<FrameChunk> FrameChunk::Parse(const std::vector<uint8_t>& payload) {
+  ByteReader r(payload.data(), payload.size());
+  FrameChunk f;
+  uint32_t extra_size = 0;
+  uint8_t count = 0;
+  r.U32(&f.index);
+  r.F64(&f.time);
+  r.U8(&f.flags);
+  r.U32(&extra_size);
+  r.Span(extra_size, &f.extra.data);
+  f.extra.size = extra_size;
+  r.U8(&count);
+  if (r.failed() || count > kMaxStreams) return Corrupt("frame chunk too short");
+  f.streams.resize(count);
+  for (ByteSpan& stream : f.streams) {
+    uint32_t size = 0;
+    r.U32(&size);
+    r.Span(size, &stream.data);
+    stream.size = size;
+  }
+  if (r.failed() || r.remaining() != 0) return Corrupt("frame chunk sizes do not add up");
+  return f;
+}
+
+std::vector<uint8_t> SerializeIndex(const std::vector<IndexEntry>& entries) {
+  std::vector<uint8_t> out;
+  ByteWriter w(&out);
+  w.U32(uint32_t(entries.size()));
+  for (const IndexEntry& e : entries) {
+    w.F64(e.time);
+    w.U64(e.offset);
+  }
+  return out;
+}
+
+Result<std::vector<IndexEntry>> ParseIndex(const std::vector<uint8_t>& payload) {
+  ByteReader r(payload.data(), payload.size());
+  uint32_t count = 0;
+  if (!r.U32(&count) || uint64_t(count) * 16 != r.remaining()) return Corrupt("index size mismatch");
+  std::vector<IndexEntry> entries(count);
+  for (IndexEntry& e : entries) {
+    r.F64(&e.time);
+    r.U64(&e.offset);
+  }
+  return entries;
+}
+
+std::vector<uint8_t> Preamble() {
+  std::vector<uint8_t> out(format::kMagic, format::kMagic + 8);
+  ByteWriter w(&out);
+  w.U16(format::kVersionMajor);
+  w.U16(format::kVersionMinor);
+  w.U32(0);  // reserved
+  return out;
+}
+
+Status CheckPreamble(ByteSource& source, uint16_t* minor) {
+  uint8_t p[format::kPreambleBytes];
+  if (!source.Read(0, sizeof p, p)) return Corrupt("file too short to be a Dynapack file");
+  if (std::memcmp(p, format::kMagic, 8) != 0) return Corrupt("not a Dynapack file (bad magic)");
+  const uint16_t major = uint16_t(p[8] | p[9] << 8);
+  if (major != format::kVersionMajor)
+    return Status(StatusCode::kUnsupported,
+                  "format version " + std::to_string(major) + " is not supported (this reader: " +
+                      std::to_string(format::kVersionMajor) + ")");
+  *minor = uint16_t(p[10] | p[11] << 8);
+  return Status::Ok();
+}
+
+void AppendChunk(uint32_t tag, const std::vector<uint8_t>& payload, std::vector<uint8_t>* out) {
+  const size_t start = out->size();
+  ByteWriter w(out);
+  w.U32(tag);
+  w.U32(uint32_t(payload.size()));
+  w.Bytes(payload.data(), payload.size());
+  w.U32(Crc32(out->data() + start, out->size() - start));
+}
+
+std::vector<uint8_t> TrailerChunk(uint64_t index_offset) {
+  std::vector<uint8_t> payload;
+  ByteWriter w(&payload);
+  w.U64(index_offset);
+  w.Bytes(format::kTrailerMarker, 8);
+  std::vector<uint8_t> out;
+  AppendChunk(format::kTagTrailer, payload, &out);
+  return out;
+}
+
+uint64_t ChunkRef::end() const { return offset + format::kChunkOverheadBytes + size; }
+
+Result<ChunkRef> ReadChunkHeader(ByteSource& source, uint64_t offset) {
+  uint8_t h[format::kChunkHeaderBytes];
+  if (!source.Read(offset, sizeof h, h)) return Corrupt("chunk header past the end of the file");
+  ByteReader r(h, sizeof h);
+  ChunkRef c;
+  c.offset = offset;
+  r.U32(&c.tag);
+  r.U32(&c.size);
+  if (c.size > format::kMaxChunkPayload || c.end() > source.size())
+    return Corrupt("chunk '" + TagName(c.tag) + "' at byte " + std::to_string(offset) +
+                   " runs past the end of the file");
+  return c;
+}
+
+Status ReadChunkPayload(ByteSource& source, const ChunkRef& c, std::vector<uint8_t>* payload) {
+  std::vector<uint8_t> bytes(format::kChunkOverheadBytes + size_t(c.size));
+  if (!source.Read(c.offset, bytes.size(), bytes.data()))
+    return Corrupt("chunk '" + TagName(c.tag) + "' cannot be read");
+  const size_t body = bytes.size() - 4;
+  const uint32_t stored = uint32_t(bytes[body]) | uint32_t(bytes[body + 1]) << 8 |
+                          uint32_t(bytes[body + 2]) << 16 | uint32_t(bytes[body + 3]) << 24;
+  if (Crc32(bytes.data(), body) != stored)
+    return Corrupt("chunk '" + TagName(c.tag) + "' at byte " + std::to_string(c.offset) +
+                   " fails its CRC check");
+  payload->assign(bytes.begin() + format::kChunkHeaderBytes, bytes.begin() + body);
+  return Status::Ok();
+}
+
+std::optional<uint64_t> FindIndexOffset(ByteSource& source) {
+  if (source.size() < format::kPreambleBytes + format::kTrailerChunkBytes) return std::nullopt;
+  Result<ChunkRef> c = ReadChunkHeader(source, source.size() - format::kTrailerChunkBytes);
+  if (!c.ok() || c.value().tag != format::kTagTrailer ||
+      c.value().size != format::kTrailerPayloadBytes)
+    return std::nullopt;
+  std::vector<uint8_t> payload;
+  if (!ReadChunkPayload(source, c.value(), &payload).ok()) return std::nullopt;
+  if (std::memcmp(payload.data() + 8, format::kTrailerMarker, 8) != 0) return std::nullopt;
+  ByteReader r(payload.data(), payload.size());
+  uint64_t offset = 0;
+  if (!r.U64(&offset)) return std::nullopt;
+  return offset;
+}
+
+}  // namespace dynapack

@@ -1,0 +1,97 @@
+// The file's container: preamble, typed chunks with a CRC32 each, and the
+// frame index at the end. docs/FORMAT.md is the specification.
+#ifndef DYNAPACK_CONTAINER_H_
+#define DYNAPACK_CONTAINER_H_
+
+#include <dynapack/dynapack.h>
+
+#include <array>
+#include <cstdio>
+#include <memory>
+#include <vector>
+
+namespace dynapack {
+
+// Random access to the bytes of a file or a buffer.
+class ByteSource {
+ public:
+  virtual ~ByteSource() = default;
+  virtual uint64_t size() const = 0;
+  // Reads exactly n bytes at offset, or returns false.
+  virtual bool Read(uint64_t offset, size_t n, uint8_t* out) = 0;
+};
+Result<std::unique_ptr<ByteSource>> OpenFileSource(const std::string& path);
+std::unique_ptr<ByteSource> MakeBufferSource(std::vector<uint8_t> bytes);
+
+// The HEAD chunk.
+struct FileHeader {
+  uint32_t num_vertices = 0, num_triangles = 0;
+  Predictor predictor = Predictor::kElp;
+  PointType point_type = PointType::kFloat32;
+  uint8_t bits = 0;  // 0: an absolute step was given
+  double step = 0;
+  std::array<double, 3> origin{0, 0, 0};
+  uint32_t keyframe_interval = 0;
+  uint32_t required_features = 0;
+  uint32_t num_components = 0;
+
+  std::vector<uint8_t> Serialize() const;
+  static Result<FileHeader> Parse(const std::vector<uint8_t>& payload);
+  static bool IsKeyframe(uint32_t frame, uint32_t interval) {
+    return frame == 0 || (interval && frame % interval == 0);
+  }
+  bool IsKeyframe(uint32_t frame) const { return IsKeyframe(frame, keyframe_interval); }
+};
+
+// A FRAM chunk; the spans point into the payload it was parsed from.
+struct ByteSpan {
+  const uint8_t* data = nullptr;
+  size_t size = 0;
+};
+struct FrameChunk {
+  static constexpr size_t kMaxStreams = 16;
+  uint32_t index = 0;
+  double time = 0;
+  uint8_t flags = 0;
+  ByteSpan extra;
+  std::vector<ByteSpan> streams;  // the frame codec's, in its order
+
+  static std::vector<uint8_t> Serialize(uint32_t index, double time, uint8_t flags,
+                                        const std::vector<uint8_t>& extra,
+                                        const std::vector<std::vector<uint8_t>>& streams);
+  static Result<FrameChunk> Parse(const std::vector<uint8_t>& payload);
+};
+
+struct IndexEntry {
+  double time;
+  uint64_t offset;  // of the FRAM chunk's first byte
+};
+std::vector<uint8_t> SerializeIndex(const std::vector<IndexEntry>& entries);
+Result<std::vector<IndexEntry>> ParseIndex(const std::vector<uint8_t>& payload);
+
+std::vector<uint8_t> Preamble();
+// Checks magic and major version; gives the minor version.
+Status CheckPreamble(ByteSource& source, uint16_t* minor);
+
+// Appends tag, length, payload and CRC to `out`.
+void AppendChunk(uint32_t tag, const std::vector<uint8_t>& payload, std::vector<uint8_t>* out);
+std::vector<uint8_t> TrailerChunk(uint64_t index_offset);
+
+struct ChunkRef {
+  uint32_t tag = 0;
+  uint64_t offset = 0;  // first byte of the chunk
+  uint32_t size = 0;    // payload bytes
+  uint64_t end() const;
+};
+// Reads a chunk's header at `offset`, checking that the chunk fits the file.
+Result<ChunkRef> ReadChunkHeader(ByteSource& source, uint64_t offset);
+// Reads the payload and checks the CRC.
+Status ReadChunkPayload(ByteSource& source, const ChunkRef& chunk, std::vector<uint8_t>* payload);
+// The INDX offset from a trailer at the very end, if there is a valid one.
+std::optional<uint64_t> FindIndexOffset(ByteSource& source);
+
+std::string TagName(uint32_t tag);
+
+}  // namespace dynapack
+
+#endif  // DYNAPACK_CONTAINER_H_

@@ -1,0 +1,252 @@
+#include <map>
+#include <string>
+
+#include "connectivity_codec.h"
+#include "container.h"
+#include "format.h"
+#include "frame_codec.h"
+#include "quantizer.h"
+
+namespace dynapack {
+
+struct Decoder::Impl {
+  std::unique_ptr<ByteSource> source;
+  FileHeader header;
+  FileInfo info;
+  Connectivity connectivity;
+  Quantizer quantizer;
+  std::vector<ChunkRef> frames;
+  std::vector<double> times;
+  std::map<uint32_t, std::vector<uint8_t>> extra_chunks;
+  std::unique_ptr<FrameCodec> codec;
+  std::vector<int32_t> current, previous;
+  int64_t current_frame = -1;  // which frame `current` holds
+  uint64_t frames_decoded = 0;
+  std::vector<uint8_t> payload;  // reused between frames
+
+  Status Open() {
+    Status s = CheckPreamble(*source, &info.version_minor);
+    if (!s.ok()) return s;
+    // HEAD, CONN, then any chunks up to the first frame.
+    uint64_t offset = format::kPreambleBytes;
+    bool have_header = false, have_connectivity = false;
+    uint64_t first_frame_offset = 0;
+    while (offset < source->size()) {
+      Result<ChunkRef> c = ReadChunkHeader(*source, offset);
+      if (!c.ok()) return c.status();
+      const ChunkRef chunk = c.value();
+      if (chunk.tag == format::kTagFrame || chunk.tag == format::kTagIndex ||
+          chunk.tag == format::kTagTrailer) {
+        first_frame_offset = offset;
+        break;
+      }
+      std::vector<uint8_t> bytes;
+      if (!(s = ReadChunkPayload(*source, chunk, &bytes)).ok()) return s;
+      if (chunk.tag == format::kTagHeader) {
+        Result<FileHeader> h = FileHeader::Parse(bytes);
+        if (!h.ok()) return h.status();
+        header = h.value();
+        have_header = true;
+      } else if (chunk.tag == format::kTagConnectivity) {
+        if (!have_header) return Status(StatusCode::kCorruptData, "connectivity before header");
+        Result<Connectivity> conn = DecodeConnectivity(bytes.data(), bytes.size(),
+                                                       header.num_vertices, header.num_triangles);
+        if (!conn.ok()) return conn.status();
+        connectivity = conn.take();
+        have_connectivity = true;
+        info.connectivity_bytes = chunk.size;
+      } else {
+        extra_chunks[chunk.tag] = std::move(bytes);  // unknown chunks are skipped, kept
+      }
+      offset = chunk.end();
+    }
+    if (!have_header || !have_connectivity)
+      return Status(StatusCode::kCorruptData, "header or connectivity missing");
+    if (first_frame_offset == 0) first_frame_offset = offset;
+    if (!ReadIndex(first_frame_offset)) RecoverFrames(first_frame_offset);
+
+    quantizer.step = header.step;
+    quantizer.origin = header.origin;
+    codec.reset(new FrameCodec(&connectivity.order.records, header.predictor));
+    current.assign(3ull * header.num_vertices, 0);
+    previous.assign(3ull * header.num_vertices, 0);
+
+    info.version_major = format::kVersionMajor;
+    info.num_vertices = header.num_vertices;
+    info.num_triangles = header.num_triangles;
+    info.num_components = connectivity.num_components;
+    info.num_frames = uint32_t(frames.size());
+    info.predictor = header.predictor;
+    info.point_type = header.point_type;
+    info.bits = header.bits;
+    info.step = header.step;
+    info.max_error = header.step / 2;
+    info.origin = header.origin;
+    info.keyframe_interval = header.keyframe_interval;
+    info.file_bytes = source->size();
+    return Status::Ok();
+  }
+
+  // The normal path: the trailer points at the index. Any inconsistency
+  // sends the reader to the recovery scan instead.
+  bool ReadIndex(uint64_t first_frame_offset) {
+    const std::optional<uint64_t> at = FindIndexOffset(*source);
+    if (!at) return false;
+    Result<ChunkRef> c = ReadChunkHeader(*source, *at);
+    std::vector<uint8_t> bytes;
+    if (!c.ok() || c.value().tag != format::kTagIndex ||
+        !ReadChunkPayload(*source, c.value(), &bytes).ok())
+      return false;
+    Result<std::vector<IndexEntry>> entries = ParseIndex(bytes);
+    if (!entries.ok()) return false;
+    std::vector<ChunkRef> refs;
+    uint64_t expected = first_frame_offset;
+    for (const IndexEntry& e : entries.value()) {
+      // Frames are contiguous; checking each header here keeps seeks honest.
+      if (e.offset != expected) return false;
+      Result<ChunkRef> f = ReadChunkHeader(*source, e.offset);
+      if (!f.ok() || f.value().tag != format::kTagFrame) return false;
+      refs.push_back(f.value());
+      expected = f.value().end();
+      if (!times.empty() && !(e.time > times.back())) return false;
+      times.push_back(e.time);
+    }
+    if (expected != *at) return false;
+    frames = std::move(refs);
+    info.complete = true;
+    return true;
+  }
+
+  // A file whose writer died: every frame chunk that is whole and passes its
+  // CRC, up to the first one that does not.
+  void RecoverFrames(uint64_t offset) {
+    frames.clear();
+    times.clear();
+    std::vector<uint8_t> bytes;
+    while (offset < source->size()) {
+      Result<ChunkRef> c = ReadChunkHeader(*source, offset);
+      if (!c.ok() || c.value().tag != format::kTagFrame) break;
+      if (!ReadChunkPayload(*source, c.value(), &bytes).ok()) break;
+      Result<FrameChunk> f = FrameChunk::Parse(bytes);
+      if (!f.ok() || f.value().index != frames.size()) break;
+      if (!times.empty() && !(f.value().time > times.back())) break;
+      frames.push_back(c.value());
+      times.push_back(f.value().time);
+      offset = c.value().end();
+    }
+    info.complete = false;
+  }
+
+  Result<FrameChunk> LoadFrame(uint32_t frame) {
+    Status s = ReadChunkPayload(*source, frames[frame], &payload);
+    if (!s.ok()) return s;
+    Result<FrameChunk> f = FrameChunk::Parse(payload);
+    if (!f.ok()) return f.status();
+    const bool keyframe = (f.value().flags & format::kFrameFlagKeyframe) != 0;
+    if (f.value().index != frame || keyframe != header.IsKeyframe(frame))
+      return Status(StatusCode::kCorruptData, "frame " + std::to_string(frame) + " is out of place");
+    return f;
+  }
+
+  // Brings `current` to `frame`, from the nearest keyframe or from the
+  // frame held when that is on the way.
+  Status Seek(uint32_t frame) {
+    if (frame >= frames.size())
+      return Status(StatusCode::kOutOfRange, "frame " + std::to_string(frame) + " of " +
+                                                 std::to_string(frames.size()));
+    if (current_frame == frame) return Status::Ok();
+    const uint32_t interval = header.keyframe_interval;
+    const uint32_t keyframe = interval ? frame - frame % interval : 0;
+    uint32_t start = keyframe;
+    if (current_frame >= int64_t(keyframe) && current_frame < int64_t(frame))
+      start = uint32_t(current_frame + 1);
+    for (uint32_t g = start; g <= frame; ++g) {
+      Result<FrameChunk> f = LoadFrame(g);
+      Status s = f.status();
+      if (s.ok()) {
+        std::swap(current, previous);
+        const FrameChunk& c = f.value();
+        if (c.streams.size() != kStreamsPerFrame) {
+          s = Status(StatusCode::kCorruptData, "wrong number of streams");
+        } else {
+          const uint8_t* data[kStreamsPerFrame];
+          size_t sizes[kStreamsPerFrame];
+          for (int k = 0; k < kStreamsPerFrame; ++k) {
+            data[k] = c.streams[k].data;
+            sizes[k] = c.streams[k].size;
+          }
+          s = codec->Decode(data, sizes, previous.data(), header.IsKeyframe(g), current.data());
+        }
+        ++frames_decoded;
+      }
+      if (!s.ok()) {
+        current_frame = -1;
+        return Status(s.code(), "frame " + std::to_string(g) + ": " + s.message());
+      }
+      current_frame = g;
+    }
+    return Status::Ok();
+  }
+
+  template <typename T>
+  Status Decode(uint32_t frame, T* xyz) {
+    Status s = Seek(frame);
+    if (s.ok()) quantizer.Dequantize(current.data(), connectivity.order.input_vertex, xyz);
+    return s;
+  }
+};
+
+Decoder::Decoder() : impl_(new Impl) {}
+Decoder::~Decoder() = default;
+
+Result<std::unique_ptr<Decoder>> Decoder::OpenFile(const std::string& path) {
+  Result<std::unique_ptr<ByteSource>> source = OpenFileSource(path);
+  if (!source.ok()) return source.status();
+  std::unique_ptr<Decoder> d(new Decoder());
+  d->impl_->source = source.take();
+  Status s = d->impl_->Open();
+  if (!s.ok()) return Status(s.code(), "'" + path + "': " + s.message());
+  return d;
+}
+
+Result<std::unique_ptr<Decoder>> Decoder::OpenBuffer(std::vector<uint8_t> bytes) {
+  std::unique_ptr<Decoder> d(new Decoder());
+  d->impl_->source = MakeBufferSource(std::move(bytes));
+  Status s = d->impl_->Open();
+  if (!s.ok()) return s;
+  return d;
+}
+
+const FileInfo& Decoder::info() const { return impl_->info; }
+const std::vector<uint32_t>& Decoder::triangles() const { return impl_->connectivity.triangles; }
+const std::vector<double>& Decoder::times() const { return impl_->times; }
+
+const std::vector<uint8_t>* Decoder::Chunk(uint32_t tag) const {
+  auto it = impl_->extra_chunks.find(tag);
+  return it == impl_->extra_chunks.end() ? nullptr : &it->second;
+}
+
+Status Decoder::DecodeFrame(uint32_t frame, float* xyz) { return impl_->Decode(frame, xyz); }
+Status Decoder::DecodeFrame(uint32_t frame, double* xyz) { return impl_->Decode(frame, xyz); }
+
+Status Decoder::DecodeFrameQuantized(uint32_t frame, int32_t* xyz) {
+  Status s = impl_->Seek(frame);
+  if (!s.ok()) return s;
+  const std::vector<uint32_t>& order = impl_->connectivity.order.input_vertex;
+  for (size_t i = 0; i < order.size(); ++i)
+    for (int k = 0; k < 3; ++k) xyz[3 * size_t(order[i]) + k] = impl_->current[3 * i + k];
+  return Status::Ok();
+}
+
+Result<std::vector<uint8_t>> Decoder::FrameExtra(uint32_t frame) {
+  if (frame >= impl_->frames.size())
+    return Status(StatusCode::kOutOfRange, "frame " + std::to_string(frame) + " of " +
+                                               std::to_string(impl_->frames.size()));
+  Result<FrameChunk> f = impl_->LoadFrame(frame);
+  if (!f.ok()) return f.status();
+  return std::vector<uint8_t>(f.value().extra.data, f.value().extra.data + f.value().extra.size);
+}
+
+uint64_t Decoder::frames_decoded() const { return impl_->frames_decoded; }
+
+}  // namespace dynapack

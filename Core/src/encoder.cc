@@ -1,0 +1,167 @@
+#include <cmath>
+#include <string>
+
+#include "bytes.h"
+#include "connectivity_codec.h"
+#include "container.h"
+#include "format.h"
+#include "frame_codec.h"
+#include "quantizer.h"
+
+namespace dynapack {
+
+struct Encoder::Impl {
+  Sink* sink = nullptr;
+  EncoderOptions options;
+  uint32_t num_vertices = 0, num_triangles = 0;
+  Connectivity connectivity;
+  std::vector<uint8_t> connectivity_payload;
+  std::vector<std::pair<uint32_t, std::vector<uint8_t>>> extra_chunks;
+  std::optional<Quantizer> quantizer;
+  std::unique_ptr<FrameCodec> codec;
+  std::vector<int32_t> current, previous;  // the two frames held
+  std::vector<IndexEntry> index;
+  uint64_t bytes_written = 0;
+  bool header_written = false, finished = false;
+  Status failure;  // sticky: after an error the encoder refuses more work
+
+  Status Emit(const std::vector<uint8_t>& bytes) {
+    Status s = sink->Write(bytes.data(), bytes.size());
+    if (s.ok()) bytes_written += bytes.size();
+    return s;
+  }
+
+  Status WriteHeader() {
+    FileHeader h;
+    h.num_vertices = num_vertices;
+    h.num_triangles = num_triangles;
+    h.predictor = options.predictor;
+    h.point_type = options.point_type;
+    h.bits = options.step > 0 ? 0 : uint8_t(options.bits);
+    h.step = quantizer->step;
+    h.origin = quantizer->origin;
+    h.keyframe_interval = options.keyframe_interval;
+    h.num_components = connectivity.num_components;
+    std::vector<uint8_t> bytes = Preamble();
+    AppendChunk(format::kTagHeader, h.Serialize(), &bytes);
+    AppendChunk(format::kTagConnectivity, connectivity_payload, &bytes);
+    for (const auto& [tag, payload] : extra_chunks) AppendChunk(tag, payload, &bytes);
+    extra_chunks.clear();
+    header_written = true;
+    return Emit(bytes);
+  }
+
+  template <typename T>
+  Status Push(const T* xyz, double time, const std::vector<uint8_t>& extra) {
+    if (!failure.ok()) return failure;
+    if (finished) return Status(StatusCode::kInvalidArgument, "encoder already finished");
+    const uint32_t frame = uint32_t(index.size());
+    if (!std::isfinite(time))
+      return Status(StatusCode::kInvalidArgument, "frame " + std::to_string(frame) + ": time is not finite");
+    if (frame > 0 && !(time > index.back().time))
+      return Status(StatusCode::kInvalidArgument,
+                    "frame " + std::to_string(frame) + ": time " + std::to_string(time) +
+                        " does not increase (previous " + std::to_string(index.back().time) + ")");
+    if (frame >= format::kMaxFrames) return Status(StatusCode::kInvalidArgument, "too many frames");
+    if (!xyz && num_vertices) return Status(StatusCode::kInvalidArgument, "no coordinates");
+    if (!quantizer) {
+      Result<Quantizer> q = Quantizer::Choose(options, xyz, num_vertices);
+      if (!q.ok()) return q.status();
+      quantizer = q.value();
+    }
+    std::swap(current, previous);
+    Status s = quantizer->Quantize(xyz, connectivity.order.input_vertex, frame, current.data());
+    if (!s.ok()) {
+      std::swap(current, previous);  // the frame is refused, the stream stays valid
+      return s;
+    }
+    if (!header_written && !(s = WriteHeader()).ok()) return failure = s;
+    const bool keyframe = FileHeader::IsKeyframe(frame, options.keyframe_interval);
+    const std::vector<std::vector<uint8_t>> streams =
+        codec->Encode(current.data(), previous.data(), keyframe);
+    std::vector<uint8_t> chunk;
+    AppendChunk(format::kTagFrame,
+                FrameChunk::Serialize(frame, time, keyframe ? format::kFrameFlagKeyframe : 0, extra,
+                                      streams),
+                &chunk);
+    const uint64_t offset = bytes_written;
+    if (!(s = Emit(chunk)).ok() || !(s = sink->Flush()).ok()) return failure = s;
+    index.push_back({time, offset});
+    return Status::Ok();
+  }
+};
+
+Encoder::Encoder() : impl_(new Impl) {}
+Encoder::~Encoder() = default;
+
+Result<std::unique_ptr<Encoder>> Encoder::Open(Sink* sink, const Mesh& mesh,
+                                               const EncoderOptions& options) {
+  if (!sink) return Status(StatusCode::kInvalidArgument, "no sink");
+  if (mesh.num_vertices > format::kMaxVertices || mesh.num_triangles() > format::kMaxTriangles)
+    return Status(StatusCode::kInvalidArgument, "mesh too large for this format version");
+  if (options.step <= 0 && (options.bits < 1 || options.bits > format::kMaxBits))
+    return Status(StatusCode::kInvalidArgument,
+                  "bits must be 1.." + std::to_string(format::kMaxBits));
+  if (options.step < 0 || !std::isfinite(options.step))
+    return Status(StatusCode::kInvalidArgument, "step must be finite and positive");
+  if (int(options.predictor) > int(Predictor::kReplica))
+    return Status(StatusCode::kInvalidArgument, "unknown predictor");
+  std::unique_ptr<Encoder> encoder(new Encoder());
+  Impl& d = *encoder->impl_;
+  d.sink = sink;
+  d.options = options;
+  d.num_vertices = mesh.num_vertices;
+  d.num_triangles = mesh.num_triangles();
+  Result<Connectivity> c = EncodeConnectivity(mesh, &d.connectivity_payload);
+  if (!c.ok()) return c.status();
+  d.connectivity = c.take();
+  d.connectivity.triangles.clear();  // the encoder needs the order only
+  d.codec.reset(new FrameCodec(&d.connectivity.order.records, options.predictor));
+  d.current.assign(3ull * mesh.num_vertices, 0);
+  d.previous.assign(3ull * mesh.num_vertices, 0);
+  return encoder;
+}
+
+Status Encoder::AddChunk(uint32_t tag, const std::vector<uint8_t>& payload) {
+  for (uint32_t own : {format::kTagHeader, format::kTagConnectivity, format::kTagFrame,
+                       format::kTagIndex, format::kTagTrailer})
+    if (tag == own)
+      return Status(StatusCode::kInvalidArgument, "chunk tag '" + TagName(tag) + "' is the codec's own");
+  if (impl_->header_written)
+    return Status(StatusCode::kInvalidArgument, "chunks must be added before the first frame");
+  if (payload.size() > format::kMaxChunkPayload)
+    return Status(StatusCode::kInvalidArgument, "chunk too large");
+  impl_->extra_chunks.emplace_back(tag, payload);
+  return Status::Ok();
+}
+
+Status Encoder::PushFrame(const float* xyz, double time, const std::vector<uint8_t>& extra) {
+  return impl_->Push(xyz, time, extra);
+}
+Status Encoder::PushFrame(const double* xyz, double time, const std::vector<uint8_t>& extra) {
+  return impl_->Push(xyz, time, extra);
+}
+
+Status Encoder::Finish() {
+  Impl& d = *impl_;
+  if (!d.failure.ok()) return d.failure;
+  if (d.finished) return Status::Ok();
+  if (d.index.empty())
+    return d.failure = Status(StatusCode::kInvalidArgument, "no frames were pushed");
+  std::vector<uint8_t> tail;
+  const uint64_t index_offset = d.bytes_written;
+  AppendChunk(format::kTagIndex, SerializeIndex(d.index), &tail);
+  const std::vector<uint8_t> trailer = TrailerChunk(index_offset);
+  tail.insert(tail.end(), trailer.begin(), trailer.end());
+  Status s = d.Emit(tail);
+  if (s.ok()) s = d.sink->Commit();
+  if (!s.ok()) return d.failure = s;
+  d.finished = true;
+  return Status::Ok();
+}
+
+uint32_t Encoder::frames_written() const { return uint32_t(impl_->index.size()); }
+double Encoder::step() const { return impl_->quantizer ? impl_->quantizer->step : 0.0; }
+uint64_t Encoder::bytes_written() const { return impl_->bytes_written; }
+
+}  // namespace dynapack

@@ -1,0 +1,52 @@
+// The bitstream's constants, in one place for the writer and the reader.
+// docs/FORMAT.md specifies what they mean.
+#ifndef DYNAPACK_FORMAT_H_
+#define DYNAPACK_FORMAT_H_
+
+#include <dynapack/dynapack.h>
+
+#include <cstdint>
+
+namespace dynapack::format {
+
+// PNG-style: a non-ASCII first byte and CR LF / SUB / LF catch text-mode
+// mangling of the file.
+constexpr uint8_t kMagic[8] = {0x89, 'D', 'P', 'K', '\r', '\n', 0x1a, '\n'};
+constexpr uint16_t kVersionMajor = 1;  // readers refuse other majors
+constexpr uint16_t kVersionMinor = 0;  // readers accept any minor
+constexpr size_t kPreambleBytes = 8 + 2 + 2 + 4;  // magic, versions, reserved
+
+// Chunk: tag u32, payload length u32, payload, CRC32 of tag+length+payload.
+constexpr size_t kChunkHeaderBytes = 8;
+constexpr size_t kChunkOverheadBytes = 12;
+constexpr uint32_t kMaxChunkPayload = 0x7fffffffu;
+
+constexpr uint32_t kTagHeader = ChunkTag("HEAD");
+constexpr uint32_t kTagConnectivity = ChunkTag("CONN");
+constexpr uint32_t kTagFrame = ChunkTag("FRAM");
+constexpr uint32_t kTagIndex = ChunkTag("INDX");
+constexpr uint32_t kTagTrailer = ChunkTag("TAIL");
+
+// Trailer payload: offset of the INDX chunk (u64) and this end marker.
+constexpr uint8_t kTrailerMarker[8] = {'D', 'P', 'K', 'I', 'N', 'D', 'E', 'X'};
+constexpr size_t kTrailerPayloadBytes = 16;
+constexpr size_t kTrailerChunkBytes = kChunkOverheadBytes + kTrailerPayloadBytes;
+
+// HEAD.required_features: bits a reader must understand. This version
+// defines none; a reader refuses a file with a bit it does not know.
+constexpr uint32_t kKnownRequiredFeatures = 0;
+
+// FRAM.flags
+constexpr uint8_t kFrameFlagKeyframe = 1;
+
+// Limits that keep a hostile file from asking for absurd allocations.
+constexpr uint32_t kMaxVertices = 1u << 28;
+constexpr uint32_t kMaxTriangles = 1u << 28;
+constexpr uint32_t kMaxFrames = 1u << 28;
+constexpr int kMaxBits = 30;
+// |quantized coordinate| stays below this so predictions cannot overflow.
+constexpr int64_t kMaxQuantized = int64_t(1) << 30;
+
+}  // namespace dynapack::format
+
+#endif  // DYNAPACK_FORMAT_H_

@@ -1,0 +1,93 @@
+#include "frame_codec.h"
+
+#include <algorithm>
+
+#include "format.h"
+#include "predictors.h"
+
+namespace dynapack {
+
+FrameCodec::FrameCodec(const std::vector<VertexRecord>* records, Predictor predictor)
+    : records_(records), predictor_(predictor) {
+  Reset();
+}
+
+void FrameCodec::Reset() {
+  models_.assign(kContexts, ClassModel());
+  previous_class_.assign(3 * records_->size(), 0);
+}
+
+template <bool kEncode, Predictor kPredictor, typename Coder, typename Bits>
+bool FrameCodec::Run(Coder* coder, Bits* bits, int32_t* cur, const int32_t* prev) {
+  const VertexRecord* records = records_->data();
+  const uint32_t n = uint32_t(records_->size());
+  uint8_t* previous_class = previous_class_.data();
+  ClassModel* models = models_.data();
+  bool corrupt = false;
+  int64_t out_of_range = 0;
+  for (uint32_t i = 0; i < n; ++i) {
+    const VertexRecord& r = records[i];
+    int64_t predicted[3] = {0, 0, 0};
+    switch (kPredictor) {
+      case Predictor::kSpace: PredictSpace(r, cur, i, predicted); break;
+      case Predictor::kTime: PredictTime(prev, i, predicted); break;
+      case Predictor::kElp: PredictElp(r, cur, prev, i, predicted); break;
+      case Predictor::kReplica: PredictReplica(r, cur, prev, i, predicted); break;
+    }
+    const int group = r.level == Neighbourhood::kTriangle ? 0 : 3 * kClassBuckets;
+    for (int k = 0; k < 3; ++k) {
+      uint8_t& memory = previous_class[3 * i + k];
+      ClassModel& model =
+          models[group + k * kClassBuckets + std::min<int>(memory, kClassBuckets - 1)];
+      int cls;
+      if constexpr (kEncode) {
+        cls = EncodeSigned(coder[k], bits[k], model, int64_t(cur[3 * i + k]) - predicted[k]);
+      } else {
+        const int64_t q = predicted[k] + DecodeSigned(coder[k], bits[k], model, &cls, &corrupt);
+        // Out-of-range values only come from corrupt data; flag, don't branch.
+        out_of_range |= (q + format::kMaxQuantized) >> 31;
+        cur[3 * i + k] = int32_t(q);
+      }
+      memory = uint8_t(cls);
+    }
+  }
+  return !corrupt && out_of_range == 0;
+}
+
+template <bool kEncode, typename Coder, typename Bits>
+bool FrameCodec::Dispatch(Predictor p, Coder* coder, Bits* bits, int32_t* cur,
+                          const int32_t* prev) {
+  switch (p) {
+    case Predictor::kSpace: return Run<kEncode, Predictor::kSpace>(coder, bits, cur, prev);
+    case Predictor::kTime: return Run<kEncode, Predictor::kTime>(coder, bits, cur, prev);
+    case Predictor::kElp: return Run<kEncode, Predictor::kElp>(coder, bits, cur, prev);
+    case Predictor::kReplica: return Run<kEncode, Predictor::kReplica>(coder, bits, cur, prev);
+  }
+  return false;
+}
+
+std::vector<std::vector<uint8_t>> FrameCodec::Encode(const int32_t* cur, const int32_t* prev,
+                                                     bool keyframe) {
+  if (keyframe) Reset();
+  RangeEncoder coders[3];
+  BitWriter bits[3];
+  Dispatch<true>(keyframe ? Predictor::kSpace : predictor_, coders, bits,
+                 const_cast<int32_t*>(cur), prev);
+  std::vector<std::vector<uint8_t>> streams;
+  for (RangeEncoder& c : coders) streams.push_back(c.Finish());
+  for (BitWriter& b : bits) streams.push_back(b.Finish());
+  return streams;
+}
+
+Status FrameCodec::Decode(const uint8_t* const* streams, const size_t* sizes, const int32_t* prev,
+                          bool keyframe, int32_t* cur) {
+  if (keyframe) Reset();
+  RangeDecoder coders[3] = {{streams[0], sizes[0]}, {streams[1], sizes[1]}, {streams[2], sizes[2]}};
+  BitReader bits[3] = {{streams[3], sizes[3]}, {streams[4], sizes[4]}, {streams[5], sizes[5]}};
+  bool ok = Dispatch<false>(keyframe ? Predictor::kSpace : predictor_, coders, bits, cur, prev);
+  for (int k = 0; k < 3; ++k) ok = ok && !coders[k].overran() && !bits[k].overran();
+  if (!ok) return Status(StatusCode::kCorruptData, "frame data damaged");
+  return Status::Ok();
+}
+
+}  // namespace dynapack

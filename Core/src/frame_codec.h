@@ -1,0 +1,55 @@
+// One frame's vertices: predictor, residuals, entropy coding. The encoder
+// and the decoder run the same templated loop.
+//
+// Context modelling: each coordinate's class model is chosen by its axis,
+// whether the full neighbourhood was there, and the class the same vertex
+// and axis had in the previous frame (parts that moved keep moving). The
+// models and that memory adapt across frames and restart at keyframes.
+#ifndef DYNAPACK_FRAME_CODEC_H_
+#define DYNAPACK_FRAME_CODEC_H_
+
+#include <dynapack/dynapack.h>
+
+#include <memory>
+#include <vector>
+
+#include "residual_coder.h"
+#include "traversal.h"
+
+namespace dynapack {
+
+// Each axis has its own range coder and raw-bit stream: three independent
+// dependency chains that the processor decodes side by side.
+constexpr int kStreamsPerFrame = 6;  // x, y, z arithmetic, then x, y, z raw bits
+
+class FrameCodec {
+ public:
+  FrameCodec(const std::vector<VertexRecord>* records, Predictor predictor);
+  // Fresh models: at a keyframe (or before a seek to one).
+  void Reset();
+
+  // cur, prev: quantized positions in coding order. prev is ignored at
+  // keyframes, which are coded space-only.
+  std::vector<std::vector<uint8_t>> Encode(const int32_t* cur, const int32_t* prev, bool keyframe);
+  // streams: kStreamsPerFrame spans, as Encode gave them.
+  Status Decode(const uint8_t* const* streams, const size_t* sizes, const int32_t* prev,
+                bool keyframe, int32_t* cur);
+
+  static constexpr int kClassBuckets = 6;
+  static constexpr int kContexts = 2 * 3 * kClassBuckets;
+
+ private:
+  template <bool kEncode, Predictor kPredictor, typename Coder, typename Bits>
+  bool Run(Coder* coder, Bits* bits, int32_t* cur, const int32_t* prev);
+  template <bool kEncode, typename Coder, typename Bits>
+  bool Dispatch(Predictor p, Coder* coder, Bits* bits, int32_t* cur, const int32_t* prev);
+
+  const std::vector<VertexRecord>* records_;
+  Predictor predictor_;
+  std::vector<ClassModel> models_;
+  std::vector<uint8_t> previous_class_;  // per coordinate
+};
+
+}  // namespace dynapack
+
+#endif  // DYNAPACK_FRAME_CODEC_H_

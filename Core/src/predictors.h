@@ -1,0 +1,121 @@
+// The four predictors of the paper, shared by encoder and decoder so that the
+// two cannot drift. Positions are quantized integers in coding order, 3 per
+// vertex; `cur` holds this frame's vertices coded so far, `prev` the whole
+// previous frame. n = b, p = a in the paper's notation.
+#ifndef DYNAPACK_PREDICTORS_H_
+#define DYNAPACK_PREDICTORS_H_
+
+#include <cmath>
+#include <cstdint>
+
+#include "traversal.h"
+
+namespace dynapack {
+
+// floor() for |x| < 2^62, exact, with no libm call on baseline x86-64 (where
+// std::floor is not an instruction).
+inline int64_t FloorToInt64(double x) {
+  const int64_t t = int64_t(x);  // truncates toward zero
+  return t - (double(t) > x);
+}
+
+// Space only: the parallelogram n + p - o, reduced where neighbours lack.
+inline void PredictSpace(const VertexRecord& r, const int32_t* cur, uint32_t i, int64_t out[3]) {
+  const int32_t* a = cur + 3 * r.a;
+  const int32_t* b = cur + 3 * r.b;
+  const int32_t* o = cur + 3 * r.o;
+  switch (r.level) {
+    case Neighbourhood::kTriangle:
+      for (int k = 0; k < 3; ++k) out[k] = int64_t(a[k]) + b[k] - o[k];
+      break;
+    case Neighbourhood::kEdge:
+      for (int k = 0; k < 3; ++k) out[k] = (int64_t(a[k]) + b[k]) >> 1;
+      break;
+    case Neighbourhood::kOne:
+      for (int k = 0; k < 3; ++k) out[k] = a[k];
+      break;
+    case Neighbourhood::kNone:
+      for (int k = 0; k < 3; ++k) out[k] = i ? cur[3 * (i - 1) + k] : 0;
+      break;
+  }
+}
+
+// Time only: where the vertex was in the previous frame.
+inline void PredictTime(const int32_t* prev, uint32_t i, int64_t out[3]) {
+  for (int k = 0; k < 3; ++k) out[k] = prev[3 * i + k];
+}
+
+// Extended Lorenzo: v(f-1) + parallelogram(f) - parallelogram(f-1), which
+// is exact for translations; with fewer neighbours, the neighbours' motion.
+inline void PredictElp(const VertexRecord& r, const int32_t* cur, const int32_t* prev, uint32_t i,
+                       int64_t out[3]) {
+  const uint32_t a = 3 * r.a, b = 3 * r.b, o = 3 * r.o;
+  for (int k = 0; k < 3; ++k) {
+    int64_t motion = 0;
+    switch (r.level) {
+      case Neighbourhood::kTriangle:
+        motion = (int64_t(cur[a + k]) - prev[a + k]) + (int64_t(cur[b + k]) - prev[b + k]) -
+                 (int64_t(cur[o + k]) - prev[o + k]);
+        break;
+      case Neighbourhood::kEdge:
+        motion = ((int64_t(cur[a + k]) - prev[a + k]) + (int64_t(cur[b + k]) - prev[b + k])) >> 1;
+        break;
+      case Neighbourhood::kOne:
+        motion = int64_t(cur[a + k]) - prev[a + k];
+        break;
+      case Neighbourhood::kNone:
+        break;
+    }
+    out[k] = prev[3 * i + k] + motion;
+  }
+}
+
+// Replica: the vertex's coordinates in the local frame (A, B, C) of the
+// opposite triangle in frame f-1, replayed in that triangle's frame f.
+// C = (A x B) / sqrt|A x B| scales like an edge, so the prediction is exact
+// for rigid motion with uniform scaling. IEEE double arithmetic with the
+// operation order fixed here (and no FMA contraction: -ffp-contract=off)
+// gives the same integers on every build. Falls back to ELP when either
+// triangle is degenerate or neighbours lack.
+inline void PredictReplica(const VertexRecord& r, const int32_t* cur, const int32_t* prev,
+                           uint32_t i, int64_t out[3]) {
+  if (r.level != Neighbourhood::kTriangle) return PredictElp(r, cur, prev, i, out);
+  const uint32_t a = 3 * r.a, b = 3 * r.b, o = 3 * r.o, v = 3 * i;
+  double A[3], B[3], D[3], A2[3], B2[3];
+  for (int k = 0; k < 3; ++k) {
+    A[k] = double(int64_t(prev[a + k]) - prev[o + k]);
+    B[k] = double(int64_t(prev[b + k]) - prev[o + k]);
+    D[k] = double(int64_t(prev[v + k]) - prev[o + k]);
+    A2[k] = double(int64_t(cur[a + k]) - cur[o + k]);
+    B2[k] = double(int64_t(cur[b + k]) - cur[o + k]);
+  }
+  const double N[3] = {A[1] * B[2] - A[2] * B[1], A[2] * B[0] - A[0] * B[2],
+                       A[0] * B[1] - A[1] * B[0]};
+  const double N2[3] = {A2[1] * B2[2] - A2[2] * B2[1], A2[2] * B2[0] - A2[0] * B2[2],
+                        A2[0] * B2[1] - A2[1] * B2[0]};
+  const double nn = N[0] * N[0] + N[1] * N[1] + N[2] * N[2];
+  const double nn2 = N2[0] * N2[0] + N2[1] * N2[1] + N2[2] * N2[2];
+  const double aa = A[0] * A[0] + A[1] * A[1] + A[2] * A[2];
+  const double bb = B[0] * B[0] + B[1] * B[1] + B[2] * B[2];
+  const double ab = A[0] * B[0] + A[1] * B[1] + A[2] * B[2];
+  const double ad = A[0] * D[0] + A[1] * D[1] + A[2] * D[2];
+  const double bd = B[0] * D[0] + B[1] * D[1] + B[2] * D[2];
+  const double den = aa * bb - ab * ab;
+  if (!(nn > 0) || !(nn2 > 0) || !(den > 0)) return PredictElp(r, cur, prev, i, out);
+  const double alpha = (ad * bb - bd * ab) / den;
+  const double beta = (bd * aa - ad * ab) / den;
+  const double len = std::sqrt(nn);
+  const double gamma = (D[0] * N[0] + D[1] * N[1] + D[2] * N[2]) / (len * std::sqrt(len));
+  const double scale2 = 1.0 / std::sqrt(std::sqrt(nn2));
+  constexpr double kLimit = 1099511627776.0;  // 2^40: far outside any frame
+  for (int k = 0; k < 3; ++k) {
+    double p = double(cur[o + k]) + alpha * A2[k] + beta * B2[k] + gamma * (N2[k] * scale2) + 0.5;
+    if (!(p > -kLimit)) p = -kLimit;  // also NaN
+    if (!(p < kLimit)) p = kLimit;
+    out[k] = FloorToInt64(p);
+  }
+}
+
+}  // namespace dynapack
+
+#endif  // DYNAPACK_PREDICTORS_H_

@@ -1,0 +1,230 @@
+// Adaptive multi-symbol range coding, written for this codec.
+//
+// - RangeEncoder/RangeDecoder: a 32-bit range coder with carry propagation
+//   (Subbotin/LZMA style), 15-bit cumulative frequencies.
+// - AdaptiveModel<N>: an N-ary distribution (N <= 16) that learns as it
+//   codes: each symbol moves the cumulative table toward itself by a shift,
+//   fast at first, finer later. Every symbol keeps at least 1/32768, so no
+//   symbol is ever impossible and adaptation needs no rescaling pass.
+// - BitWriter/BitReader: a plain bit stream for the raw low bits of large
+//   residuals, kept apart from the range coder so that reading them costs a
+//   shift, not a division.
+#ifndef DYNAPACK_RANGE_CODER_H_
+#define DYNAPACK_RANGE_CODER_H_
+
+#include <algorithm>
+#include <cstdint>
+#include <cstring>
+#include <vector>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
+namespace dynapack {
+
+constexpr int kProbabilityBits = 15;
+constexpr uint32_t kProbabilityOne = 1u << kProbabilityBits;
+
+template <int N>
+class AdaptiveModel {
+  static_assert(N >= 2 && N <= 16, "alphabet of 2 to 16 symbols");
+
+ public:
+  static constexpr int kSymbols = N;
+  // Without the floors, cumulative values would range over [0, kTop].
+  static constexpr int kTop = int(kProbabilityOne) - N;
+
+  AdaptiveModel() { Reset(); }
+  void Reset() {
+    for (int i = 0; i <= N; ++i) low_[i] = int16_t(uint16_t(kTop * i / N + i));
+    count_ = 0;
+  }
+  // Cumulative frequency of the symbols below s; low_[N] holds 32768, which
+  // wraps to -32768 in int16 and unwraps here.
+  uint32_t Low(int s) const { return uint16_t(low_[s]); }
+
+  // The symbol s with Low(s) <= target < Low(s + 1).
+  int Find(uint32_t target) const {
+#if defined(__SSE2__)
+    if constexpr (N % 8 == 0) {
+      // Lanes 1..N; lane N (-32768 signed) is never above the target. The
+      // lanes above it are a suffix (bit j: lane j + 1) and the first one
+      // is the symbol; bit N-1 stands in when none is (s = N - 1).
+      const __m128i t = _mm_set1_epi16(int16_t(target));
+      const __m128i a = _mm_cmpgt_epi16(Lanes(0), t);
+      const __m128i b = N == 16 ? _mm_cmpgt_epi16(Lanes(1), t) : _mm_setzero_si128();
+      const unsigned above = unsigned(_mm_movemask_epi8(_mm_packs_epi16(a, b)));
+      return __builtin_ctz(above | (1u << (N - 1)));
+    }
+#endif
+    int s = 0;
+    while (s < N - 1 && Low(s + 1) <= target) ++s;
+    return s;
+  }
+
+  // Moves the distribution toward s: c += (target - c) >> rate on the
+  // unfloored values, written on low_ directly (the floor i cancels). Lane N
+  // wraps to itself. Branch-free so it compiles to a few SIMD operations.
+  void Update(int s) {
+    const int rate = kRates[count_];
+    count_ += count_ < kRateSteps - 1;
+#if defined(__SSE2__)
+    if constexpr (N % 8 == 0) {
+      // The same arithmetic, 8 lanes a register; whole-register stores also
+      // let the next Find's loads forward from them.
+      const __m128i symbol = _mm_set1_epi16(int16_t(s));
+      const __m128i top = _mm_set1_epi16(int16_t(kTop));
+      const __m128i shift = _mm_cvtsi32_si128(rate);
+      for (int h = 0; h < N / 8; ++h) {
+        const __m128i index = _mm_add_epi16(_mm_setr_epi16(1, 2, 3, 4, 5, 6, 7, 8),
+                                            _mm_set1_epi16(int16_t(8 * h)));
+        const __m128i low = Lanes(h);
+        const __m128i target =
+            _mm_add_epi16(index, _mm_and_si128(_mm_cmpgt_epi16(index, symbol), top));
+        const __m128i step = _mm_sra_epi16(_mm_sub_epi16(target, low), shift);
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(low_ + 1 + 8 * h), _mm_add_epi16(low, step));
+      }
+      return;
+    }
+#endif
+    for (int i = 1; i <= N; ++i) {
+      const int16_t target = int16_t(uint16_t(i > s ? kTop + i : i));
+      low_[i] = int16_t(low_[i] + int16_t(int16_t(target - low_[i]) >> rate));
+    }
+  }
+
+ private:
+#if defined(__SSE2__)
+  __m128i Lanes(int h) const {
+    return _mm_loadu_si128(reinterpret_cast<const __m128i*>(low_ + 1 + 8 * h));
+  }
+#endif
+  static constexpr int kRateSteps = 64;
+  // Fast adaptation for the first symbols a context sees, then finer.
+  static constexpr uint8_t kRates[kRateSteps] = {
+      2, 3, 3, 3, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4,  //
+      5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5,  //
+      5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5,  //
+      5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 6};
+  int16_t low_[N + 1];
+  uint8_t count_ = 0;
+};
+
+class RangeEncoder {
+ public:
+  template <int N>
+  void Encode(AdaptiveModel<N>& model, int symbol) {
+    const uint32_t lo = model.Low(symbol), hi = model.Low(symbol + 1);
+    const uint32_t r = range_ >> kProbabilityBits;
+    low_ += uint64_t(r) * lo;
+    range_ = r * (hi - lo);
+    while (range_ < (1u << 24)) {
+      range_ <<= 8;
+      ShiftLow();
+    }
+    model.Update(symbol);
+  }
+  // Flushes and returns the bytes; the encoder is then spent.
+  std::vector<uint8_t> Finish();
+
+ private:
+  void ShiftLow();
+  uint64_t low_ = 0;
+  uint32_t range_ = 0xffffffffu;
+  uint8_t cache_ = 0;
+  uint64_t cache_size_ = 1;
+  std::vector<uint8_t> out_;
+};
+
+class RangeDecoder {
+ public:
+  RangeDecoder(const uint8_t* data, size_t size) : data_(data), end_(data + size) {
+    for (int i = 0; i < 5; ++i) code_ = (code_ << 8) | NextByte();
+  }
+
+  template <int N>
+  int Decode(AdaptiveModel<N>& model) {
+    const uint32_t r = range_ >> kProbabilityBits;
+    // One division, then a branch-free search: cheaper than mispredicted
+    // comparisons. Only corrupt data gets past the last symbol.
+    const uint32_t target = std::min(code_ / r, kProbabilityOne - 1);
+    const int s = model.Find(target);
+    const uint32_t lo = model.Low(s), hi = model.Low(s + 1);
+    code_ -= r * lo;
+    range_ = r * (hi - lo);
+    while (range_ < (1u << 24)) {
+      range_ <<= 8;
+      code_ = (code_ << 8) | NextByte();
+    }
+    model.Update(s);
+    return s;
+  }
+  // True when the decoder read well past its input: the data was corrupt.
+  bool overran() const { return overrun_ > 4; }
+
+ private:
+  uint32_t NextByte() {
+    if (data_ < end_) return *data_++;
+    ++overrun_;
+    return 0;
+  }
+  const uint8_t* data_;
+  const uint8_t* end_;
+  uint32_t code_ = 0, range_ = 0xffffffffu;
+  uint32_t overrun_ = 0;
+};
+
+class BitWriter {
+ public:
+  // Appends the low `n` bits of `value` (n <= 57).
+  void Put(uint64_t value, int n) {
+    acc_ |= (value & ((uint64_t(1) << n) - 1)) << fill_;
+    fill_ += n;
+    while (fill_ >= 8) {
+      out_.push_back(uint8_t(acc_));
+      acc_ >>= 8;
+      fill_ -= 8;
+    }
+  }
+  std::vector<uint8_t> Finish() {
+    if (fill_ > 0) out_.push_back(uint8_t(acc_));
+    acc_ = 0;
+    fill_ = 0;
+    return std::move(out_);
+  }
+
+ private:
+  uint64_t acc_ = 0;
+  int fill_ = 0;
+  std::vector<uint8_t> out_;
+};
+
+// Reads from a private copy padded with zeros, so every read is one
+// unaligned 64-bit load with no bounds check; reading past the real end is
+// noticed afterwards (overran()).
+class BitReader {
+ public:
+  BitReader(const uint8_t* data, size_t size) : bytes_(size + 8, 0), bits_(uint64_t(size) * 8) {
+    if (size) std::memcpy(bytes_.data(), data, size);
+  }
+  // Reads `n` bits, n <= 56.
+  uint64_t Get(int n) {
+    const uint64_t at = position_ >> 3;
+    uint64_t word = 0;
+    if (at < bits_ / 8 + 1) std::memcpy(&word, bytes_.data() + at, 8);
+    const uint64_t v = (word >> (position_ & 7)) & ((uint64_t(1) << n) - 1);
+    position_ += unsigned(n);
+    return v;
+  }
+  bool overran() const { return position_ > bits_; }
+
+ private:
+  std::vector<uint8_t> bytes_;
+  uint64_t bits_;
+  uint64_t position_ = 0;
+};
+
+}  // namespace dynapack
+
+#endif  // DYNAPACK_RANGE_CODER_H_

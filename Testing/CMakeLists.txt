@@ -1,0 +1,28 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_executable(dynapack_core_tests
+  Core/test_meshes.cc
+  Core/corner_table_test.cc
+  Core/edgebreaker_test.cc
+  Core/predictor_test.cc
+  Core/range_coder_test.cc
+  Core/codec_roundtrip_test.cc
+  Core/container_test.cc
+  Core/golden_test.cc
+)
+target_include_directories(dynapack_core_tests PRIVATE
+  ${PROJECT_SOURCE_DIR}/Core/src ${CMAKE_CURRENT_SOURCE_DIR}/Core ${PROJECT_SOURCE_DIR}/Tools)
+target_link_libraries(dynapack_core_tests PRIVATE dynapack_io GTest::gtest_main)
+target_compile_definitions(dynapack_core_tests PRIVATE
+  DYNAPACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  DYNAPACK_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+gtest_discover_tests(dynapack_core_tests DISCOVERY_TIMEOUT 60
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+
+# The CLI end to end on the bundled sample.
+add_test(NAME cli_bundled_sample
+  COMMAND ${CMAKE_COMMAND} -DDYNAPACK=$<TARGET_FILE:dynapack>
+          -DSAMPLE=${PROJECT_SOURCE_DIR}/Data/chicken-40.tar.xz
+          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_sample
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/Core/cli_test.cmake)

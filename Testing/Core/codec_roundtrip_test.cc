@@ -1,0 +1,192 @@
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <random>
+
+#include "bench_common.h"
+#include "codec_helpers.h"
+#include "test_meshes.h"
+
+namespace dynapack {
+namespace {
+
+using testing::EncodeFrames;
+using testing::MaxError;
+
+const Predictor kAllPredictors[] = {Predictor::kSpace, Predictor::kTime, Predictor::kElp,
+                                    Predictor::kReplica};
+
+TEST(Codec, SyntheticAnimationsRoundTripWithinHalfAStep) {
+  for (const testing::TestMesh& m : testing::AllTestMeshes()) {
+    const auto frames = testing::Wobble(m.positions, 9, 3);
+    for (Predictor p : kAllPredictors) {
+      for (uint32_t keyframes : {0u, 4u}) {
+        EncoderOptions options;
+        options.predictor = p;
+        options.bits = 14;
+        options.keyframe_interval = keyframes;
+        std::vector<uint8_t> bytes = EncodeFrames(m.mesh, frames, options);
+        Result<std::unique_ptr<Decoder>> d = Decoder::OpenBuffer(bytes);
+        ASSERT_TRUE(d.ok()) << m.name << ": " << d.status().message();
+        const FileInfo& info = d.value()->info();
+        EXPECT_EQ(info.num_frames, frames.size());
+        EXPECT_EQ(d.value()->triangles(), m.mesh.triangles) << m.name;
+        std::vector<double> out(3 * m.mesh.num_vertices);
+        for (uint32_t f = 0; f < frames.size(); ++f) {
+          ASSERT_TRUE(d.value()->DecodeFrame(f, out.data()).ok());
+          EXPECT_LE(MaxError(out, frames[f]), info.max_error * (1 + 1e-9))
+              << m.name << " " << PredictorName(p) << " frame " << f;
+          EXPECT_DOUBLE_EQ(d.value()->times()[f], 0.5 * f);
+        }
+      }
+    }
+  }
+}
+
+TEST(Codec, SameInputGivesSameBytes) {
+  const testing::TestMesh m = testing::ManyComponents();
+  const auto frames = testing::Wobble(m.positions, 6, 11);
+  EncoderOptions options;
+  options.predictor = Predictor::kReplica;
+  EXPECT_EQ(EncodeFrames(m.mesh, frames, options), EncodeFrames(m.mesh, frames, options));
+}
+
+TEST(Codec, AbsoluteStepBoundsTheError) {
+  const testing::TestMesh m = testing::Torus(12, 8);
+  const auto frames = testing::RigidScale(m.positions, 10);
+  EncoderOptions options;
+  options.step = 2 * 0.001;
+  std::vector<uint8_t> bytes = EncodeFrames(m.mesh, frames, options);
+  Result<std::unique_ptr<Decoder>> d = Decoder::OpenBuffer(bytes);
+  ASSERT_TRUE(d.ok());
+  EXPECT_DOUBLE_EQ(d.value()->info().max_error, 0.001);
+  EXPECT_EQ(d.value()->info().bits, 0);
+  std::vector<double> out(3 * m.mesh.num_vertices);
+  for (uint32_t f = 0; f < frames.size(); ++f) {
+    ASSERT_TRUE(d.value()->DecodeFrame(f, out.data()).ok());
+    EXPECT_LE(MaxError(out, frames[f]), 0.001 * (1 + 1e-9));
+  }
+}
+
+TEST(Codec, SeekOrderDoesNotChangeTheFrames) {
+  const testing::TestMesh m = testing::SphereLike(4);
+  const auto frames = testing::Wobble(m.positions, 40, 5);
+  EncoderOptions options;
+  options.keyframe_interval = 8;
+  std::vector<uint8_t> bytes = EncodeFrames(m.mesh, frames, options);
+  Result<std::unique_ptr<Decoder>> in_order = Decoder::OpenBuffer(bytes);
+  ASSERT_TRUE(in_order.ok());
+  std::vector<std::vector<int32_t>> expected(frames.size(), std::vector<int32_t>(3 * m.mesh.num_vertices));
+  for (uint32_t f = 0; f < frames.size(); ++f)
+    ASSERT_TRUE(in_order.value()->DecodeFrameQuantized(f, expected[f].data()).ok());
+  // In order, each frame is decoded once.
+  EXPECT_EQ(in_order.value()->frames_decoded(), frames.size());
+
+  std::vector<uint32_t> order(frames.size());
+  for (uint32_t f = 0; f < order.size(); ++f) order[f] = f;
+  std::shuffle(order.begin(), order.end(), std::mt19937(3));
+  Result<std::unique_ptr<Decoder>> shuffled = Decoder::OpenBuffer(bytes);
+  ASSERT_TRUE(shuffled.ok());
+  std::vector<int32_t> q(3 * m.mesh.num_vertices);
+  for (uint32_t f : order) {
+    const uint64_t before = shuffled.value()->frames_decoded();
+    ASSERT_TRUE(shuffled.value()->DecodeFrameQuantized(f, q.data()).ok());
+    EXPECT_EQ(q, expected[f]) << "frame " << f;
+    // A jump decodes at most a keyframe interval.
+    EXPECT_LE(shuffled.value()->frames_decoded() - before, 8u);
+  }
+}
+
+TEST(Codec, OpeningReadsMetadataWithoutDecodingFrames) {
+  const testing::TestMesh m = testing::Grid(6, 6);
+  std::vector<uint8_t> bytes = EncodeFrames(m.mesh, testing::Translate(m.positions, 20), {});
+  Result<std::unique_ptr<Decoder>> d = Decoder::OpenBuffer(bytes);
+  ASSERT_TRUE(d.ok());
+  EXPECT_EQ(d.value()->frames_decoded(), 0u);
+  EXPECT_EQ(d.value()->info().num_frames, 20u);
+  EXPECT_TRUE(d.value()->info().complete);
+  EXPECT_EQ(d.value()->times().size(), 20u);
+}
+
+TEST(Codec, FloatInputAndOutput) {
+  const testing::TestMesh m = testing::Torus(10, 6);
+  const auto frames = testing::Wobble(m.positions, 5, 1);
+  MemorySink sink;
+  EncoderOptions options;
+  options.bits = 16;
+  Result<std::unique_ptr<Encoder>> e = Encoder::Open(&sink, m.mesh, options);
+  ASSERT_TRUE(e.ok());
+  std::vector<std::vector<float>> as_float;
+  for (const auto& f : frames) as_float.emplace_back(f.begin(), f.end());
+  for (size_t f = 0; f < frames.size(); ++f) ASSERT_TRUE(e.value()->PushFrame(as_float[f].data(), f).ok());
+  ASSERT_TRUE(e.value()->Finish().ok());
+  Result<std::unique_ptr<Decoder>> d = Decoder::OpenBuffer(sink.TakeBytes());
+  ASSERT_TRUE(d.ok());
+  EXPECT_EQ(d.value()->info().point_type, PointType::kFloat32);
+  std::vector<float> out(3 * m.mesh.num_vertices);
+  for (uint32_t f = 0; f < frames.size(); ++f) {
+    ASSERT_TRUE(d.value()->DecodeFrame(f, out.data()).ok());
+    for (size_t i = 0; i < out.size(); ++i)
+      EXPECT_LE(std::fabs(double(out[i]) - double(as_float[f][i])),
+                d.value()->info().max_error + 1e-6);
+  }
+}
+
+TEST(Codec, BadInputIsRefusedWithAMessage) {
+  const testing::TestMesh m = testing::Grid(2, 2);
+  MemorySink sink;
+  Result<std::unique_ptr<Encoder>> e = Encoder::Open(&sink, m.mesh, {});
+  ASSERT_TRUE(e.ok());
+  std::vector<double> frame = m.positions;
+  ASSERT_TRUE(e.value()->PushFrame(frame.data(), 1.0).ok());
+  Status s = e.value()->PushFrame(frame.data(), 1.0);
+  EXPECT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("does not increase"), std::string::npos);
+  frame[4] = std::nan("");
+  s = e.value()->PushFrame(frame.data(), 2.0);
+  EXPECT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("frame 1, vertex 1"), std::string::npos) << s.message();
+  // The refused frames left the stream valid.
+  frame[4] = 0.5;
+  ASSERT_TRUE(e.value()->PushFrame(frame.data(), 2.0).ok());
+  ASSERT_TRUE(e.value()->Finish().ok());
+  Result<std::unique_ptr<Decoder>> d = Decoder::OpenBuffer(sink.TakeBytes());
+  ASSERT_TRUE(d.ok());
+  EXPECT_EQ(d.value()->info().num_frames, 2u);
+  std::vector<double> out(frame.size());
+  EXPECT_TRUE(d.value()->DecodeFrame(1, out.data()).ok());
+  EXPECT_EQ(d.value()->DecodeFrame(2, out.data()).code(), StatusCode::kOutOfRange);
+}
+
+TEST(Codec, ChickenRoundTripsWithinHalfAStep) {
+  const std::string archive = std::string(DYNAPACK_SHARED_DATA_DIR) + "/chicken-crossing-obj.tar.xz";
+  if (!std::filesystem::exists(archive)) GTEST_SKIP() << "no " << archive;
+  Result<io::Animation> a = bench::LoadAnimation({archive}, "chicken-scratch");
+  ASSERT_TRUE(a.ok()) << a.status().message();
+  const io::Animation& anim = a.value();
+  ASSERT_EQ(anim.frames.size(), 400u);
+  for (Predictor p : {Predictor::kElp, Predictor::kReplica}) {
+    EncoderOptions options;
+    options.predictor = p;
+    options.bits = 12;
+    options.bounds = bench::SequenceBounds(anim);
+    Result<std::vector<uint8_t>> bytes = bench::EncodeInMemory(anim, options);
+    ASSERT_TRUE(bytes.ok());
+    Result<std::unique_ptr<Decoder>> d = Decoder::OpenBuffer(bytes.take());
+    ASSERT_TRUE(d.ok());
+    EXPECT_EQ(d.value()->triangles(), anim.triangles);
+    EXPECT_EQ(d.value()->info().num_components, 41u);
+    std::vector<double> out(3 * anim.num_vertices);
+    double worst = 0;
+    for (uint32_t f = 0; f < anim.frames.size(); ++f) {
+      ASSERT_TRUE(d.value()->DecodeFrame(f, out.data()).ok());
+      worst = std::max(worst, MaxError(out, anim.frames[f]));
+    }
+    EXPECT_LE(worst, d.value()->info().max_error * (1 + 1e-9));
+    EXPECT_GT(worst, 0.4 * d.value()->info().max_error);  // the bound is tight
+  }
+}
+
+}  // namespace
+}  // namespace dynapack

@@ -1,0 +1,135 @@
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <random>
+
+#include "codec_helpers.h"
+#include "test_meshes.h"
+
+namespace dynapack {
+namespace {
+
+std::vector<uint8_t> SampleFile(uint32_t frames = 12) {
+  const testing::TestMesh m = testing::ManyComponents();
+  EncoderOptions options;
+  options.keyframe_interval = 5;
+  return testing::EncodeFrames(m.mesh, testing::Wobble(m.positions, int(frames), 2), options);
+}
+
+// Opens and decodes everything it can; must never crash or hang.
+Status DecodeAll(std::vector<uint8_t> bytes, uint32_t* frames_ok) {
+  *frames_ok = 0;
+  Result<std::unique_ptr<Decoder>> d = Decoder::OpenBuffer(std::move(bytes));
+  if (!d.ok()) return d.status();
+  std::vector<float> out(3ull * d.value()->info().num_vertices);
+  for (uint32_t f = 0; f < d.value()->info().num_frames; ++f) {
+    Status s = d.value()->DecodeFrame(f, out.data());
+    if (!s.ok()) return s;
+    ++*frames_ok;
+  }
+  return Status::Ok();
+}
+
+TEST(Container, TruncatedFileIsReadableUpToItsLastCompleteFrame) {
+  const std::vector<uint8_t> full = SampleFile();
+  Result<std::unique_ptr<Decoder>> whole = Decoder::OpenBuffer(full);
+  ASSERT_TRUE(whole.ok());
+  ASSERT_TRUE(whole.value()->info().complete);
+  uint32_t last_frames = 0;
+  // Every prefix: either a clear error (too short for the header) or the
+  // complete frames it holds, never more, never a crash.
+  for (size_t n = 0; n < full.size(); n += 7) {
+    std::vector<uint8_t> prefix(full.begin(), full.begin() + n);
+    Result<std::unique_ptr<Decoder>> d = Decoder::OpenBuffer(prefix);
+    if (!d.ok()) {
+      EXPECT_EQ(d.status().code(), StatusCode::kCorruptData) << n;
+      continue;
+    }
+    EXPECT_FALSE(d.value()->info().complete);
+    const uint32_t frames = d.value()->info().num_frames;
+    EXPECT_GE(frames, last_frames) << "prefix " << n;
+    last_frames = frames;
+    uint32_t decoded;
+    EXPECT_TRUE(DecodeAll(prefix, &decoded).ok()) << n;
+    EXPECT_EQ(decoded, frames);
+  }
+  EXPECT_EQ(last_frames, 12u);  // just before the index: every frame
+}
+
+TEST(Container, CorruptedBytesGiveAnErrorNotACrash) {
+  const std::vector<uint8_t> full = SampleFile();
+  std::mt19937 rng(5);
+  int errors = 0;
+  for (size_t i = 0; i < full.size(); i += 3) {
+    std::vector<uint8_t> bad = full;
+    bad[i] ^= uint8_t(1 + rng() % 255);
+    uint32_t frames;
+    Status s = DecodeAll(bad, &frames);
+    // A flipped byte is always caught by a CRC or a check; the only damage
+    // that may pass is in the trailer or index, which the reader then
+    // replaces by scanning the frames.
+    if (!s.ok()) ++errors;
+  }
+  EXPECT_GT(errors, int(full.size() / 3) * 9 / 10);
+}
+
+TEST(Container, GarbageIsRefused) {
+  std::mt19937 rng(9);
+  for (int t = 0; t < 200; ++t) {
+    std::vector<uint8_t> junk(rng() % 400);
+    for (uint8_t& b : junk) b = uint8_t(rng());
+    if (t % 2 && junk.size() > 16) {  // a valid preamble and garbage after it
+      const std::vector<uint8_t> good = SampleFile(1);
+      std::copy(good.begin(), good.begin() + 16, junk.begin());
+    }
+    uint32_t frames;
+    EXPECT_FALSE(DecodeAll(junk, &frames).ok());
+  }
+}
+
+TEST(Container, UnknownChunksAreSkippedAndKept) {
+  const testing::TestMesh m = testing::Grid(3, 3);
+  MemorySink sink;
+  Result<std::unique_ptr<Encoder>> e = Encoder::Open(&sink, m.mesh, {});
+  ASSERT_TRUE(e.ok());
+  ASSERT_TRUE(e.value()->AddChunk(ChunkTag("CELL"), {1, 2, 3}).ok());
+  EXPECT_FALSE(e.value()->AddChunk(ChunkTag("FRAM"), {}).ok());
+  ASSERT_TRUE(e.value()->PushFrame(m.positions.data(), 0, {9, 8}).ok());
+  EXPECT_FALSE(e.value()->AddChunk(ChunkTag("LATE"), {}).ok());
+  ASSERT_TRUE(e.value()->Finish().ok());
+  Result<std::unique_ptr<Decoder>> d = Decoder::OpenBuffer(sink.TakeBytes());
+  ASSERT_TRUE(d.ok());
+  ASSERT_NE(d.value()->Chunk(ChunkTag("CELL")), nullptr);
+  EXPECT_EQ(*d.value()->Chunk(ChunkTag("CELL")), (std::vector<uint8_t>{1, 2, 3}));
+  EXPECT_EQ(d.value()->Chunk(ChunkTag("NONE")), nullptr);
+  Result<std::vector<uint8_t>> extra = d.value()->FrameExtra(0);
+  ASSERT_TRUE(extra.ok());
+  EXPECT_EQ(extra.value(), (std::vector<uint8_t>{9, 8}));
+}
+
+TEST(Container, AtomicFileSinkLeavesNothingBehindUnlessCommitted) {
+  const std::string path = ::testing::TempDir() + "/atomic.dpk";
+  std::remove(path.c_str());
+  {
+    Result<std::unique_ptr<FileSink>> sink = FileSink::Open(path, true);
+    ASSERT_TRUE(sink.ok());
+    ASSERT_TRUE(sink.value()->Write("abc", 3).ok());
+  }  // abandoned
+  EXPECT_EQ(std::fopen(path.c_str(), "rb"), nullptr);
+  const testing::TestMesh m = testing::Grid(2, 2);
+  {
+    Result<std::unique_ptr<FileSink>> sink = FileSink::Open(path, true);
+    ASSERT_TRUE(sink.ok());
+    Result<std::unique_ptr<Encoder>> e = Encoder::Open(sink.value().get(), m.mesh, {});
+    ASSERT_TRUE(e.ok());
+    ASSERT_TRUE(e.value()->PushFrame(m.positions.data(), 0).ok());
+    ASSERT_TRUE(e.value()->Finish().ok());
+  }
+  Result<std::unique_ptr<Decoder>> d = Decoder::OpenFile(path);
+  ASSERT_TRUE(d.ok()) << d.status().message();
+  EXPECT_EQ(d.value()->info().num_frames, 1u);
+  std::remove(path.c_str());
+}
+
+}  // namespace
+}  // namespace dynapack

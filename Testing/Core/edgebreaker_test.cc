@@ -1,0 +1,91 @@
+#include "edgebreaker.h"
+
+#include <gtest/gtest.h>
+
+#include "connectivity_codec.h"
+#include "test_meshes.h"
+
+namespace dynapack {
+namespace {
+
+using testing::TestMesh;
+
+// Encodes and decodes the connectivity; the triangles must come back exactly.
+void ExpectRoundTrip(const TestMesh& m) {
+  std::vector<uint8_t> payload;
+  Result<Connectivity> encoded = EncodeConnectivity(m.mesh, &payload);
+  ASSERT_TRUE(encoded.ok()) << m.name << ": " << encoded.status().message();
+  Result<Connectivity> decoded =
+      DecodeConnectivity(payload.data(), payload.size(), m.mesh.num_vertices, m.mesh.num_triangles());
+  ASSERT_TRUE(decoded.ok()) << m.name << ": " << decoded.status().message();
+  EXPECT_EQ(decoded.value().triangles, m.mesh.triangles) << m.name;
+  EXPECT_EQ(decoded.value().num_components, encoded.value().num_components) << m.name;
+  // Encoder and decoder must agree on the coding order and the predictors'
+  // neighbours, or the geometry would decode wrong.
+  const CodingOrder& a = encoded.value().order;
+  const CodingOrder& b = decoded.value().order;
+  ASSERT_EQ(a.input_vertex, b.input_vertex) << m.name;
+  ASSERT_EQ(a.records.size(), b.records.size());
+  for (size_t i = 0; i < a.records.size(); ++i) {
+    EXPECT_EQ(a.records[i].level, b.records[i].level) << m.name << " vertex " << i;
+    EXPECT_EQ(a.records[i].a, b.records[i].a);
+    EXPECT_EQ(a.records[i].b, b.records[i].b);
+    EXPECT_EQ(a.records[i].o, b.records[i].o);
+    // Neighbours always come earlier in the coding order.
+    if (a.records[i].level != Neighbourhood::kNone) EXPECT_LT(a.records[i].a, i);
+  }
+  // Every input vertex is coded exactly once.
+  std::vector<int> seen(m.mesh.num_vertices, 0);
+  for (uint32_t v : a.input_vertex) ++seen[v];
+  for (int count : seen) EXPECT_EQ(count, 1) << m.name;
+}
+
+TEST(Edgebreaker, ClosedOpenMultiComponentAndNonManifoldMeshesRoundTrip) {
+  for (const TestMesh& m : testing::AllTestMeshes()) ExpectRoundTrip(m);
+}
+
+TEST(Edgebreaker, RandomTriangleSoupsRoundTrip) {
+  // Soups are as non-manifold as meshes get: fins, bowties, flips, repeats.
+  for (uint32_t seed = 1; seed <= 60; ++seed) {
+    ExpectRoundTrip(testing::RandomSoup(seed, 5 + seed % 17, 3 + seed * 2));
+  }
+}
+
+TEST(Edgebreaker, GenusTwoSurfaceIsOneComponent) {
+  const TestMesh m = testing::DoubleTorusLike(6);
+  std::vector<uint8_t> payload;
+  Result<Connectivity> encoded = EncodeConnectivity(m.mesh, &payload);
+  ASSERT_TRUE(encoded.ok());
+  EXPECT_EQ(encoded.value().num_components, 1u);
+}
+
+TEST(Edgebreaker, SymbolsOfATetrahedron) {
+  // Seed face, then C (the fourth vertex), then R, E close it.
+  Result<ManifoldMesh> built = BuildManifold(testing::Tetrahedron().mesh);
+  ASSERT_TRUE(built.ok());
+  EdgebreakerCode code;
+  Walk walk;
+  ASSERT_TRUE(EdgebreakerEncode(built.value().table, &code, &walk).ok());
+  EXPECT_EQ(walk.faces.size(), 4u);
+  EXPECT_EQ(walk.num_vertices, 4u);
+  ASSERT_EQ(code.symbols.size(), 3u);
+  EXPECT_EQ(code.symbols[0], Clers::kC);
+  EXPECT_EQ(code.symbols[2], Clers::kE);
+}
+
+TEST(Edgebreaker, CorruptSymbolsAreRefusedNotTrusted) {
+  EdgebreakerCode code;
+  code.symbols = {Clers::kE};  // an E on the seed's loop is fine ...
+  Walk walk;
+  EXPECT_TRUE(EdgebreakerDecode(code, 2, &walk).ok());
+  code.symbols = {Clers::kL, Clers::kL, Clers::kE};  // ... an L on a 3-loop closes nothing new
+  Walk walk2;
+  EXPECT_FALSE(EdgebreakerDecode(code, 4, &walk2).ok());
+  code.symbols = {Clers::kS};
+  code.s_nodes = {1000};
+  Walk walk3;
+  EXPECT_FALSE(EdgebreakerDecode(code, 2, &walk3).ok());
+}
+
+}  // namespace
+}  // namespace dynapack

@@ -1,0 +1,30 @@
+# Frame-file input/output shared by the CLI, the benchmarks and the tests.
+add_library(dynapack_io STATIC
+  io/frame_files.cc
+  io/obj_io.cc
+  io/error_metrics.cc
+)
+target_include_directories(dynapack_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/io)
+target_link_libraries(dynapack_io PUBLIC dynapack::core)
+if(DYNAPACK_VTK_IO_SOURCES)
+  # Every mesh format VTK reads (vtp, vtu, ply, stl, pvd), when built with VTK.
+  target_sources(dynapack_io PRIVATE ${DYNAPACK_VTK_IO_SOURCES})
+  target_compile_definitions(dynapack_io PUBLIC DYNAPACK_HAVE_VTK_IO=1)
+  target_link_libraries(dynapack_io PRIVATE ${DYNAPACK_VTK_IO_LIBRARIES})
+endif()
+
+add_executable(dynapack dynapack_cli.cc)
+target_link_libraries(dynapack PRIVATE dynapack_io)
+install(TARGETS dynapack RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# The paper's chicken table, ours beside the paper's.
+add_executable(dynapack-paper paper_table.cc)
+target_link_libraries(dynapack-paper PRIVATE dynapack_io)
+
+# Core codec speed (encode and decode million vertices per second).
+add_executable(dynapack-speed speed_bench.cc)
+target_link_libraries(dynapack-speed PRIVATE dynapack_io)
+
+if(DYNAPACK_BUILD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
+  add_subdirectory(bench)
+endif()

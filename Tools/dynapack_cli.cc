@@ -1,0 +1,431 @@
+// dynapack: encode animations of triangle meshes, decode them, inspect and
+// compare files. Run `dynapack help` for the commands.
+#include <dynapack/dynapack.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cinttypes>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <string>
+#include <unistd.h>
+#include <vector>
+
+#include "error_metrics.h"
+#include "frame_files.h"
+
+namespace fs = std::filesystem;
+using namespace dynapack;
+
+namespace {
+
+const char kUsage[] =
+    "usage:\n"
+    "  dynapack encode INPUT... -o OUT.dpk [--bits B | --max-error E]\n"
+    "                  [--predictor space|time|elp|replica] [--keyframe-interval K] [-q]\n"
+    "      INPUT: frame files, or one directory of them (ordered by the number in\n"
+    "      the name). Defaults: --bits 12 over the whole sequence's bounding box,\n"
+    "      --predictor elp, --keyframe-interval 0 (only the first frame).\n"
+    "  dynapack decode IN.dpk -o OUTDIR [--format obj|vtp] [--frames A:B] [-q]\n"
+    "  dynapack info IN.dpk [--json]\n"
+    "  dynapack compare ORIGINAL... DECODED.dpk [--json]\n";
+
+int Fail(const std::string& message) {
+  std::fprintf(stderr, "dynapack: %s\n", message.c_str());
+  return 1;
+}
+int Fail(const Status& s) { return Fail(s.message()); }
+
+// Arguments after the command: flags with values, switches, positionals.
+struct Args {
+  std::vector<std::string> positional;
+  std::vector<std::pair<std::string, std::string>> options;
+  std::vector<std::string> switches;
+
+  const std::string* Get(const std::string& name) const {
+    for (const auto& [k, v] : options)
+      if (k == name) return &v;
+    return nullptr;
+  }
+  bool Has(const std::string& name) const {
+    for (const auto& s : switches)
+      if (s == name) return true;
+    return false;
+  }
+};
+
+// `valued` lists the options that take a value; anything else starting with
+// '-' must be in `flags`.
+bool Parse(int argc, char** argv, const std::vector<std::string>& valued,
+           const std::vector<std::string>& flags, Args* args, std::string* error) {
+  for (int i = 0; i < argc; ++i) {
+    std::string a = argv[i];
+    if (a.size() > 1 && a[0] == '-') {
+      std::string value;
+      const size_t eq = a.find('=');
+      bool inline_value = a.rfind("--", 0) == 0 && eq != std::string::npos;
+      if (inline_value) {
+        value = a.substr(eq + 1);
+        a = a.substr(0, eq);
+      }
+      if (std::find(valued.begin(), valued.end(), a) != valued.end()) {
+        if (!inline_value) {
+          if (i + 1 >= argc) {
+            *error = "option " + a + " needs a value";
+            return false;
+          }
+          value = argv[++i];
+        }
+        args->options.emplace_back(a, value);
+      } else if (std::find(flags.begin(), flags.end(), a) != flags.end()) {
+        args->switches.push_back(a);
+      } else {
+        *error = "unknown option " + a;
+        return false;
+      }
+    } else {
+      args->positional.push_back(a);
+    }
+  }
+  return true;
+}
+
+bool ParseNumber(const std::string& s, double* out) {
+  char* end = nullptr;
+  *out = std::strtod(s.c_str(), &end);
+  return !s.empty() && end && *end == '\0' && std::isfinite(*out);
+}
+
+// Progress on stderr: a line rewritten in place on a terminal, a line every
+// tenth of the work otherwise.
+class Progress {
+ public:
+  Progress(const char* what, size_t total, bool quiet)
+      : what_(what), total_(total), quiet_(quiet), tty_(isatty(2)),
+        start_(std::chrono::steady_clock::now()) {}
+  void Update(size_t done) {
+    if (quiet_ || total_ < 2) return;
+    const auto now = std::chrono::steady_clock::now();
+    const double seconds = std::chrono::duration<double>(now - start_).count();
+    const bool step = tty_ ? std::chrono::duration<double>(now - last_).count() > 0.2
+                           : done * 10 / total_ != (done - 1) * 10 / total_;
+    if (!step && done != total_) return;
+    last_ = now;
+    std::fprintf(stderr, "%s%s: %zu/%zu frames, %.1f frames/s%s", tty_ ? "\r" : "", what_, done,
+                 total_, seconds > 0 ? done / seconds : 0.0, tty_ ? "" : "\n");
+    if (tty_ && done == total_) std::fputc('\n', stderr);
+  }
+
+ private:
+  const char* what_;
+  size_t total_;
+  bool quiet_, tty_;
+  std::chrono::steady_clock::time_point start_, last_;
+};
+
+int Encode(int argc, char** argv) {
+  Args args;
+  std::string error;
+  if (!Parse(argc, argv, {"-o", "--output", "--bits", "--max-error", "--predictor",
+                          "--keyframe-interval"},
+             {"-q", "--quiet"}, &args, &error))
+    return Fail(error);
+  const std::string* out = args.Get("-o");
+  if (!out) out = args.Get("--output");
+  if (!out) return Fail("encode needs -o OUT.dpk");
+  if (args.positional.empty()) return Fail("encode needs input frames");
+  const bool quiet = args.Has("-q") || args.Has("--quiet");
+
+  EncoderOptions options;
+  double value;
+  if (const std::string* p = args.Get("--predictor")) {
+    std::optional<Predictor> predictor = ParsePredictor(*p);
+    if (!predictor) return Fail("unknown predictor '" + *p + "' (space, time, elp, replica)");
+    options.predictor = *predictor;
+  }
+  if (args.Get("--bits") && args.Get("--max-error")) return Fail("give --bits or --max-error, not both");
+  if (const std::string* b = args.Get("--bits")) {
+    if (!ParseNumber(*b, &value) || value != std::floor(value) || value < 1 || value > 30)
+      return Fail("--bits must be an integer from 1 to 30");
+    options.bits = int(value);
+  }
+  if (const std::string* e = args.Get("--max-error")) {
+    if (!ParseNumber(*e, &value) || !(value > 0)) return Fail("--max-error must be a positive number");
+    options.step = 2 * value;
+  }
+  if (const std::string* k = args.Get("--keyframe-interval")) {
+    if (!ParseNumber(*k, &value) || value != std::floor(value) || value < 0 || value > 1e9)
+      return Fail("--keyframe-interval must be a non-negative integer");
+    options.keyframe_interval = uint32_t(value);
+  }
+
+  Result<std::vector<io::FrameSource>> listed = io::ListFrames(args.positional);
+  if (!listed.ok()) return Fail(listed.status());
+  const std::vector<io::FrameSource>& frames = listed.value();
+
+  // The paper's B bits are over the whole sequence's box: a first pass finds
+  // it, streaming, so memory stays that of one frame.
+  Result<io::MeshFrame> first = io::ReadFrame(frames[0].path, true);
+  if (!first.ok()) return Fail(first.status());
+  Mesh mesh;
+  mesh.num_vertices = first.value().num_vertices();
+  mesh.triangles = first.value().triangles;
+  options.point_type = first.value().is_double ? PointType::kFloat64 : PointType::kFloat32;
+  if (options.step <= 0) {
+    Bounds box;
+    Progress scan("scan", frames.size(), quiet);
+    for (size_t f = 0; f < frames.size(); ++f) {
+      Result<io::MeshFrame> frame = f == 0 ? first : io::ReadFrame(frames[f].path, false);
+      if (!frame.ok()) return Fail(frame.status());
+      if (frame.value().num_vertices() != mesh.num_vertices)
+        return Fail("'" + frames[f].path + "' has " + std::to_string(frame.value().num_vertices()) +
+                    " vertices, the first frame " + std::to_string(mesh.num_vertices));
+      const std::vector<double>& xyz = frame.value().xyz;
+      for (size_t i = 0; i < xyz.size(); ++i) {
+        const int k = int(i % 3);
+        if (!std::isfinite(xyz[i]))
+          return Fail("'" + frames[f].path + "' vertex " + std::to_string(i / 3 + 1) + " is not finite");
+        if ((f == 0 && i < 3) || xyz[i] < box.min[k]) box.min[k] = xyz[i];
+        if ((f == 0 && i < 3) || xyz[i] > box.max[k]) box.max[k] = xyz[i];
+      }
+      scan.Update(f + 1);
+    }
+    options.bounds = box;
+  }
+
+  Result<std::unique_ptr<FileSink>> sink = FileSink::Open(*out, /*atomic=*/true);
+  if (!sink.ok()) return Fail(sink.status());
+  Result<std::unique_ptr<Encoder>> encoder = Encoder::Open(sink.value().get(), mesh, options);
+  if (!encoder.ok()) return Fail("'" + frames[0].path + "': " + encoder.status().message());
+  Progress progress("encode", frames.size(), quiet);
+  const auto start = std::chrono::steady_clock::now();
+  for (size_t f = 0; f < frames.size(); ++f) {
+    Result<io::MeshFrame> frame = f == 0 ? first : io::ReadFrame(frames[f].path, false);
+    if (!frame.ok()) return Fail(frame.status());
+    if (frame.value().num_vertices() != mesh.num_vertices)
+      return Fail("'" + frames[f].path + "' has " + std::to_string(frame.value().num_vertices()) +
+                  " vertices, the first frame " + std::to_string(mesh.num_vertices));
+    Status s = encoder.value()->PushFrame(frame.value().xyz.data(), frames[f].time);
+    if (!s.ok()) return Fail("'" + frames[f].path + "': " + s.message());
+    progress.Update(f + 1);
+  }
+  Status s = encoder.value()->Finish();
+  if (!s.ok()) return Fail(s);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (!quiet) {
+    const uint64_t bytes = encoder.value()->bytes_written();
+    const double bpc = 8.0 * double(bytes) / (3.0 * mesh.num_vertices * frames.size());
+    std::printf("%s: %zu frames, %u vertices, %u triangles, %s, step %.6g (max error %.6g), "
+                "%" PRIu64 " bytes, %.3f bpc, %.3f bpvf, %.2fs\n",
+                out->c_str(), frames.size(), mesh.num_vertices, mesh.num_triangles(),
+                PredictorName(options.predictor), encoder.value()->step(),
+                encoder.value()->step() / 2, bytes, bpc, 3 * bpc, seconds);
+  }
+  return 0;
+}
+
+bool ParseRange(const std::string& s, uint32_t count, uint32_t* a, uint32_t* b) {
+  const size_t colon = s.find(':');
+  if (colon == std::string::npos) return false;
+  double x = 0, y = count;
+  const std::string left = s.substr(0, colon), right = s.substr(colon + 1);
+  if (!left.empty() && !ParseNumber(left, &x)) return false;
+  if (!right.empty() && !ParseNumber(right, &y)) return false;
+  if (x < 0 || y > count || x >= y || x != std::floor(x) || y != std::floor(y)) return false;
+  *a = uint32_t(x);
+  *b = uint32_t(y);
+  return true;
+}
+
+int Decode(int argc, char** argv) {
+  Args args;
+  std::string error;
+  if (!Parse(argc, argv, {"-o", "--output", "--format", "--frames"}, {"-q", "--quiet"}, &args, &error))
+    return Fail(error);
+  if (args.positional.size() != 1) return Fail("decode needs one IN.dpk");
+  const std::string* out = args.Get("-o");
+  if (!out) out = args.Get("--output");
+  if (!out) return Fail("decode needs -o OUTDIR");
+  const std::string format = args.Get("--format") ? *args.Get("--format") : "obj";
+  if (format != "obj" && format != "vtp") return Fail("--format must be obj or vtp");
+#ifndef DYNAPACK_HAVE_VTK_IO
+  if (format == "vtp") return Fail("--format vtp needs a build with VTK");
+#endif
+  Result<std::unique_ptr<Decoder>> opened = Decoder::OpenFile(args.positional[0]);
+  if (!opened.ok()) return Fail(opened.status());
+  Decoder& decoder = *opened.value();
+  const FileInfo& info = decoder.info();
+  uint32_t a = 0, b = info.num_frames;
+  if (const std::string* r = args.Get("--frames"))
+    if (!ParseRange(*r, info.num_frames, &a, &b))
+      return Fail("--frames must be A:B with 0 <= A < B <= " + std::to_string(info.num_frames));
+  std::error_code ec;
+  fs::create_directories(*out, ec);
+  if (ec) return Fail("cannot create '" + *out + "': " + ec.message());
+  const bool quiet = args.Has("-q") || args.Has("--quiet");
+  if (!info.complete && !quiet)
+    std::fprintf(stderr, "dynapack: warning: '%s' has no index (its writer stopped early); "
+                 "%u complete frames recovered\n", args.positional[0].c_str(), info.num_frames);
+  std::vector<double> xyz(3ull * info.num_vertices);
+  const int width = std::max<int>(4, int(std::to_string(info.num_frames).size()));
+  Progress progress("decode", b - a, quiet);
+  for (uint32_t f = a; f < b; ++f) {
+    Status s = decoder.DecodeFrame(f, xyz.data());
+    if (!s.ok()) return Fail(args.positional[0] + ": " + s.message());
+    char name[64];
+    std::snprintf(name, sizeof name, "frame_%0*u.%s", width, f, format.c_str());
+    const std::string path = (fs::path(*out) / name).string();
+#ifdef DYNAPACK_HAVE_VTK_IO
+    if (format == "vtp")
+      s = io::WriteVtp(path, xyz.data(), info.num_vertices, decoder.triangles(),
+                       info.point_type == PointType::kFloat64);
+    else
+#endif
+      s = io::WriteObj(path, xyz.data(), info.num_vertices, decoder.triangles());
+    if (!s.ok()) return Fail(s);
+    progress.Update(f - a + 1);
+  }
+  if (!quiet) std::printf("%s: wrote %u frames to %s\n", args.positional[0].c_str(), b - a, out->c_str());
+  return 0;
+}
+
+std::string JsonString(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    if (static_cast<unsigned char>(c) < 0x20) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\u%04x", c);
+      out += buf;
+      continue;
+    }
+    out += c;
+  }
+  return out + "\"";
+}
+
+int Info(int argc, char** argv) {
+  Args args;
+  std::string error;
+  if (!Parse(argc, argv, {}, {"--json"}, &args, &error)) return Fail(error);
+  if (args.positional.size() != 1) return Fail("info needs one IN.dpk");
+  Result<std::unique_ptr<Decoder>> opened = Decoder::OpenFile(args.positional[0]);
+  if (!opened.ok()) return Fail(opened.status());
+  const FileInfo& i = opened.value()->info();
+  const std::vector<double>& times = opened.value()->times();
+  const double bpc = i.BitsPerCoordinate();
+  if (args.Has("--json")) {
+    std::printf("{\"file\": %s, \"version\": \"%u.%u\", \"frames\": %u, \"vertices\": %u, "
+                "\"triangles\": %u, \"components\": %u, \"predictor\": \"%s\", \"bits\": %d, "
+                "\"step\": %.17g, \"max_error\": %.17g, \"keyframe_interval\": %u, "
+                "\"point_type\": \"%s\", \"file_bytes\": %" PRIu64 ", \"connectivity_bytes\": %" PRIu64
+                ", \"complete\": %s, \"first_time\": %.17g, \"last_time\": %.17g, "
+                "\"bpc\": %.6f, \"bpvf\": %.6f}\n",
+                JsonString(args.positional[0]).c_str(), i.version_major, i.version_minor,
+                i.num_frames, i.num_vertices, i.num_triangles, i.num_components,
+                PredictorName(i.predictor), i.bits, i.step, i.max_error, i.keyframe_interval,
+                i.point_type == PointType::kFloat64 ? "float64" : "float32", i.file_bytes,
+                i.connectivity_bytes, i.complete ? "true" : "false",
+                times.empty() ? 0.0 : times.front(), times.empty() ? 0.0 : times.back(), bpc, 3 * bpc);
+    return 0;
+  }
+  std::printf("file:               %s\n", args.positional[0].c_str());
+  std::printf("format version:     %u.%u%s\n", i.version_major, i.version_minor,
+              i.complete ? "" : " (no index: writer stopped early, frames recovered)");
+  std::printf("frames:             %u (time %.6g .. %.6g)\n", i.num_frames,
+              times.empty() ? 0.0 : times.front(), times.empty() ? 0.0 : times.back());
+  std::printf("vertices:           %u\n", i.num_vertices);
+  std::printf("triangles:          %u\n", i.num_triangles);
+  std::printf("components:         %u\n", i.num_components);
+  std::printf("predictor:          %s\n", PredictorName(i.predictor));
+  if (i.bits) std::printf("quantization:       %d bits, step %.6g\n", i.bits, i.step);
+  else std::printf("quantization:       step %.6g\n", i.step);
+  std::printf("error bound:        %.6g per coordinate\n", i.max_error);
+  std::printf("keyframe interval:  %u%s\n", i.keyframe_interval, i.keyframe_interval ? "" : " (first frame only)");
+  std::printf("points:             %s\n", i.point_type == PointType::kFloat64 ? "float64" : "float32");
+  std::printf("file bytes:         %" PRIu64 " (connectivity %" PRIu64 ")\n", i.file_bytes, i.connectivity_bytes);
+  std::printf("bpc:                %.4f\n", bpc);
+  std::printf("bpvf:               %.4f\n", 3 * bpc);
+  return 0;
+}
+
+int Compare(int argc, char** argv) {
+  Args args;
+  std::string error;
+  if (!Parse(argc, argv, {}, {"--json", "-q", "--quiet"}, &args, &error)) return Fail(error);
+  if (args.positional.size() < 2) return Fail("compare needs ORIGINAL... and DECODED.dpk");
+  const std::string dpk = args.positional.back();
+  args.positional.pop_back();
+  Result<std::vector<io::FrameSource>> listed = io::ListFrames(args.positional);
+  if (!listed.ok()) return Fail(listed.status());
+  Result<std::unique_ptr<Decoder>> opened = Decoder::OpenFile(dpk);
+  if (!opened.ok()) return Fail(opened.status());
+  Decoder& decoder = *opened.value();
+  const FileInfo& info = decoder.info();
+  const auto& frames = listed.value();
+  if (frames.size() != info.num_frames)
+    return Fail(std::to_string(frames.size()) + " original frames but '" + dpk + "' holds " +
+                std::to_string(info.num_frames));
+  io::ErrorAccumulator errors;
+  std::vector<double> decoded(3ull * info.num_vertices);
+  bool same_connectivity = true;
+  Progress progress("compare", frames.size(), args.Has("-q") || args.Has("--quiet") || args.Has("--json"));
+  for (uint32_t f = 0; f < info.num_frames; ++f) {
+    Result<io::MeshFrame> original = io::ReadFrame(frames[f].path, f == 0);
+    if (!original.ok()) return Fail(original.status());
+    if (original.value().num_vertices() != info.num_vertices)
+      return Fail("'" + frames[f].path + "' has " + std::to_string(original.value().num_vertices()) +
+                  " vertices, '" + dpk + "' " + std::to_string(info.num_vertices));
+    if (f == 0) same_connectivity = original.value().triangles == decoder.triangles();
+    Status s = decoder.DecodeFrame(f, decoded.data());
+    if (!s.ok()) return Fail(dpk + ": " + s.message());
+    errors.AddFrame(original.value().xyz.data(), decoded.data(), info.num_vertices);
+    progress.Update(f + 1);
+  }
+  const double bpc = info.BitsPerCoordinate();
+  const double diagonal = errors.bbox_diagonal();
+  const double percent = diagonal > 0 ? 100.0 * errors.max_abs_error() / diagonal : 0.0;
+  const bool within = errors.max_abs_error() <= info.max_error * (1 + 1e-9) + 1e-300;
+  if (args.Has("--json")) {
+    std::printf("{\"frames\": %u, \"vertices\": %u, \"max_error\": %.17g, \"max_error_percent_diagonal\": %.9g, "
+                "\"rms_error\": %.17g, \"kg_error\": %.9g, \"error_bound\": %.17g, \"within_bound\": %s, "
+                "\"connectivity_identical\": %s, \"bytes\": %" PRIu64 ", \"bpc\": %.6f, \"bpvf\": %.6f}\n",
+                info.num_frames, info.num_vertices, errors.max_abs_error(), percent, errors.rms_error(),
+                errors.kg_error(), info.max_error, within ? "true" : "false",
+                same_connectivity ? "true" : "false", info.file_bytes, bpc, 3 * bpc);
+  } else {
+    std::printf("max abs error:  %.6g (%.5f%% of the bbox diagonal; bound %.6g: %s)\n",
+                errors.max_abs_error(), percent, info.max_error, within ? "within" : "EXCEEDED");
+    std::printf("rms error:      %.6g\n", errors.rms_error());
+    std::printf("KG error:       %.6g\n", errors.kg_error());
+    std::printf("connectivity:   %s\n", same_connectivity ? "identical" : "DIFFERENT");
+    std::printf("bpc:            %.4f (bpvf %.4f, %" PRIu64 " bytes)\n", bpc, 3 * bpc, info.file_bytes);
+  }
+  return within && same_connectivity ? 0 : 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    std::fputs(kUsage, stderr);
+    return 1;
+  }
+  const std::string command = argv[1];
+  if (command == "encode") return Encode(argc - 2, argv + 2);
+  if (command == "decode") return Decode(argc - 2, argv + 2);
+  if (command == "info") return Info(argc - 2, argv + 2);
+  if (command == "compare") return Compare(argc - 2, argv + 2);
+  if (command == "help" || command == "--help" || command == "-h") {
+    std::fputs(kUsage, stdout);
+    return 0;
+  }
+  if (command == "--version") {
+    std::printf("dynapack %s\n", Version());
+    return 0;
+  }
+  std::fprintf(stderr, "dynapack: unknown command '%s'\n%s", command.c_str(), kUsage);
+  return 1;
+}

@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# Installs what the build needs (Debian 12) when it is missing, then
+# configures and builds into $BUILD_DIR (default: build/).
+#   DYNAPACK_CORE_ONLY=1  the codec and CLI alone: C++17, no VTK.
+set -euo pipefail
+here=$(cd "$(dirname "$0")/.." && pwd)
+build_dir=${BUILD_DIR:-$here/build}
+core_only=${DYNAPACK_CORE_ONLY:-0}
+
+packages=(cmake g++ make pkg-config xz-utils libgtest-dev)
+if [ "$core_only" != 1 ]; then
+  # ParaView 5.11's SDK and what its CMake config asks for.
+  packages+=(paraview-dev paraview python3-paraview libdouble-conversion-dev
+             libutfcpp-dev liblz4-dev mpi-default-dev xvfb)
+  # The benchmark's peers.
+  packages+=(libdraco-dev libmeshoptimizer-dev libfpzip-dev libzfp-dev libzstd-dev
+             liblzma-dev gnuplot-nox)
+fi
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "installing: ${missing[*]}"
+  sudo=""; [ "$(id -u)" -ne 0 ] && sudo=sudo
+  $sudo apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+options=(-DCMAKE_BUILD_TYPE=Release -DDYNAPACK_BUILD_TESTS=ON)
+if [ "$core_only" = 1 ]; then
+  options+=(-DDYNAPACK_BUILD_BENCH=OFF)
+elif [ -f "$here/Plugin/CMakeLists.txt" ]; then
+  options+=(-DDYNAPACK_WITH_PARAVIEW=ON)
+fi
+cmake -S "$here" -B "$build_dir" "${options[@]}" > "$build_dir.configure.log" 2>&1 ||
+  { cat "$build_dir.configure.log"; exit 1; }
+cmake --build "$build_dir" -j"$(nproc)"
