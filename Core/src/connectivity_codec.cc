@@ -111,7 +111,8 @@ Result<Connectivity> DecodeConnectivity(const uint8_t* data, size_t size,
   const size_t raw_size = r.remaining();
   r.Span(raw_size, &raw);
   RangeDecoder rc(arithmetic, arithmetic_size);
-  BitReader bits(raw, raw_size);
+  const std::vector<uint8_t> padded_raw = BitReader::PaddedCopy(raw, raw_size);
+  BitReader bits(padded_raw.data(), raw_size);
   ConnectivityModels models;
   bool bad = false;
   int cls;

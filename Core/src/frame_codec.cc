@@ -14,17 +14,21 @@ FrameCodec::FrameCodec(const std::vector<VertexRecord>* records, Predictor predi
 
 void FrameCodec::Reset() {
   models_.assign(kContexts, ClassModel());
-  previous_class_.assign(3 * records_->size(), 0);
+  previous_class_.assign(3 * records_->size(), ClassMemory{0});
 }
 
 template <bool kEncode, Predictor kPredictor, typename Coder, typename Bits>
 bool FrameCodec::Run(Coder* coder, Bits* bits, int32_t* cur, const int32_t* prev) {
   const VertexRecord* records = records_->data();
   const uint32_t n = uint32_t(records_->size());
-  uint8_t* previous_class = previous_class_.data();
+  ClassMemory* previous_class = previous_class_.data();
   ClassModel* models = models_.data();
   bool corrupt = false;
   int64_t out_of_range = 0;
+  // Local copies of the three axes' coders: with the axis loop unrolled their
+  // state stays in registers instead of going through memory every symbol.
+  Coder c[3] = {coder[0], coder[1], coder[2]};
+  Bits b[3] = {bits[0], bits[1], bits[2]};
   for (uint32_t i = 0; i < n; ++i) {
     const VertexRecord& r = records[i];
     int64_t predicted[3] = {0, 0, 0};
@@ -35,21 +39,26 @@ bool FrameCodec::Run(Coder* coder, Bits* bits, int32_t* cur, const int32_t* prev
       case Predictor::kReplica: PredictReplica(r, cur, prev, i, predicted); break;
     }
     const int group = r.level == Neighbourhood::kTriangle ? 0 : 3 * kClassBuckets;
+#pragma GCC unroll 3
     for (int k = 0; k < 3; ++k) {
-      uint8_t& memory = previous_class[3 * i + k];
+      ClassMemory& memory = previous_class[3 * i + k];
       ClassModel& model =
-          models[group + k * kClassBuckets + std::min<int>(memory, kClassBuckets - 1)];
+          models[group + k * kClassBuckets + std::min<int>(int(memory), kClassBuckets - 1)];
       int cls;
       if constexpr (kEncode) {
-        cls = EncodeSigned(coder[k], bits[k], model, int64_t(cur[3 * i + k]) - predicted[k]);
+        cls = EncodeSigned(c[k], b[k], model, int64_t(cur[3 * i + k]) - predicted[k]);
       } else {
-        const int64_t q = predicted[k] + DecodeSigned(coder[k], bits[k], model, &cls, &corrupt);
+        const int64_t q = predicted[k] + DecodeSigned(c[k], b[k], model, &cls, &corrupt);
         // Out-of-range values only come from corrupt data; flag, don't branch.
         out_of_range |= (q + format::kMaxQuantized) >> 31;
         cur[3 * i + k] = int32_t(q);
       }
-      memory = uint8_t(cls);
+      memory = ClassMemory(cls);
     }
+  }
+  for (int k = 0; k < 3; ++k) {
+    coder[k] = c[k];
+    bits[k] = b[k];
   }
   return !corrupt && out_of_range == 0;
 }
@@ -83,7 +92,10 @@ Status FrameCodec::Decode(const uint8_t* const* streams, const size_t* sizes, co
                           bool keyframe, int32_t* cur) {
   if (keyframe) Reset();
   RangeDecoder coders[3] = {{streams[0], sizes[0]}, {streams[1], sizes[1]}, {streams[2], sizes[2]}};
-  BitReader bits[3] = {{streams[3], sizes[3]}, {streams[4], sizes[4]}, {streams[5], sizes[5]}};
+  std::vector<uint8_t> padded[3];
+  for (int k = 0; k < 3; ++k) padded[k] = BitReader::PaddedCopy(streams[3 + k], sizes[3 + k]);
+  BitReader bits[3] = {{padded[0].data(), sizes[3]}, {padded[1].data(), sizes[4]},
+                       {padded[2].data(), sizes[5]}};
   bool ok = Dispatch<false>(keyframe ? Predictor::kSpace : predictor_, coders, bits, cur, prev);
   for (int k = 0; k < 3; ++k) ok = ok && !coders[k].overran() && !bits[k].overran();
   if (!ok) return Status(StatusCode::kCorruptData, "frame data damaged");

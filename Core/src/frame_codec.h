@@ -47,7 +47,10 @@ class FrameCodec {
   const std::vector<VertexRecord>* records_;
   Predictor predictor_;
   std::vector<ClassModel> models_;
-  std::vector<uint8_t> previous_class_;  // per coordinate
+  // Per coordinate. Not a character type, so its stores cannot alias the
+  // coders' state and force it out of registers.
+  enum class ClassMemory : uint8_t {};
+  std::vector<ClassMemory> previous_class_;
 };
 
 }  // namespace dynapack

@@ -140,23 +140,28 @@ class RangeEncoder {
 class RangeDecoder {
  public:
   RangeDecoder(const uint8_t* data, size_t size) : data_(data), end_(data + size) {
-    for (int i = 0; i < 5; ++i) code_ = (code_ << 8) | NextByte();
+    uint32_t code = 0;
+    for (int i = 0; i < 5; ++i) code = (code << 8) | NextByte();
+    code_ = code;
   }
 
   template <int N>
   int Decode(AdaptiveModel<N>& model) {
-    const uint32_t r = range_ >> kProbabilityBits;
+    uint32_t code = uint32_t(code_), range = uint32_t(range_);
+    const uint32_t r = range >> kProbabilityBits;
     // One division, then a branch-free search: cheaper than mispredicted
     // comparisons. Only corrupt data gets past the last symbol.
-    const uint32_t target = std::min(code_ / r, kProbabilityOne - 1);
+    const uint32_t target = std::min(code / r, kProbabilityOne - 1);
     const int s = model.Find(target);
     const uint32_t lo = model.Low(s), hi = model.Low(s + 1);
-    code_ -= r * lo;
-    range_ = r * (hi - lo);
-    while (range_ < (1u << 24)) {
-      range_ <<= 8;
-      code_ = (code_ << 8) | NextByte();
+    code -= r * lo;
+    range = r * (hi - lo);
+    while (range < (1u << 24)) {
+      range <<= 8;
+      code = (code << 8) | NextByte();
     }
+    code_ = code;
+    range_ = range;
     model.Update(s);
     return s;
   }
@@ -171,8 +176,10 @@ class RangeDecoder {
   }
   const uint8_t* data_;
   const uint8_t* end_;
-  uint32_t code_ = 0, range_ = 0xffffffffu;
-  uint32_t overrun_ = 0;
+  // 32-bit values kept in 64-bit fields: stores of decoded int32 positions
+  // may not alias them, so the compiler can keep them in registers.
+  uint64_t code_ = 0, range_ = 0xffffffffu;
+  uint64_t overrun_ = 0;
 };
 
 class BitWriter {
@@ -200,29 +207,41 @@ class BitWriter {
   std::vector<uint8_t> out_;
 };
 
-// Reads from a private copy padded with zeros, so every read is one
-// unaligned 64-bit load with no bounds check; reading past the real end is
-// noticed afterwards (overran()).
+// Reads a bit stream through a 64-bit accumulator refilled 32 bits at a
+// time by one unaligned load. The caller's buffer must have 8 readable bytes
+// past `size` (PaddedCopy makes them); the load address stops at the end, so
+// corrupt data reads zeros and is noticed afterwards (overran()). Trivially
+// copyable, so a hot loop can keep it in registers.
 class BitReader {
  public:
-  BitReader(const uint8_t* data, size_t size) : bytes_(size + 8, 0), bits_(uint64_t(size) * 8) {
-    if (size) std::memcpy(bytes_.data(), data, size);
+  static std::vector<uint8_t> PaddedCopy(const uint8_t* data, size_t size) {
+    std::vector<uint8_t> padded(size + 8, 0);
+    if (size) std::memcpy(padded.data(), data, size);
+    return padded;
   }
-  // Reads `n` bits, n <= 56.
+  BitReader(const uint8_t* padded, size_t size) : data_(padded), size_(size) {}
+  // Reads `n` bits, n <= 32.
   uint64_t Get(int n) {
-    const uint64_t at = position_ >> 3;
-    uint64_t word = 0;
-    if (at < bits_ / 8 + 1) std::memcpy(&word, bytes_.data() + at, 8);
-    const uint64_t v = (word >> (position_ & 7)) & ((uint64_t(1) << n) - 1);
-    position_ += unsigned(n);
+    if (fill_ < 32) {
+      uint32_t word;
+      std::memcpy(&word, data_ + std::min(next_, size_), 4);
+      acc_ |= uint64_t(word) << fill_;
+      fill_ += 32;
+      next_ += 4;
+    }
+    const uint64_t v = acc_ & ((uint64_t(1) << n) - 1);
+    acc_ >>= n;
+    fill_ -= n;
+    consumed_ += unsigned(n);
     return v;
   }
-  bool overran() const { return position_ > bits_; }
+  bool overran() const { return consumed_ > 8 * size_; }
 
  private:
-  std::vector<uint8_t> bytes_;
-  uint64_t bits_;
-  uint64_t position_ = 0;
+  const uint8_t* data_;
+  uint64_t size_;
+  uint64_t acc_ = 0, next_ = 0, consumed_ = 0;
+  int fill_ = 0;
 };
 
 }  // namespace dynapack

@@ -86,8 +86,8 @@ constexpr MagnitudeClass kClasses[kEscapeClass] = {
 // The rare path: a magnitude above 8193.
 inline uint64_t DecodeEscape(BitReader& bits, bool* corrupt) {
   const int n = int(bits.Get(6)) + 1;  // 1..64
-  uint64_t low = bits.Get(std::min(n - 1, 32));
-  if (n - 1 > 32) low |= bits.Get(n - 1 - 32) << 32;
+  uint64_t low = bits.Get(std::min(n - 1, 31));
+  if (n - 1 > 31) low |= bits.Get(n - 1 - 31) << 31;
   const uint64_t x = (uint64_t(1) << (n - 1)) + low;
   if (x > ~uint64_t(0) - kEscapeBase) *corrupt = true;  // past 64 bits
   return x + kEscapeBase;

@@ -62,7 +62,8 @@ TEST(ResidualCoder, AnyMagnitudeRoundTrips) {
   const std::vector<uint8_t> a = enc.Finish(), b = bits.Finish();
   ClassModel model2;
   RangeDecoder dec(a.data(), a.size());
-  BitReader br(b.data(), b.size());
+  const std::vector<uint8_t> padded = BitReader::PaddedCopy(b.data(), b.size());
+  BitReader br(padded.data(), b.size());
   bool corrupt = false;
   int cls;
   for (size_t i = 0; i < values.size(); ++i)
@@ -74,7 +75,8 @@ TEST(ResidualCoder, AnyMagnitudeRoundTrips) {
 
 TEST(ResidualCoder, ReadingPastTheEndIsNoticed) {
   const uint8_t one = 0xff;
-  BitReader br(&one, 1);
+  const std::vector<uint8_t> padded = BitReader::PaddedCopy(&one, 1);
+  BitReader br(padded.data(), 1);
   br.Get(8);
   EXPECT_FALSE(br.overran());
   br.Get(3);
