@@ -1,4 +1,6 @@
 #include <map>
+#include <new>
+#include <stdexcept>
 #include <string>
 
 #include "connectivity_codec.h"
@@ -23,6 +25,7 @@ struct Decoder::Impl {
   int64_t current_frame = -1;  // which frame `current` holds
   uint64_t frames_decoded = 0;
   std::vector<uint8_t> payload;  // reused between frames
+  std::vector<uint8_t> connectivity_bytes;  // until decoded, at the end of Open
 
   Status Open() {
     Status s = CheckPreamble(*source, &info.version_minor);
@@ -49,10 +52,7 @@ struct Decoder::Impl {
         have_header = true;
       } else if (chunk.tag == format::kTagConnectivity) {
         if (!have_header) return Status(StatusCode::kCorruptData, "connectivity before header");
-        Result<Connectivity> conn = DecodeConnectivity(bytes.data(), bytes.size(),
-                                                       header.num_vertices, header.num_triangles);
-        if (!conn.ok()) return conn.status();
-        connectivity = conn.take();
+        connectivity_bytes = std::move(bytes);
         have_connectivity = true;
         info.connectivity_bytes = chunk.size;
       } else {
@@ -64,6 +64,12 @@ struct Decoder::Impl {
       return Status(StatusCode::kCorruptData, "header or connectivity missing");
     if (first_frame_offset == 0) first_frame_offset = offset;
     if (!ReadIndex(first_frame_offset)) RecoverFrames(first_frame_offset);
+    if (!(s = CheckClaims()).ok()) return s;
+    Result<Connectivity> conn = DecodeConnectivity(
+        connectivity_bytes.data(), connectivity_bytes.size(), header.num_vertices, header.num_triangles);
+    if (!conn.ok()) return conn.status();
+    connectivity = conn.take();
+    connectivity_bytes = {};
 
     quantizer.step = header.step;
     quantizer.origin = header.origin;
@@ -84,6 +90,24 @@ struct Decoder::Impl {
     info.origin = header.origin;
     info.keyframe_interval = header.keyframe_interval;
     info.file_bytes = source->size();
+    return Status::Ok();
+  }
+
+  // Counts in the header are checked against the bytes that must back them
+  // before anything is sized by them. A coded symbol costs at least
+  // -log2(1 - 15/32768) bits: a triangle takes one or more in CONN; a vertex
+  // three in every frame (vertices no face uses cost nothing in CONN, so a
+  // file without frames may not claim more of them than its faces could use).
+  Status CheckClaims() const {
+    constexpr uint64_t kSymbolsPerByte = 8 * 1500;
+    const uint64_t conn = connectivity_bytes.size() + 8;
+    if (header.num_triangles > conn * kSymbolsPerByte)
+      return Status(StatusCode::kCorruptData, "more triangles than the connectivity can hold");
+    const uint64_t vertex_limit =
+        frames.empty() ? 3ull * header.num_triangles + 65536
+                       : (uint64_t(frames[0].size) + 64) * kSymbolsPerByte / 3;
+    if (header.num_vertices > vertex_limit)
+      return Status(StatusCode::kCorruptData, "more vertices than the frames can hold");
     return Status::Ok();
   }
 
@@ -148,6 +172,17 @@ struct Decoder::Impl {
     return f;
   }
 
+  // A coded symbol costs at least -log2(1 - 7/32768) bits, so an arithmetic
+  // stream of n bytes holds at most (n + 8) * 26000 residuals: a header that
+  // claims more vertices than the frames can hold fails here, at once,
+  // instead of decoding zeros for minutes.
+  bool StreamsCanHold(const FrameChunk& c) const {
+    const uint64_t n = connectivity.order.records.size();
+    for (int k = 0; k < 3; ++k)
+      if ((uint64_t(c.streams[k].size) + 8) * 26000 < n) return false;
+    return true;
+  }
+
   // Brings `current` to `frame`, from the nearest keyframe or from the
   // frame held when that is on the way.
   Status Seek(uint32_t frame) {
@@ -168,6 +203,8 @@ struct Decoder::Impl {
         const FrameChunk& c = f.value();
         if (c.streams.size() != kStreamsPerFrame) {
           s = Status(StatusCode::kCorruptData, "wrong number of streams");
+        } else if (!StreamsCanHold(c)) {
+          s = Status(StatusCode::kCorruptData, "frame too short for its vertex count");
         } else {
           const uint8_t* data[kStreamsPerFrame];
           size_t sizes[kStreamsPerFrame];
@@ -199,12 +236,26 @@ struct Decoder::Impl {
 Decoder::Decoder() : impl_(new Impl) {}
 Decoder::~Decoder() = default;
 
+// A header may claim counts the bytes cannot back (unused vertices cost
+// almost nothing to code); an allocation that fails then is an error of the
+// file, reported, never an exception across the API.
+template <typename F>
+Status Guarded(F&& f) {
+  try {
+    return f();
+  } catch (const std::bad_alloc&) {
+    return Status(StatusCode::kCorruptData, "file claims more data than memory can hold");
+  } catch (const std::length_error&) {
+    return Status(StatusCode::kCorruptData, "file claims more data than memory can hold");
+  }
+}
+
 Result<std::unique_ptr<Decoder>> Decoder::OpenFile(const std::string& path) {
   Result<std::unique_ptr<ByteSource>> source = OpenFileSource(path);
   if (!source.ok()) return source.status();
   std::unique_ptr<Decoder> d(new Decoder());
   d->impl_->source = source.take();
-  Status s = d->impl_->Open();
+  Status s = Guarded([&] { return d->impl_->Open(); });
   if (!s.ok()) return Status(s.code(), "'" + path + "': " + s.message());
   return d;
 }
@@ -212,7 +263,7 @@ Result<std::unique_ptr<Decoder>> Decoder::OpenFile(const std::string& path) {
 Result<std::unique_ptr<Decoder>> Decoder::OpenBuffer(std::vector<uint8_t> bytes) {
   std::unique_ptr<Decoder> d(new Decoder());
   d->impl_->source = MakeBufferSource(std::move(bytes));
-  Status s = d->impl_->Open();
+  Status s = Guarded([&] { return d->impl_->Open(); });
   if (!s.ok()) return s;
   return d;
 }
@@ -226,11 +277,15 @@ const std::vector<uint8_t>* Decoder::Chunk(uint32_t tag) const {
   return it == impl_->extra_chunks.end() ? nullptr : &it->second;
 }
 
-Status Decoder::DecodeFrame(uint32_t frame, float* xyz) { return impl_->Decode(frame, xyz); }
-Status Decoder::DecodeFrame(uint32_t frame, double* xyz) { return impl_->Decode(frame, xyz); }
+Status Decoder::DecodeFrame(uint32_t frame, float* xyz) {
+  return Guarded([&] { return impl_->Decode(frame, xyz); });
+}
+Status Decoder::DecodeFrame(uint32_t frame, double* xyz) {
+  return Guarded([&] { return impl_->Decode(frame, xyz); });
+}
 
 Status Decoder::DecodeFrameQuantized(uint32_t frame, int32_t* xyz) {
-  Status s = impl_->Seek(frame);
+  Status s = Guarded([&] { return impl_->Seek(frame); });
   if (!s.ok()) return s;
   const std::vector<uint32_t>& order = impl_->connectivity.order.input_vertex;
   for (size_t i = 0; i < order.size(); ++i)

@@ -1,4 +1,5 @@
 #include <cmath>
+#include <new>
 #include <string>
 
 #include "bytes.h"
@@ -112,7 +113,11 @@ Result<std::unique_ptr<Encoder>> Encoder::Open(Sink* sink, const Mesh& mesh,
   d.options = options;
   d.num_vertices = mesh.num_vertices;
   d.num_triangles = mesh.num_triangles();
-  Result<Connectivity> c = EncodeConnectivity(mesh, &d.connectivity_payload);
+  Result<Connectivity> c = Status(StatusCode::kInvalidArgument, "mesh too large for memory");
+  try {
+    c = EncodeConnectivity(mesh, &d.connectivity_payload);
+  } catch (const std::bad_alloc&) {
+  }
   if (!c.ok()) return c.status();
   d.connectivity = c.take();
   d.connectivity.triangles.clear();  // the encoder needs the order only

@@ -4,6 +4,9 @@
 #include <random>
 
 #include "codec_helpers.h"
+#include "crc32.h"
+
+#include <cstring>
 #include "test_meshes.h"
 
 namespace dynapack {
@@ -84,6 +87,23 @@ TEST(Container, GarbageIsRefused) {
     }
     uint32_t frames;
     EXPECT_FALSE(DecodeAll(junk, &frames).ok());
+  }
+}
+
+TEST(Container, AbsurdCountsWithAValidCrcAreRefused) {
+  std::vector<uint8_t> bytes = SampleFile(2);
+  // HEAD's payload starts after the 16-byte preamble and the 8-byte chunk
+  // header; its first field is the vertex count.
+  const size_t head = 16, payload = head + 8;
+  uint32_t length = 0;
+  std::memcpy(&length, &bytes[head + 4], 4);
+  for (uint32_t claim : {1u << 28, 0xffffffffu, 0u}) {
+    std::vector<uint8_t> bad = bytes;
+    std::memcpy(&bad[payload], &claim, 4);
+    const uint32_t crc = Crc32(&bad[head], 8 + length);
+    std::memcpy(&bad[payload + length], &crc, 4);
+    uint32_t frames;
+    EXPECT_FALSE(DecodeAll(bad, &frames).ok()) << claim;
   }
 }
 
