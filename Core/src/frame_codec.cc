@@ -13,7 +13,7 @@ FrameCodec::FrameCodec(const std::vector<VertexRecord>* records, Predictor predi
 }
 
 void FrameCodec::Reset() {
-  models_.assign(kContexts, ClassModel());
+  models_.assign(kContexts, ResidualModel());
   previous_class_.assign(3 * records_->size(), ClassMemory{0});
 }
 
@@ -22,7 +22,7 @@ bool FrameCodec::Run(Coder* coder, Bits* bits, int32_t* cur, const int32_t* prev
   const VertexRecord* records = records_->data();
   const uint32_t n = uint32_t(records_->size());
   ClassMemory* previous_class = previous_class_.data();
-  ClassModel* models = models_.data();
+  ResidualModel* models = models_.data();
   bool corrupt = false;
   int64_t out_of_range = 0;
   // Local copies of the three axes' coders: with the axis loop unrolled their
@@ -38,22 +38,36 @@ bool FrameCodec::Run(Coder* coder, Bits* bits, int32_t* cur, const int32_t* prev
       case Predictor::kElp: PredictElp(r, cur, prev, i, predicted); break;
       case Predictor::kReplica: PredictReplica(r, cur, prev, i, predicted); break;
     }
-    const int group = r.level == Neighbourhood::kTriangle ? 0 : 3 * kClassBuckets;
+    constexpr int kGroup = 3 * kClassBuckets * kNeighbourBuckets * kSignStates;
+    const int group = r.level == Neighbourhood::kTriangle ? 0 : kGroup;
+    const bool has_a = r.level != Neighbourhood::kNone;
+    const bool has_b = r.level >= Neighbourhood::kEdge;
 #pragma GCC unroll 3
     for (int k = 0; k < 3; ++k) {
       ClassMemory& memory = previous_class[3 * i + k];
-      ClassModel& model =
-          models[group + k * kClassBuckets + std::min<int>(int(memory), kClassBuckets - 1)];
+      const int own = int(memory);
+      const int a = has_a ? int(previous_class[3 * r.a + k]) : 0;
+      const int b_class = has_b ? int(previous_class[3 * r.b + k]) & 15 : 0;
+      const int neighbour_bucket = std::min(std::max(a & 15, b_class), kNeighbourBuckets - 1);
+      // Which way: neighbour a this frame, else the vertex last frame.
+      const int hint = (a & 15) ? a : own;
+      const int direction = (hint & 15) == 0 ? 0 : 1 + (hint >> 4);
+      ResidualModel& model =
+          models[group + ((k * kClassBuckets + std::min(own & 15, kClassBuckets - 1)) *
+                              kNeighbourBuckets + neighbour_bucket) * kSignStates + direction];
       int cls;
+      int64_t residual;
       if constexpr (kEncode) {
-        cls = EncodeSigned(c[k], b[k], model, int64_t(cur[3 * i + k]) - predicted[k]);
+        residual = int64_t(cur[3 * i + k]) - predicted[k];
+        cls = EncodeResidual(c[k], b[k], model, residual);
       } else {
-        const int64_t q = predicted[k] + DecodeSigned(c[k], b[k], model, &cls, &corrupt);
+        residual = DecodeResidual(c[k], b[k], model, &cls, &corrupt);
+        const int64_t q = predicted[k] + residual;
         // Out-of-range values only come from corrupt data; flag, don't branch.
         out_of_range |= (q + format::kMaxQuantized) >> 31;
         cur[3 * i + k] = int32_t(q);
       }
-      memory = ClassMemory(cls);
+      memory = ClassMemory(cls | (residual < 0) << 4);
     }
   }
   for (int k = 0; k < 3; ++k) {

@@ -2,9 +2,12 @@
 // and the decoder run the same templated loop.
 //
 // Context modelling: each coordinate's class model is chosen by its axis,
-// whether the full neighbourhood was there, and the class the same vertex
-// and axis had in the previous frame (parts that moved keep moving). The
-// models and that memory adapt across frames and restart at keyframes.
+// whether the full neighbourhood was there, the class the same vertex and
+// axis had in the previous frame (parts that moved keep moving) and the class
+// of the gate vertices on that axis in this frame (parts move together), and
+// the direction the neighbour a moved (or, when it did not, the vertex
+// itself last frame), which small residuals' symbols carry. The models and
+// the memory adapt across frames and restart at keyframes.
 #ifndef DYNAPACK_FRAME_CODEC_H_
 #define DYNAPACK_FRAME_CODEC_H_
 
@@ -35,8 +38,10 @@ class FrameCodec {
   Status Decode(const uint8_t* const* streams, const size_t* sizes, const int32_t* prev,
                 bool keyframe, int32_t* cur);
 
-  static constexpr int kClassBuckets = 6;
-  static constexpr int kContexts = 2 * 3 * kClassBuckets;
+  static constexpr int kClassBuckets = 6;     // previous frame's class, capped
+  static constexpr int kNeighbourBuckets = 5;  // neighbours' class, capped
+  static constexpr int kSignStates = 3;        // which way: still, +, -
+  static constexpr int kContexts = 2 * 3 * kClassBuckets * kNeighbourBuckets * kSignStates;
 
  private:
   template <bool kEncode, Predictor kPredictor, typename Coder, typename Bits>
@@ -46,9 +51,10 @@ class FrameCodec {
 
   const std::vector<VertexRecord>* records_;
   Predictor predictor_;
-  std::vector<ClassModel> models_;
-  // Per coordinate. Not a character type, so its stores cannot alias the
-  // coders' state and force it out of registers.
+  std::vector<ResidualModel> models_;
+  // Per coordinate: class | negative << 4 of its last residual (this frame's
+  // once coded, else the previous frame's). Not a character type, so its
+  // stores cannot alias the coders' state and force it out of registers.
   enum class ClassMemory : uint8_t {};
   std::vector<ClassMemory> previous_class_;
 };

@@ -106,7 +106,7 @@ class AdaptiveModel {
       2, 3, 3, 3, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4,  //
       5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5,  //
       5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5,  //
-      5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 6};
+      5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5};
   int16_t low_[N + 1];
   uint8_t count_ = 0;
 };
@@ -149,10 +149,16 @@ class RangeDecoder {
   int Decode(AdaptiveModel<N>& model) {
     uint32_t code = uint32_t(code_), range = uint32_t(range_);
     const uint32_t r = range >> kProbabilityBits;
-    // One division, then a branch-free search: cheaper than mispredicted
-    // comparisons. Only corrupt data gets past the last symbol.
-    const uint32_t target = std::min(code / r, kProbabilityOne - 1);
-    const int s = model.Find(target);
+    int s;
+    if constexpr (N == 2) {
+      // One comparison with the split point: no division.
+      s = code >= r * model.Low(1);
+    } else {
+      // One division, then a branch-free search: cheaper than mispredicted
+      // comparisons. Only corrupt data gets past the last symbol.
+      const uint32_t target = std::min(code / r, kProbabilityOne - 1);
+      s = model.Find(target);
+    }
     const uint32_t lo = model.Low(s), hi = model.Low(s + 1);
     code -= r * lo;
     range = r * (hi - lo);

@@ -118,6 +118,86 @@ inline int64_t DecodeSigned(RangeDecoder& rc, BitReader& bits, ClassModel& model
   return (int64_t(m) ^ negative) - negative;
 }
 
+// Residuals of the frame coder. Small residuals carry their sign in the
+// symbol, so a context that knows which way the neighbours moved predicts it
+// at no extra symbol:
+//   low model (8-ary): 0, +1, -1, +2, -2, +3..4, -3..4 (one raw bit), larger
+//   high model (16-ary, 12 used): magnitude class 4..15 of |r| >= 5, then
+//   its raw bits as above and a raw sign bit (an adaptive sign there gains
+//   little and costs a serial symbol on the decoder's critical path).
+struct ResidualModel {
+  AdaptiveModel<8> low;
+  AdaptiveModel<16> high;
+};
+constexpr int kLowLarger = 7;
+constexpr int kFirstHighClass = 4;
+
+// Returns the magnitude class (0..15) for the context memory.
+inline int EncodeResidual(RangeEncoder& rc, BitWriter& bits, ResidualModel& model, int64_t r) {
+  const uint64_t m = r < 0 ? uint64_t(0) - uint64_t(r) : uint64_t(r);
+  const int negative = r < 0;
+  if (m <= 4) {
+    // Table-driven: the common case without data-dependent branches.
+    static constexpr uint8_t kSymbol[5][2] = {{0, 0}, {1, 2}, {3, 4}, {5, 6}, {5, 6}};
+    static constexpr uint8_t kClass[5] = {0, 1, 2, 3, 3};
+    rc.Encode(model.low, kSymbol[m][negative]);
+    bits.Put(m - 3, m >= 3);  // 3..4: which one
+    return kClass[m];
+  }
+  rc.Encode(model.low, kLowLarger);
+  const uint64_t t = m - 1;
+  const int length = BitLength(t);
+  const int cls = length + 1 < kEscapeClass ? length + 1 : kEscapeClass;
+  rc.Encode(model.high, cls - kFirstHighClass);
+  if (cls < kEscapeClass) {
+    bits.Put(t - (uint64_t(1) << (length - 1)), length - 1);
+  } else {
+    const uint64_t x = t - kEscapeBase + 1;
+    const int n = BitLength(x);
+    bits.Put(uint64_t(n - 1), 6);
+    const uint64_t low = x - (uint64_t(1) << (n - 1));
+    if (n - 1 > 31) {
+      bits.Put(low & 0x7fffffffu, 31);
+      bits.Put(low >> 31, n - 1 - 31);
+    } else {
+      bits.Put(low, n - 1);
+    }
+  }
+  bits.Put(uint64_t(negative), 1);
+  return cls;
+}
+
+// Per low symbol: magnitude, sign and class; kLowLarger goes on.
+struct LowSymbol {
+  uint8_t magnitude, negative, cls;
+};
+constexpr LowSymbol kLowSymbols[8] = {{0, 0, 0}, {1, 0, 1}, {1, 1, 1}, {2, 0, 2},
+                                      {2, 1, 2}, {3, 0, 3}, {3, 1, 3}, {0, 0, 0}};
+
+inline int64_t DecodeResidual(RangeDecoder& rc, BitReader& bits, ResidualModel& model, int* cls,
+                              bool* corrupt) {
+  const int s = rc.Decode(model.low);
+  uint64_t m;
+  int64_t negative;  // 0 or all ones
+  if (__builtin_expect(s != kLowLarger, 1)) {
+    const LowSymbol& l = kLowSymbols[s];
+    *cls = l.cls;
+    m = l.magnitude + bits.Get(l.cls == 3);  // 3..4 carries one bit
+    negative = -int64_t(l.negative);
+  } else {
+    const int c = kFirstHighClass + rc.Decode(model.high);
+    *cls = c;
+    if (c >= kEscapeClass) {
+      if (c > kEscapeClass) *corrupt = true;
+      m = DecodeEscape(bits, corrupt);
+    } else {
+      m = kClasses[c].base + bits.Get(kClasses[c].extra_bits);
+    }
+    negative = -int64_t(bits.Get(1));
+  }
+  return (int64_t(m) ^ negative) - negative;
+}
+
 }  // namespace dynapack
 
 #endif  // DYNAPACK_RESIDUAL_CODER_H_
