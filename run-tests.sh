@@ -1,11 +1,14 @@
 #!/usr/bin/env bash
 # The whole test suite: installs what is missing, builds everything (codec,
 # CLI, benchmarks, VTK modules, ParaView plugin) and runs ctest; then builds
-# the codec and CLI alone, without VTK, and runs their tests too.
+# the VTK modules against plain VTK, and the codec and CLI alone without VTK,
+# and runs their tests too.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 full=${BUILD_DIR:-$here/build}
 BUILD_DIR=$full "$here/Tools/setup.sh"
 (cd "$full" && ctest --output-on-failure -j2)
+BUILD_DIR=$full-vtk DYNAPACK_VTK_ONLY=1 "$here/Tools/setup.sh"
+(cd "$full-vtk" && ctest --output-on-failure -j2)
 BUILD_DIR=$full-core DYNAPACK_CORE_ONLY=1 "$here/Tools/setup.sh"
 (cd "$full-core" && ctest --output-on-failure -j2)

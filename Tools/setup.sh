@@ -2,6 +2,8 @@
 # Installs what the build needs (Debian 12) when it is missing, then
 # configures and builds into $BUILD_DIR (default: build/).
 #   DYNAPACK_CORE_ONLY=1  the codec and CLI alone: C++17, no VTK.
+#   DYNAPACK_VTK_ONLY=1   the VTK modules against plain VTK (ParaView's
+#                         bundled VTK on Debian), with Python wrapping.
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 build_dir=${BUILD_DIR:-$here/build}
@@ -11,10 +13,10 @@ packages=(cmake g++ make pkg-config xz-utils libgtest-dev)
 if [ "$core_only" != 1 ]; then
   # ParaView 5.11's SDK and what its CMake config asks for.
   packages+=(paraview-dev paraview python3-paraview libdouble-conversion-dev
-             libutfcpp-dev liblz4-dev mpi-default-dev xvfb)
+             libutfcpp-dev liblz4-dev mpi-default-dev xvfb xauth python3-numpy)
   # The benchmark's peers.
   packages+=(libdraco-dev libmeshoptimizer-dev libfpzip-dev libzfp-dev libzstd-dev
-             liblzma-dev gnuplot-nox)
+             liblzma-dev python3-matplotlib)
 fi
 missing=()
 for p in "${packages[@]}"; do
@@ -30,7 +32,9 @@ fi
 options=(-DCMAKE_BUILD_TYPE=Release -DDYNAPACK_BUILD_TESTS=ON)
 if [ "$core_only" = 1 ]; then
   options+=(-DDYNAPACK_BUILD_BENCH=OFF)
-elif [ -f "$here/Plugin/CMakeLists.txt" ]; then
+elif [ "${DYNAPACK_VTK_ONLY:-0}" = 1 ]; then
+  options+=(-DDYNAPACK_WITH_VTK=ON -DDYNAPACK_BUILD_BENCH=OFF)
+else
   options+=(-DDYNAPACK_WITH_PARAVIEW=ON)
 fi
 cmake -S "$here" -B "$build_dir" "${options[@]}" > "$build_dir.configure.log" 2>&1 ||

@@ -1,0 +1,62 @@
+<ServerManagerConfiguration>
+  <ProxyGroup name="sources">
+    <SourceProxy name="DynapackReader"
+                 class="vtkDynapackReader"
+                 label="Dynapack Reader">
+      <Documentation short_help="Reads a Dynapack (.dpk) animation."
+                     long_help="Reads a Dynapack compressed animated triangle mesh as a temporal polydata.">
+        Reads a Dynapack (.dpk) file: an animated triangle mesh with fixed
+        connectivity. Every stored frame is a time step; the output has the
+        original points (within the error bound given in the field data
+        DynapackMaxError), cells and data arrays.
+      </Documentation>
+      <StringVectorProperty name="FileName"
+                            animateable="0"
+                            command="SetFileName"
+                            number_of_elements="1"
+                            panel_visibility="never">
+        <FileListDomain name="files"/>
+        <Documentation>The .dpk file to read.</Documentation>
+      </StringVectorProperty>
+      <DoubleVectorProperty name="TimestepValues"
+                            information_only="1"
+                            repeatable="1">
+        <TimeStepsInformationHelper/>
+        <Documentation>The times stored in the file.</Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="DecodedFrameCacheSize"
+                         command="SetDecodedFrameCacheSize"
+                         number_of_elements="1"
+                         default_values="256"
+                         panel_visibility="advanced">
+        <IntRangeDomain name="range" min="0"/>
+        <Documentation>
+          Memory for decoded frames, in MiB: steps already seen (and those
+          decoded on the way to a jump) come back without decoding.
+        </Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="MaxErrorInfo"
+                            command="GetMaxError"
+                            information_only="1">
+        <SimpleDoubleInformationHelper/>
+        <Documentation>Bound on every coordinate's error in the file.</Documentation>
+      </DoubleVectorProperty>
+      <IdTypeVectorProperty name="NumberOfFramesDecoded"
+                            command="GetNumberOfFramesDecoded"
+                            information_only="1">
+        <SimpleIdTypeInformationHelper/>
+        <Documentation>Frames decoded since the file was opened (scrubbing cost).</Documentation>
+      </IdTypeVectorProperty>
+      <IntVectorProperty name="NumberOfOpens"
+                         command="GetNumberOfOpens"
+                         information_only="1">
+        <SimpleIntInformationHelper/>
+        <Documentation>Times the file has been opened.</Documentation>
+      </IntVectorProperty>
+      <Hints>
+        <ReaderFactory extensions="dpk"
+                       file_description="Dynapack Animation Files"/>
+      </Hints>
+    </SourceProxy>
+  </ProxyGroup>
+</ServerManagerConfiguration>

@@ -1,0 +1,86 @@
+<ServerManagerConfiguration>
+  <ProxyGroup name="writers">
+    <WriterProxy name="DynapackWriter"
+                 class="vtkDynapackWriter"
+                 label="Dynapack Writer"
+                 supports_parallel="1">
+      <Documentation short_help="Writes every time step into one Dynapack (.dpk) file.">
+        Writes a polydata with fixed connectivity, every time step, into one
+        compressed Dynapack file. Points are quantized (QuantizationBits over
+        the first step's bounding box, or MaxError); cells and data arrays
+        are kept exactly.
+      </Documentation>
+      <InputProperty name="Input" command="SetInputConnection" panel_visibility="never">
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkPolyData"/>
+        </DataTypeDomain>
+        <Documentation>The polydata to write.</Documentation>
+      </InputProperty>
+      <StringVectorProperty name="FileName"
+                            command="SetFileName"
+                            number_of_elements="1"
+                            panel_visibility="never">
+        <Documentation>The .dpk file to write.</Documentation>
+      </StringVectorProperty>
+      <IntVectorProperty name="Predictor"
+                         command="SetPredictor"
+                         number_of_elements="1"
+                         default_values="2">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Space"/>
+          <Entry value="1" text="Time"/>
+          <Entry value="2" text="ELP"/>
+          <Entry value="3" text="Replica"/>
+        </EnumerationDomain>
+        <Documentation>
+          How each vertex is predicted: Space (parallelogram in the frame),
+          Time (previous frame), ELP (extended Lorenzo, exact for
+          translations) or Replica (exact for rigid motion with uniform
+          scaling).
+        </Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="QuantizationBits"
+                         command="SetQuantizationBits"
+                         number_of_elements="1"
+                         default_values="12">
+        <IntRangeDomain name="range" min="1" max="30"/>
+        <Documentation>
+          Bits per coordinate over the largest extent of the first time
+          step's bounding box. Ignored when MaxError is above 0.
+        </Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="MaxError"
+                            command="SetMaxError"
+                            number_of_elements="1"
+                            default_values="0">
+        <DoubleRangeDomain name="range" min="0"/>
+        <Documentation>
+          Bound on the error of every coordinate, in data units. When above 0
+          it wins over QuantizationBits.
+        </Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="KeyframeInterval"
+                         command="SetKeyframeInterval"
+                         number_of_elements="1"
+                         default_values="0"
+                         panel_visibility="advanced">
+        <IntRangeDomain name="range" min="0"/>
+        <Documentation>
+          Every KeyframeInterval-th frame is coded alone so that a jump in
+          time decodes at most that many frames (0: only the first frame).
+        </Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="WriteAllTimeSteps"
+                         command="SetWriteAllTimeSteps"
+                         number_of_elements="1"
+                         default_values="1">
+        <BooleanDomain name="bool"/>
+        <Documentation>Write every input time step into the file.</Documentation>
+      </IntVectorProperty>
+      <Hints>
+        <WriterFactory extensions="dpk"
+                       file_description="Dynapack Animation Files"/>
+      </Hints>
+    </WriterProxy>
+  </ProxyGroup>
+</ServerManagerConfiguration>

@@ -1,0 +1,59 @@
+# Python tests: pvpython with the plugin (ParaView builds), or the wrapped
+# modules in VTK's Python (plain VTK builds).
+
+# DYNAPACK_CHICKEN_ARCHIVE and the readme_chicken fixture (WORK/chicken.dpk
+# made by the CLI) come from Testing/VTK.
+
+if(DYNAPACK_WITH_PARAVIEW AND DYNAPACK_HAVE_CHICKEN)
+  # Debian's ParaView renders through X even offscreen: give it a virtual
+  # display when xvfb-run is there.
+  find_program(DYNAPACK_XVFB_RUN xvfb-run)
+  set(_dynapack_display_wrapper)
+  if(DYNAPACK_XVFB_RUN)
+    set(_dynapack_display_wrapper "${DYNAPACK_XVFB_RUN}" -a)
+  endif()
+  add_test(NAME paraview_plugin_chicken
+    COMMAND ${_dynapack_display_wrapper}
+            "$<TARGET_FILE:ParaView::pvpython>" --force-offscreen-rendering
+            "${CMAKE_CURRENT_SOURCE_DIR}/test_paraview_plugin.py"
+            --plugin "$<TARGET_FILE:Dynapack>"
+            --archive "${DYNAPACK_CHICKEN_ARCHIVE}"
+            --work "${CMAKE_CURRENT_BINARY_DIR}/paraview_plugin")
+  # xvfb-run -a can pick the same display for two tests started together.
+  set_tests_properties(paraview_plugin_chicken PROPERTIES
+    TIMEOUT 600
+    RESOURCE_LOCK dynapack_virtual_display)
+
+  # The README's pvpython session, as written, with the plugin found through
+  # PV_PLUGIN_PATH.
+  add_test(NAME readme_pvpython_session
+    COMMAND ${_dynapack_display_wrapper}
+            "$<TARGET_FILE:ParaView::pvpython>" --force-offscreen-rendering
+            "${PROJECT_SOURCE_DIR}/docs/examples/pvpython_session.py"
+    WORKING_DIRECTORY "${DYNAPACK_README_WORK}")
+  set_tests_properties(readme_pvpython_session PROPERTIES
+    FIXTURES_REQUIRED readme_chicken
+    RESOURCE_LOCK dynapack_virtual_display
+    ENVIRONMENT "PV_PLUGIN_PATH=$<TARGET_FILE_DIR:Dynapack>")
+
+  # pvbatch under MPI: the reader feeds process 0, the writer gathers there.
+  if(MPIEXEC_EXECUTABLE)
+    add_test(NAME paraview_plugin_mpi
+      COMMAND "${MPIEXEC_EXECUTABLE}" ${MPIEXEC_NUMPROC_FLAG} 2 ${MPIEXEC_PREFLAGS}
+              "$<TARGET_FILE:ParaView::pvbatch>" --sym ${MPIEXEC_POSTFLAGS}
+              "${CMAKE_CURRENT_SOURCE_DIR}/test_paraview_mpi.py"
+              --plugin "$<TARGET_FILE:Dynapack>" --input chicken.dpk
+      WORKING_DIRECTORY "${DYNAPACK_README_WORK}")
+    # Open MPI refuses root (CI containers) without these.
+    set_tests_properties(paraview_plugin_mpi PROPERTIES
+      FIXTURES_REQUIRED readme_chicken
+      TIMEOUT 300
+      ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+  endif()
+elseif(DYNAPACK_VTK_PYTHONPATH)
+  add_test(NAME vtk_python_module
+    COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/test_vtk_python.py"
+            "${CMAKE_CURRENT_BINARY_DIR}/vtk_python")
+  set_tests_properties(vtk_python_module PROPERTIES
+    ENVIRONMENT "PYTHONPATH=${DYNAPACK_VTK_PYTHONPATH}")
+endif()

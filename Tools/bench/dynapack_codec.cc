@@ -1,0 +1,74 @@
+// Dynapack itself, through the public Core API only: what a user of the
+// library gets, container and connectivity included in the byte count.
+#include "codecs.h"
+
+#include <string>
+
+namespace dynapack::bench {
+namespace {
+
+class DynapackCodec : public Codec {
+ public:
+  DynapackCodec(Predictor predictor, int bits, const Bounds& sequence_bounds)
+      : predictor_(predictor), bits_(bits) {
+    options_.predictor = predictor;
+    options_.bits = bits;
+    // The whole sequence's box, so that `bits` means what it means in the paper.
+    options_.bounds = sequence_bounds;
+  }
+  std::string method() const override {
+    return std::string("dynapack-") + PredictorName(predictor_);
+  }
+  std::string setting() const override { return std::to_string(bits_) + " bits"; }
+  bool lossy() const override { return true; }
+
+  Status Encode(const BenchAnimation& animation, Encoded* out) override {
+    out->buffers.clear();
+    out->files.clear();
+    Mesh mesh;
+    mesh.num_vertices = animation.num_vertices;
+    mesh.triangles = animation.triangles;
+    MemorySink sink;
+    auto encoder = Encoder::Open(&sink, mesh, options_);
+    if (!encoder.ok()) return encoder.status();
+    for (uint32_t f = 0; f < animation.num_frames; ++f) {
+      Status status = encoder.value()->PushFrame(animation.frames[f].data(), animation.times[f]);
+      if (!status.ok()) return status;
+    }
+    Status status = encoder.value()->Finish();
+    if (!status.ok()) return status;
+    out->buffers.push_back(sink.TakeBytes());
+    return Status::Ok();
+  }
+
+  Status Decode(const DecodeShape& shape, const Encoded& in, float* xyz) override {
+    if (in.buffers.size() != 1) return Status(StatusCode::kInvalidArgument, "one buffer expected");
+    auto decoder = Decoder::OpenBuffer(in.buffers[0]);
+    if (!decoder.ok()) return decoder.status();
+    const FileInfo& info = decoder.value()->info();
+    if (info.num_vertices != shape.num_vertices || info.num_frames != shape.num_frames)
+      return Status(StatusCode::kCorruptData, "decoded stream has " +
+                                                  std::to_string(info.num_vertices) + " vertices, " +
+                                                  std::to_string(info.num_frames) + " frames");
+    const size_t frame_size = size_t(3) * shape.num_vertices;
+    for (uint32_t f = 0; f < shape.num_frames; ++f) {
+      Status status = decoder.value()->DecodeFrame(f, xyz + f * frame_size);
+      if (!status.ok()) return status;
+    }
+    return Status::Ok();
+  }
+
+ private:
+  Predictor predictor_;
+  int bits_;
+  EncoderOptions options_;
+};
+
+}  // namespace
+
+std::unique_ptr<Codec> MakeDynapackCodec(Predictor predictor, int bits,
+                                         const Bounds& sequence_bounds) {
+  return std::make_unique<DynapackCodec>(predictor, bits, sequence_bounds);
+}
+
+}  // namespace dynapack::bench

@@ -1,0 +1,136 @@
+/**
+ * @class vtkDynapackWriter
+ * @brief Writes every time step of a vtkPolyData into one Dynapack file.
+ *
+ * With WriteAllTimeSteps (the default) one Write() runs the upstream pipeline
+ * once per input time step and streams each step into the file, holding no
+ * more frames than the codec needs. Without time steps it writes one frame.
+ *
+ * The points are quantized: MaxError, when > 0, bounds the error on every
+ * coordinate; otherwise QuantizationBits applies to the first frame's
+ * bounding box (a streaming writer cannot see later frames) and the step then
+ * stays fixed for the file. Everything else is kept exactly: the original
+ * cells (polygons of any size, vertices, lines, strips), point, cell and
+ * field data arrays of every step, the points' float or double type.
+ *
+ * Connectivity that changes between steps is refused with an error naming the
+ * step; the file is written beside its final name and only replaces it once
+ * complete, so a failed write never leaves a partial file in place of a good
+ * one.
+ *
+ * Under MPI (a global controller with several processes) each process asks
+ * for its piece, the pieces are gathered on process 0, which writes the
+ * file; every process runs the same time loop and stops when any fails.
+ */
+#ifndef vtkDynapackWriter_h
+#define vtkDynapackWriter_h
+
+#include "DynapackIOWriterModule.h"  // for export macro
+#include "vtkSmartPointer.h"  // for vtkSmartPointer
+#include "vtkWriter.h"
+
+class vtkPolyData;
+
+class DYNAPACKIOWRITER_EXPORT vtkDynapackWriter : public vtkWriter
+{
+public:
+  static vtkDynapackWriter* New();
+  vtkTypeMacro(vtkDynapackWriter, vtkWriter);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  /// Values of Predictor, as in dynapack::Predictor.
+  enum PredictorType
+  {
+    SPACE = 0,   // parallelogram in the same frame
+    TIME = 1,    // the vertex's position in the previous frame
+    ELP = 2,     // extended Lorenzo: exact for translations
+    REPLICA = 3  // exact for rigid motions with uniform scaling
+  };
+
+  ///@{
+  vtkSetFilePathMacro(FileName);
+  vtkGetFilePathMacro(FileName);
+  ///@}
+
+  ///@{
+  /// The space-time predictor (default ELP).
+  vtkSetClampMacro(Predictor, int, SPACE, REPLICA);
+  vtkGetMacro(Predictor, int);
+  ///@}
+
+  ///@{
+  /// Bits per coordinate over the first frame's largest extent (default 12).
+  vtkSetClampMacro(QuantizationBits, int, 1, 30);
+  vtkGetMacro(QuantizationBits, int);
+  ///@}
+
+  ///@{
+  /// The bound on every coordinate's error; wins over QuantizationBits when
+  /// > 0 (default 0: use the bits).
+  vtkSetClampMacro(MaxError, double, 0.0, VTK_DOUBLE_MAX);
+  vtkGetMacro(MaxError, double);
+  ///@}
+
+  ///@{
+  /// Every KeyframeInterval-th frame is coded alone, so a jump decodes at
+  /// most that many frames (default 0: only the first frame).
+  vtkSetClampMacro(KeyframeInterval, int, 0, VTK_INT_MAX);
+  vtkGetMacro(KeyframeInterval, int);
+  ///@}
+
+  ///@{
+  /// Write every input time step into the file (default on).
+  vtkSetMacro(WriteAllTimeSteps, vtkTypeBool);
+  vtkGetMacro(WriteAllTimeSteps, vtkTypeBool);
+  vtkBooleanMacro(WriteAllTimeSteps, vtkTypeBool);
+  ///@}
+
+  /// The input time steps seen by the last RequestInformation.
+  vtkGetMacro(NumberOfTimeSteps, int);
+
+  /// Size of the last file written, 0 when the last write failed.
+  vtkGetMacro(FileSize, vtkTypeUInt64);
+
+protected:
+  vtkDynapackWriter();
+  ~vtkDynapackWriter() override;
+
+  int FillInputPortInformation(int port, vtkInformation* info) override;
+  // vtkWriter dispatches only REQUEST_DATA; the time loop needs the other two.
+  vtkTypeBool ProcessRequest(vtkInformation* request, vtkInformationVector** inputVector,
+    vtkInformationVector* outputVector) override;
+  virtual int RequestInformation(vtkInformation*, vtkInformationVector**, vtkInformationVector*);
+  virtual int RequestUpdateExtent(vtkInformation*, vtkInformationVector**, vtkInformationVector*);
+  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+
+  /// Appends the current input (one time step) to the file being written,
+  /// opening it at the first step.
+  void WriteData() override;
+
+private:
+  vtkDynapackWriter(const vtkDynapackWriter&) = delete;
+  void operator=(const vtkDynapackWriter&) = delete;
+
+  // The whole data set on process 0 (the input itself when serial), nullptr
+  // elsewhere.
+  vtkSmartPointer<vtkPolyData> GatherPieces(vtkPolyData* input);
+  bool OpenFile(vtkPolyData* input);
+  bool AppendFrame(vtkPolyData* input, double time);
+  // Drops the file being written; the temporary file goes with it.
+  void Abandon();
+
+  char* FileName = nullptr;
+  int Predictor = ELP;
+  int QuantizationBits = 12;
+  double MaxError = 0;
+  int KeyframeInterval = 0;
+  vtkTypeBool WriteAllTimeSteps = 1;
+  int NumberOfTimeSteps = 0;
+  int CurrentTimeIndex = 0;
+  vtkTypeUInt64 FileSize = 0;
+
+  struct vtkInternals;
+  vtkInternals* Internals;
+};
+
+#endif
