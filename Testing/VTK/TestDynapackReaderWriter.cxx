@@ -41,19 +41,11 @@
 #include <string>
 #include <vector>
 
+#include "TestCheck.h"
+
 namespace
 {
-int Failures = 0;
-
-#define CHECK(condition, message)                                                                  \
-  do                                                                                               \
-  {                                                                                                \
-    if (!(condition))                                                                              \
-    {                                                                                              \
-      std::cerr << __FILE__ << ":" << __LINE__ << ": FAILED " #condition ": " << message << "\n"; \
-      ++Failures;                                                                                  \
-    }                                                                                              \
-  } while (false)
+using dynapack_test::Failures;
 
 constexpr int Columns = 10;
 constexpr int Rows = 9;

@@ -23,19 +23,11 @@
 #include <string>
 #include <vector>
 
+#include "TestCheck.h"
+
 namespace
 {
-int Failures = 0;
-
-#define CHECK(condition, message)                                                                  \
-  do                                                                                               \
-  {                                                                                                \
-    if (!(condition))                                                                              \
-    {                                                                                              \
-      std::cerr << __FILE__ << ":" << __LINE__ << ": FAILED " #condition ": " << message << "\n"; \
-      ++Failures;                                                                                  \
-    }                                                                                              \
-  } while (false)
+using dynapack_test::Failures;
 
 // Two triangles and a quad on five points, as in a tiny mesh.
 const std::vector<double> Xyz = { 0, 0, 0, 1, 0, 0.1, 1, 1, 0.2, 0, 1, 1.0 / 3, 2, 0.5, 0.7 };
