@@ -166,29 +166,89 @@ Result<FrameChunk> FrameChunk::Parse(const std::vector<uint8_t>& payload) {
     stream.size = size;
   }
   if (r.failed() || r.remaining() != 0) return Corrupt("frame chunk sizes do not add up");
+  if (f.flags & format::kFrameFlagCopy) {
+    if (f.streams.size() != 1 || f.streams[0].size != 4) return Corrupt("copy frame malformed");
+    ByteReader source(f.streams[0].data, 4);
+    source.U32(&f.copy_of);
+    if (f.copy_of >= f.index) return Corrupt("copy frame repeats a later frame");
+  }
   return f;
 }
 
-std::vector<uint8_t> SerializeIndex(const std::vector<IndexEntry>& entries) {
+namespace {
+constexpr uint8_t kTimesExplicit = 0, kTimesEven = 1;
+
+// True when every time is t0 + i * dt, bit for bit.
+bool EvenlySpaced(const std::vector<IndexEntry>& e) {
+  if (e.size() < 2) return false;
+  const double t0 = e[0].time, dt = e[1].time - e[0].time;
+  for (size_t i = 0; i < e.size(); ++i)
+    if (t0 + double(i) * dt != e[i].time) return false;
+  return true;
+}
+}  // namespace
+
+std::vector<uint8_t> SerializeIndex(const std::vector<IndexEntry>& entries, uint64_t end) {
   std::vector<uint8_t> out;
   ByteWriter w(&out);
   w.U32(uint32_t(entries.size()));
-  for (const IndexEntry& e : entries) {
-    w.F64(e.time);
-    w.U64(e.offset);
+  if (EvenlySpaced(entries)) {
+    w.U8(kTimesEven);
+    w.F64(entries[0].time);
+    w.F64(entries[1].time - entries[0].time);
+  } else {
+    w.U8(kTimesExplicit);
+    for (const IndexEntry& e : entries) w.F64(e.time);
+  }
+  for (size_t i = 0; i < entries.size(); ++i)
+    w.VarU64((i + 1 < entries.size() ? entries[i + 1].offset : end) - entries[i].offset);
+  uint32_t copies = 0;
+  for (const IndexEntry& e : entries) copies += e.copy_of != format::kNotACopy;
+  w.U32(copies);
+  for (size_t i = 0; i < entries.size(); ++i) {
+    if (entries[i].copy_of == format::kNotACopy) continue;
+    w.VarU64(i);
+    w.VarU64(entries[i].copy_of);
   }
   return out;
 }
 
-Result<std::vector<IndexEntry>> ParseIndex(const std::vector<uint8_t>& payload) {
+Result<std::vector<IndexEntry>> ParseIndex(const std::vector<uint8_t>& payload,
+                                           uint64_t first_frame_offset) {
   ByteReader r(payload.data(), payload.size());
   uint32_t count = 0;
-  if (!r.U32(&count) || uint64_t(count) * 16 != r.remaining()) return Corrupt("index size mismatch");
-  std::vector<IndexEntry> entries(count);
-  for (IndexEntry& e : entries) {
-    r.F64(&e.time);
-    r.U64(&e.offset);
+  uint8_t mode = 0;
+  r.U32(&count);
+  r.U8(&mode);
+  // Each frame takes at least one byte of length here: bound before sizing.
+  if (r.failed() || count > r.remaining() || mode > kTimesEven) return Corrupt("index malformed");
+  std::vector<IndexEntry> entries(count, IndexEntry{0, 0, format::kNotACopy});
+  if (mode == kTimesEven) {
+    double t0 = 0, dt = 0;
+    r.F64(&t0);
+    r.F64(&dt);
+    for (uint32_t i = 0; i < count; ++i) entries[i].time = t0 + double(i) * dt;
+  } else {
+    for (IndexEntry& e : entries) r.F64(&e.time);
   }
+  uint64_t offset = first_frame_offset;
+  for (IndexEntry& e : entries) {
+    uint64_t length = 0;
+    r.VarU64(&length);
+    e.offset = offset;
+    offset += length;
+  }
+  uint32_t copies = 0;
+  r.U32(&copies);
+  if (r.failed() || copies > count) return Corrupt("index malformed");
+  for (uint32_t c = 0; c < copies; ++c) {
+    uint64_t frame = 0, source = 0;
+    r.VarU64(&frame);
+    r.VarU64(&source);
+    if (r.failed() || frame >= count || source >= frame) return Corrupt("index copy malformed");
+    entries[frame].copy_of = uint32_t(source);
+  }
+  if (r.failed() || r.remaining() != 0) return Corrupt("index size mismatch");
   return entries;
 }
 

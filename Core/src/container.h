@@ -55,6 +55,7 @@ struct FrameChunk {
   uint8_t flags = 0;
   ByteSpan extra;
   std::vector<ByteSpan> streams;  // the frame codec's, in its order
+  uint32_t copy_of = 0xffffffffu;  // with kFrameFlagCopy: the repeated frame
 
   static std::vector<uint8_t> Serialize(uint32_t index, double time, uint8_t flags,
                                         const std::vector<uint8_t>& extra,
@@ -64,10 +65,15 @@ struct FrameChunk {
 
 struct IndexEntry {
   double time;
-  uint64_t offset;  // of the FRAM chunk's first byte
+  uint64_t offset;   // of the FRAM chunk's first byte
+  uint32_t copy_of;  // format::kNotACopy, or the frame this one repeats
 };
-std::vector<uint8_t> SerializeIndex(const std::vector<IndexEntry>& entries);
-Result<std::vector<IndexEntry>> ParseIndex(const std::vector<uint8_t>& payload);
+// The INDX payload, compact: times (two numbers when they are evenly
+// spaced), chunk lengths as varints (frames are contiguous from the first),
+// and the copies only. `end` is the offset just past the last frame.
+std::vector<uint8_t> SerializeIndex(const std::vector<IndexEntry>& entries, uint64_t end);
+Result<std::vector<IndexEntry>> ParseIndex(const std::vector<uint8_t>& payload,
+                                           uint64_t first_frame_offset);
 
 std::vector<uint8_t> Preamble();
 // Checks magic and major version; gives the minor version.

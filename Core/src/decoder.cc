@@ -19,6 +19,7 @@ struct Decoder::Impl {
   Quantizer quantizer;
   std::vector<ChunkRef> frames;
   std::vector<double> times;
+  std::vector<uint32_t> copy_of;  // per frame: format::kNotACopy or its source
   std::map<uint32_t, std::vector<uint8_t>> extra_chunks;
   std::unique_ptr<FrameCodec> codec;
   std::vector<int32_t> current, previous;
@@ -121,7 +122,7 @@ struct Decoder::Impl {
     if (!c.ok() || c.value().tag != format::kTagIndex ||
         !ReadChunkPayload(*source, c.value(), &bytes).ok())
       return false;
-    Result<std::vector<IndexEntry>> entries = ParseIndex(bytes);
+    Result<std::vector<IndexEntry>> entries = ParseIndex(bytes, first_frame_offset);
     if (!entries.ok()) return false;
     std::vector<ChunkRef> refs;
     uint64_t expected = first_frame_offset;
@@ -133,9 +134,15 @@ struct Decoder::Impl {
       refs.push_back(f.value());
       expected = f.value().end();
       if (!times.empty() && !(e.time > times.back())) return false;
+      if (!ValidCopy(e.copy_of, uint32_t(times.size()))) return false;
       times.push_back(e.time);
+      copy_of.push_back(e.copy_of);
     }
-    if (expected != *at) return false;
+    if (expected != *at) {
+      times.clear();
+      copy_of.clear();
+      return false;
+    }
     frames = std::move(refs);
     info.complete = true;
     return true;
@@ -146,6 +153,7 @@ struct Decoder::Impl {
   void RecoverFrames(uint64_t offset) {
     frames.clear();
     times.clear();
+    copy_of.clear();
     std::vector<uint8_t> bytes;
     while (offset < source->size()) {
       Result<ChunkRef> c = ReadChunkHeader(*source, offset);
@@ -154,11 +162,25 @@ struct Decoder::Impl {
       Result<FrameChunk> f = FrameChunk::Parse(bytes);
       if (!f.ok() || f.value().index != frames.size()) break;
       if (!times.empty() && !(f.value().time > times.back())) break;
+      if (!ValidCopy(f.value().copy_of, uint32_t(times.size()))) break;
       frames.push_back(c.value());
       times.push_back(f.value().time);
+      copy_of.push_back(f.value().copy_of);
       offset = c.value().end();
     }
     info.complete = false;
+  }
+
+  // A copy repeats an earlier frame that is itself coded, and never stands
+  // in for a keyframe.
+  bool ValidCopy(uint32_t source, uint32_t frame) const {
+    if (source == format::kNotACopy) return true;
+    return source < frame && copy_of[source] == format::kNotACopy && !header.IsKeyframe(frame);
+  }
+  bool IsCopy(uint32_t frame) const { return copy_of[frame] != format::kNotACopy; }
+  // Keyframes and frames right after a copy start with fresh models.
+  bool Fresh(uint32_t frame) const {
+    return header.IsKeyframe(frame) || (frame > 0 && IsCopy(frame - 1));
   }
 
   Result<FrameChunk> LoadFrame(uint32_t frame) {
@@ -167,7 +189,8 @@ struct Decoder::Impl {
     Result<FrameChunk> f = FrameChunk::Parse(payload);
     if (!f.ok()) return f.status();
     const bool keyframe = (f.value().flags & format::kFrameFlagKeyframe) != 0;
-    if (f.value().index != frame || keyframe != header.IsKeyframe(frame))
+    if (f.value().index != frame || keyframe != header.IsKeyframe(frame) ||
+        f.value().copy_of != copy_of[frame])
       return Status(StatusCode::kCorruptData, "frame " + std::to_string(frame) + " is out of place");
     return f;
   }
@@ -183,18 +206,31 @@ struct Decoder::Impl {
     return true;
   }
 
-  // Brings `current` to `frame`, from the nearest keyframe or from the
-  // frame held when that is on the way.
-  Status Seek(uint32_t frame) {
+  // Brings `current` to `frame`: a copy brings its source; a coded frame is
+  // decoded from the nearest fresh start (a keyframe, or the frame after a
+  // copy, whose values the copy's source gives), or on from the frame held
+  // when that is on the way.
+  Status Seek(uint32_t frame, int depth = 0) {
     if (frame >= frames.size())
       return Status(StatusCode::kOutOfRange, "frame " + std::to_string(frame) + " of " +
                                                  std::to_string(frames.size()));
     if (current_frame == frame) return Status::Ok();
-    const uint32_t interval = header.keyframe_interval;
-    const uint32_t keyframe = interval ? frame - frame % interval : 0;
-    uint32_t start = keyframe;
-    if (current_frame >= int64_t(keyframe) && current_frame < int64_t(frame))
+    if (depth > format::kMaxCopyDepth)
+      return Status(StatusCode::kCorruptData, "copy frames nest too deep");
+    if (IsCopy(frame)) {
+      Status s = Seek(copy_of[frame], depth + 1);
+      if (s.ok()) current_frame = frame;
+      return s;
+    }
+    uint32_t restart = frame;
+    while (!Fresh(restart)) --restart;  // frame 0 is a keyframe
+    uint32_t start = restart;
+    if (current_frame >= int64_t(restart) && current_frame < int64_t(frame)) {
       start = uint32_t(current_frame + 1);
+    } else if (!header.IsKeyframe(restart)) {
+      Status s = Seek(restart - 1, depth + 1);  // the copy before: its values
+      if (!s.ok()) return s;
+    }
     for (uint32_t g = start; g <= frame; ++g) {
       Result<FrameChunk> f = LoadFrame(g);
       Status s = f.status();
@@ -212,7 +248,8 @@ struct Decoder::Impl {
             data[k] = c.streams[k].data;
             sizes[k] = c.streams[k].size;
           }
-          s = codec->Decode(data, sizes, previous.data(), header.IsKeyframe(g), current.data());
+          s = codec->Decode(data, sizes, previous.data(), header.IsKeyframe(g), Fresh(g),
+                            current.data());
         }
         ++frames_decoded;
       }

@@ -1,6 +1,7 @@
 #include <cmath>
 #include <new>
 #include <string>
+#include <unordered_map>
 
 #include "bytes.h"
 #include "connectivity_codec.h"
@@ -10,6 +11,28 @@
 #include "quantizer.h"
 
 namespace dynapack {
+namespace {
+
+struct Fingerprint {
+  uint64_t a, b;
+  bool operator==(const Fingerprint& o) const { return a == o.a && b == o.b; }
+};
+struct FingerprintHash {
+  size_t operator()(const Fingerprint& f) const { return size_t(f.a); }
+};
+
+Fingerprint FingerprintOf(const std::vector<int32_t>& q) {
+  uint64_t a = 0x9e3779b97f4a7c15ull, b = 0xc2b2ae3d27d4eb4full;
+  for (int32_t v : q) {
+    const uint64_t x = uint32_t(v);
+    a = (a ^ x) * 0x100000001b3ull;
+    b = (b + x) * 0xff51afd7ed558ccdull;
+    b ^= b >> 29;
+  }
+  return {a ^ (a >> 31), b};
+}
+
+}  // namespace
 
 struct Encoder::Impl {
   Sink* sink = nullptr;
@@ -22,6 +45,12 @@ struct Encoder::Impl {
   std::unique_ptr<FrameCodec> codec;
   std::vector<int32_t> current, previous;  // the two frames held
   std::vector<IndexEntry> index;
+  // Fingerprints of the coded frames' quantized positions, to find exact
+  // repeats (looped animations, still scenes): two independent 64-bit
+  // hashes, 16 bytes a distinct frame, as the index itself grows.
+  std::unordered_map<Fingerprint, uint32_t, FingerprintHash> coded_frames;
+  bool previous_was_copy = false;
+  Fingerprint previous_fingerprint{0, 0};
   uint64_t bytes_written = 0;
   bool header_written = false, finished = false;
   Status failure;  // sticky: after an error the encoder refuses more work
@@ -78,16 +107,30 @@ struct Encoder::Impl {
     }
     if (!header_written && !(s = WriteHeader()).ok()) return failure = s;
     const bool keyframe = FileHeader::IsKeyframe(frame, options.keyframe_interval);
-    const std::vector<std::vector<uint8_t>> streams =
-        codec->Encode(current.data(), previous.data(), keyframe);
+    const Fingerprint fingerprint = FingerprintOf(current);
+    // A repeat of the frame just before is cheap to code (zero residuals, the
+    // models keep learning); a copy pays off for older repeats (loops).
+    const bool still = frame > 0 && fingerprint == previous_fingerprint;
+    const auto repeat = keyframe || still ? coded_frames.end() : coded_frames.find(fingerprint);
+    const uint32_t copy_of = repeat == coded_frames.end() ? format::kNotACopy : repeat->second;
+    std::vector<std::vector<uint8_t>> streams;
+    uint8_t flags = keyframe ? format::kFrameFlagKeyframe : 0;
+    if (copy_of != format::kNotACopy) {
+      // An exact repeat: name the frame, code nothing.
+      streams.emplace_back(4);
+      for (int k = 0; k < 4; ++k) streams[0][k] = uint8_t(copy_of >> (8 * k));
+      flags |= format::kFrameFlagCopy;
+    } else {
+      streams = codec->Encode(current.data(), previous.data(), keyframe, previous_was_copy);
+      coded_frames.emplace(fingerprint, frame);
+    }
     std::vector<uint8_t> chunk;
-    AppendChunk(format::kTagFrame,
-                FrameChunk::Serialize(frame, time, keyframe ? format::kFrameFlagKeyframe : 0, extra,
-                                      streams),
-                &chunk);
+    AppendChunk(format::kTagFrame, FrameChunk::Serialize(frame, time, flags, extra, streams), &chunk);
     const uint64_t offset = bytes_written;
     if (!(s = Emit(chunk)).ok() || !(s = sink->Flush()).ok()) return failure = s;
-    index.push_back({time, offset});
+    previous_was_copy = copy_of != format::kNotACopy;
+    previous_fingerprint = fingerprint;
+    index.push_back({time, offset, copy_of});
     return Status::Ok();
   }
 };
@@ -155,7 +198,7 @@ Status Encoder::Finish() {
     return d.failure = Status(StatusCode::kInvalidArgument, "no frames were pushed");
   std::vector<uint8_t> tail;
   const uint64_t index_offset = d.bytes_written;
-  AppendChunk(format::kTagIndex, SerializeIndex(d.index), &tail);
+  AppendChunk(format::kTagIndex, SerializeIndex(d.index, index_offset), &tail);
   const std::vector<uint8_t> trailer = TrailerChunk(index_offset);
   tail.insert(tail.end(), trailer.begin(), trailer.end());
   Status s = d.Emit(tail);

@@ -38,6 +38,13 @@ constexpr uint32_t kKnownRequiredFeatures = 0;
 
 // FRAM.flags
 constexpr uint8_t kFrameFlagKeyframe = 1;
+// The frame's quantized positions equal an earlier coded frame's: its one
+// stream holds that frame's index (u32). The next frame starts fresh models.
+constexpr uint8_t kFrameFlagCopy = 2;
+constexpr uint32_t kNotACopy = 0xffffffffu;
+// How many copies deep a seek may follow (a copy's source may sit after
+// another copy): a bound against hostile files, far above real ones.
+constexpr int kMaxCopyDepth = 256;
 
 // Limits that keep a hostile file from asking for absurd allocations.
 constexpr uint32_t kMaxVertices = 1u << 28;

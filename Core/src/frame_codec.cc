@@ -90,8 +90,8 @@ bool FrameCodec::Dispatch(Predictor p, Coder* coder, Bits* bits, int32_t* cur,
 }
 
 std::vector<std::vector<uint8_t>> FrameCodec::Encode(const int32_t* cur, const int32_t* prev,
-                                                     bool keyframe) {
-  if (keyframe) Reset();
+                                                     bool keyframe, bool fresh) {
+  if (keyframe || fresh) Reset();
   RangeEncoder coders[3];
   BitWriter bits[3];
   Dispatch<true>(keyframe ? Predictor::kSpace : predictor_, coders, bits,
@@ -103,8 +103,8 @@ std::vector<std::vector<uint8_t>> FrameCodec::Encode(const int32_t* cur, const i
 }
 
 Status FrameCodec::Decode(const uint8_t* const* streams, const size_t* sizes, const int32_t* prev,
-                          bool keyframe, int32_t* cur) {
-  if (keyframe) Reset();
+                          bool keyframe, bool fresh, int32_t* cur) {
+  if (keyframe || fresh) Reset();
   RangeDecoder coders[3] = {{streams[0], sizes[0]}, {streams[1], sizes[1]}, {streams[2], sizes[2]}};
   std::vector<uint8_t> padded[3];
   for (int k = 0; k < 3; ++k) padded[k] = BitReader::PaddedCopy(streams[3 + k], sizes[3 + k]);

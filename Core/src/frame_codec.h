@@ -32,11 +32,13 @@ class FrameCodec {
   void Reset();
 
   // cur, prev: quantized positions in coding order. prev is ignored at
-  // keyframes, which are coded space-only.
-  std::vector<std::vector<uint8_t>> Encode(const int32_t* cur, const int32_t* prev, bool keyframe);
+  // keyframes, which are coded space-only. Keyframes, and frames after a
+  // copy frame, start with fresh models (`fresh`).
+  std::vector<std::vector<uint8_t>> Encode(const int32_t* cur, const int32_t* prev, bool keyframe,
+                                           bool fresh);
   // streams: kStreamsPerFrame spans, as Encode gave them.
   Status Decode(const uint8_t* const* streams, const size_t* sizes, const int32_t* prev,
-                bool keyframe, int32_t* cur);
+                bool keyframe, bool fresh, int32_t* cur);
 
   static constexpr int kClassBuckets = 6;     // previous frame's class, capped
   static constexpr int kNeighbourBuckets = 5;  // neighbours' class, capped

@@ -98,6 +98,38 @@ TEST(Codec, SeekOrderDoesNotChangeTheFrames) {
   }
 }
 
+TEST(Codec, ExactRepeatsAreStoredAsCopiesAndDecodeInAnyOrder) {
+  const testing::TestMesh m = testing::SphereLike(5);
+  // A 12-frame cycle played three times, then a new frame: a looped clip.
+  const auto cycle = testing::Wobble(m.positions, 12, 4);
+  std::vector<std::vector<double>> frames;
+  for (int loop = 0; loop < 3; ++loop) frames.insert(frames.end(), cycle.begin(), cycle.end());
+  frames.push_back(testing::Wobble(m.positions, 13, 4).back());
+  for (uint32_t keyframes : {0u, 5u}) {
+    EncoderOptions options;
+    options.keyframe_interval = keyframes;
+    const std::vector<uint8_t> looped = EncodeFrames(m.mesh, frames, options);
+    const std::vector<uint8_t> once =
+        EncodeFrames(m.mesh, std::vector<std::vector<double>>(frames.begin(), frames.begin() + 12), options);
+    // The replays cost some 40 bytes a frame (keyframes among them are coded,
+    // and the new last frame starts with fresh models).
+    EXPECT_LT(looped.size(), once.size() * (keyframes ? 1.9 : 1.4)) << keyframes;
+    Result<std::unique_ptr<Decoder>> d = Decoder::OpenBuffer(looped);
+    ASSERT_TRUE(d.ok());
+    std::vector<double> out(3 * m.mesh.num_vertices);
+    std::vector<uint32_t> order(frames.size());
+    for (uint32_t f = 0; f < order.size(); ++f) order[f] = f;
+    std::shuffle(order.begin(), order.end(), std::mt19937(keyframes + 1));
+    for (int pass = 0; pass < 2; ++pass) {
+      for (uint32_t f : order) {
+        ASSERT_TRUE(d.value()->DecodeFrame(f, out.data()).ok()) << f;
+        EXPECT_LE(MaxError(out, frames[f]), d.value()->info().max_error * (1 + 1e-9)) << "frame " << f;
+      }
+      std::sort(order.begin(), order.end());  // then in order
+    }
+  }
+}
+
 TEST(Codec, OpeningReadsMetadataWithoutDecodingFrames) {
   const testing::TestMesh m = testing::Grid(6, 6);
   std::vector<uint8_t> bytes = EncodeFrames(m.mesh, testing::Translate(m.positions, 20), {});
