@@ -24,6 +24,10 @@ struct Decoder::Impl {
   std::unique_ptr<FrameCodec> codec;
   std::vector<int32_t> current, previous;
   int64_t current_frame = -1;  // which frame `current` holds
+  // The coded frame the models and `current` belong to: current_frame, or
+  // the source when current_frame is a copy. Playing a looped clip on from
+  // a copy continues from there instead of from the keyframe.
+  int64_t state_frame = -1;
   uint64_t frames_decoded = 0;
   std::vector<uint8_t> payload;  // reused between frames
   std::vector<uint8_t> connectivity_bytes;  // until decoded, at the end of Open
@@ -225,8 +229,8 @@ struct Decoder::Impl {
     uint32_t restart = frame;
     while (!Fresh(restart)) --restart;  // frame 0 is a keyframe
     uint32_t start = restart;
-    if (current_frame >= int64_t(restart) && current_frame < int64_t(frame)) {
-      start = uint32_t(current_frame + 1);
+    if (state_frame >= int64_t(restart) && state_frame < int64_t(frame)) {
+      start = uint32_t(state_frame + 1);
     } else if (!header.IsKeyframe(restart)) {
       Status s = Seek(restart - 1, depth + 1);  // the copy before: its values
       if (!s.ok()) return s;
@@ -254,10 +258,10 @@ struct Decoder::Impl {
         ++frames_decoded;
       }
       if (!s.ok()) {
-        current_frame = -1;
+        current_frame = state_frame = -1;
         return Status(s.code(), "frame " + std::to_string(g) + ": " + s.message());
       }
-      current_frame = g;
+      current_frame = state_frame = g;
     }
     return Status::Ok();
   }

@@ -117,6 +117,13 @@ TEST(Codec, ExactRepeatsAreStoredAsCopiesAndDecodeInAnyOrder) {
     Result<std::unique_ptr<Decoder>> d = Decoder::OpenBuffer(looped);
     ASSERT_TRUE(d.ok());
     std::vector<double> out(3 * m.mesh.num_vertices);
+    {
+      // Playing the loop in order decodes each source again once, no more.
+      Result<std::unique_ptr<Decoder>> player = Decoder::OpenBuffer(looped);
+      ASSERT_TRUE(player.ok());
+      for (uint32_t f = 0; f < frames.size(); ++f) ASSERT_TRUE(player.value()->DecodeFrame(f, out.data()).ok());
+      EXPECT_LE(player.value()->frames_decoded(), 2 * frames.size());
+    }
     std::vector<uint32_t> order(frames.size());
     for (uint32_t f = 0; f < order.size(); ++f) order[f] = f;
     std::shuffle(order.begin(), order.end(), std::mt19937(keyframes + 1));
