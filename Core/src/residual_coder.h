@@ -39,6 +39,28 @@ constexpr int kMaxGammaBits = 64;
 inline int BitLength(uint64_t x) { return x ? 64 - __builtin_clzll(x) : 0; }
 
 // Encodes magnitude m; returns its class (callers use it as context).
+// The class of magnitude m >= 3 (see the table above).
+inline int ClassOf(uint64_t m) {
+  const int length = BitLength(m - 1);
+  return length + 1 < kEscapeClass ? length + 1 : kEscapeClass;
+}
+
+// The raw bits after class cls >= 3 of magnitude m: its low bits, or for the
+// escape an Elias-gamma code of the excess.
+inline void PutClassBits(BitWriter& bits, uint64_t m, int cls) {
+  const uint64_t t = m - 1;
+  if (cls < kEscapeClass) {
+    bits.Put(t - (uint64_t(1) << (cls - 2)), cls - 2);
+    return;
+  }
+  const uint64_t x = t - kEscapeBase + 1;  // >= 1
+  const int n = BitLength(x);
+  bits.Put(uint64_t(n - 1), 6);
+  const uint64_t low = x - (uint64_t(1) << (n - 1));
+  bits.Put(low & 0x7fffffffu, std::min(n - 1, 31));
+  if (n - 1 > 31) bits.Put(low >> 31, n - 1 - 31);
+}
+
 inline void EncodeClass(RangeEncoder& rc, ClassModel& model, int cls) {
   if (cls < kLargerClass) {
     rc.Encode(model.low, cls);
@@ -53,25 +75,10 @@ inline int EncodeMagnitude(RangeEncoder& rc, BitWriter& bits, ClassModel& model,
     EncodeClass(rc, model, int(m));
     return int(m);
   }
-  const uint64_t t = m - 1;
-  const int length = BitLength(t);
-  if (length + 1 < kEscapeClass) {
-    EncodeClass(rc, model, length + 1);
-    bits.Put(t - (uint64_t(1) << (length - 1)), length - 1);
-    return length + 1;
-  }
-  EncodeClass(rc, model, kEscapeClass);
-  const uint64_t x = t - kEscapeBase + 1;  // >= 1
-  const int n = BitLength(x);
-  bits.Put(uint64_t(n - 1), 6);
-  const uint64_t low = x - (uint64_t(1) << (n - 1));
-  if (n - 1 > 32) {
-    bits.Put(low & 0xffffffffu, 32);
-    bits.Put(low >> 32, n - 1 - 32);
-  } else {
-    bits.Put(low, n - 1);
-  }
-  return kEscapeClass;
+  const int cls = ClassOf(m);
+  EncodeClass(rc, model, cls);
+  PutClassBits(bits, m, cls);
+  return cls;
 }
 
 // Per class below the escape: the smallest magnitude and the raw bits after it.
@@ -145,24 +152,9 @@ inline int EncodeResidual(RangeEncoder& rc, BitWriter& bits, ResidualModel& mode
     return kClass[m];
   }
   rc.Encode(model.low, kLowLarger);
-  const uint64_t t = m - 1;
-  const int length = BitLength(t);
-  const int cls = length + 1 < kEscapeClass ? length + 1 : kEscapeClass;
+  const int cls = ClassOf(m);
   rc.Encode(model.high, cls - kFirstHighClass);
-  if (cls < kEscapeClass) {
-    bits.Put(t - (uint64_t(1) << (length - 1)), length - 1);
-  } else {
-    const uint64_t x = t - kEscapeBase + 1;
-    const int n = BitLength(x);
-    bits.Put(uint64_t(n - 1), 6);
-    const uint64_t low = x - (uint64_t(1) << (n - 1));
-    if (n - 1 > 31) {
-      bits.Put(low & 0x7fffffffu, 31);
-      bits.Put(low >> 31, n - 1 - 31);
-    } else {
-      bits.Put(low, n - 1);
-    }
-  }
+  PutClassBits(bits, m, cls);
   bits.Put(uint64_t(negative), 1);
   return cls;
 }
