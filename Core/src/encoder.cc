@@ -48,8 +48,16 @@ struct Encoder::Impl {
   // Fingerprints of the coded frames' quantized positions, to find exact
   // repeats (looped animations, still scenes): two independent 64-bit
   // hashes, 16 bytes a distinct frame, as the index itself grows.
-  std::unordered_map<Fingerprint, uint32_t, FingerprintHash> coded_frames;
+  // Per fingerprint: the coded frame and the fresh start it decodes from.
+  struct CodedFrame {
+    uint32_t frame, restart;
+  };
+  std::unordered_map<Fingerprint, CodedFrame, FingerprintHash> coded_frames;
   bool previous_was_copy = false;
+  uint32_t restart = 0;  // the last fresh start (keyframe or frame after a copy)
+  // The coded frame a player reading in order holds the models of: a copy
+  // is worth it only when it costs that player at most two frame decodes.
+  int64_t player_state = -1;
   Fingerprint previous_fingerprint{0, 0};
   uint64_t bytes_written = 0;
   bool header_written = false, finished = false;
@@ -112,7 +120,13 @@ struct Encoder::Impl {
     // models keep learning); a copy pays off for older repeats (loops).
     const bool still = frame > 0 && fingerprint == previous_fingerprint;
     const auto repeat = keyframe || still ? coded_frames.end() : coded_frames.find(fingerprint);
-    const uint32_t copy_of = repeat == coded_frames.end() ? format::kNotACopy : repeat->second;
+    uint32_t copy_of = format::kNotACopy;
+    if (repeat != coded_frames.end()) {
+      const CodedFrame& source = repeat->second;
+      const bool on_the_way = player_state >= source.restart && player_state < source.frame;
+      const int64_t decodes = on_the_way ? source.frame - player_state : source.frame - source.restart + 1;
+      if (decodes <= 2) copy_of = source.frame;
+    }
     std::vector<std::vector<uint8_t>> streams;
     uint8_t flags = keyframe ? format::kFrameFlagKeyframe : 0;
     if (copy_of != format::kNotACopy) {
@@ -122,7 +136,8 @@ struct Encoder::Impl {
       flags |= format::kFrameFlagCopy;
     } else {
       streams = codec->Encode(current.data(), previous.data(), keyframe, previous_was_copy);
-      coded_frames.emplace(fingerprint, frame);
+      if (keyframe || previous_was_copy) restart = frame;
+      coded_frames.emplace(fingerprint, CodedFrame{frame, restart});
     }
     std::vector<uint8_t> chunk;
     AppendChunk(format::kTagFrame, FrameChunk::Serialize(frame, time, flags, extra, streams), &chunk);
@@ -130,6 +145,7 @@ struct Encoder::Impl {
     if (!(s = Emit(chunk)).ok() || !(s = sink->Flush()).ok()) return failure = s;
     previous_was_copy = copy_of != format::kNotACopy;
     previous_fingerprint = fingerprint;
+    player_state = previous_was_copy ? copy_of : frame;
     index.push_back({time, offset, copy_of});
     return Status::Ok();
   }

@@ -111,9 +111,11 @@ TEST(Codec, ExactRepeatsAreStoredAsCopiesAndDecodeInAnyOrder) {
     const std::vector<uint8_t> looped = EncodeFrames(m.mesh, frames, options);
     const std::vector<uint8_t> once =
         EncodeFrames(m.mesh, std::vector<std::vector<double>>(frames.begin(), frames.begin() + 12), options);
-    // The replays cost some 40 bytes a frame (keyframes among them are coded,
-    // and the new last frame starts with fresh models).
-    EXPECT_LT(looped.size(), once.size() * (keyframes ? 1.9 : 1.4)) << keyframes;
+    // Without keyframes the replays cost some 40 bytes a frame (the new last
+    // frame starts with fresh models). With keyframes, replays are coded
+    // where a copy would cost a player reading in order more than two
+    // decodes, so only the decoding is checked.
+    if (!keyframes) EXPECT_LT(looped.size(), once.size() * 1.4);
     Result<std::unique_ptr<Decoder>> d = Decoder::OpenBuffer(looped);
     ASSERT_TRUE(d.ok());
     std::vector<double> out(3 * m.mesh.num_vertices);
