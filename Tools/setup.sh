@@ -30,12 +30,14 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 options=(-DCMAKE_BUILD_TYPE=Release -DDYNAPACK_BUILD_TESTS=ON)
+# Every option given explicitly, so a build folder reused for another
+# variant does not keep the last one's from its cache.
 if [ "$core_only" = 1 ]; then
-  options+=(-DDYNAPACK_BUILD_BENCH=OFF)
+  options+=(-DDYNAPACK_WITH_PARAVIEW=OFF -DDYNAPACK_WITH_VTK=OFF -DDYNAPACK_BUILD_BENCH=OFF)
 elif [ "${DYNAPACK_VTK_ONLY:-0}" = 1 ]; then
-  options+=(-DDYNAPACK_WITH_VTK=ON -DDYNAPACK_BUILD_BENCH=OFF)
+  options+=(-DDYNAPACK_WITH_PARAVIEW=OFF -DDYNAPACK_WITH_VTK=ON -DDYNAPACK_BUILD_BENCH=OFF)
 else
-  options+=(-DDYNAPACK_WITH_PARAVIEW=ON)
+  options+=(-DDYNAPACK_WITH_PARAVIEW=ON -DDYNAPACK_WITH_VTK=OFF -DDYNAPACK_BUILD_BENCH=ON)
 fi
 cmake -S "$here" -B "$build_dir" "${options[@]}" > "$build_dir.configure.log" 2>&1 ||
   { cat "$build_dir.configure.log"; exit 1; }
