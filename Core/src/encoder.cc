@@ -21,14 +21,17 @@ struct FingerprintHash {
   size_t operator()(const Fingerprint& f) const { return size_t(f.a); }
 };
 
+// Two coordinates a step, in two independent chains.
 Fingerprint FingerprintOf(const std::vector<int32_t>& q) {
   uint64_t a = 0x9e3779b97f4a7c15ull, b = 0xc2b2ae3d27d4eb4full;
-  for (int32_t v : q) {
-    const uint64_t x = uint32_t(v);
+  size_t i = 0;
+  for (; i + 1 < q.size(); i += 2) {
+    const uint64_t x = uint64_t(uint32_t(q[i])) | uint64_t(uint32_t(q[i + 1])) << 32;
     a = (a ^ x) * 0x100000001b3ull;
     b = (b + x) * 0xff51afd7ed558ccdull;
     b ^= b >> 29;
   }
+  if (i < q.size()) a = (a ^ uint32_t(q[i])) * 0x100000001b3ull;
   return {a ^ (a >> 31), b};
 }
 
