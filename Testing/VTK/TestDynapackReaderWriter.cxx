@@ -45,7 +45,6 @@
 
 namespace
 {
-using dynapack_test::Failures;
 
 constexpr int Columns = 10;
 constexpr int Rows = 9;
@@ -572,14 +571,11 @@ void SingleFrame(const std::string& path)
 
 int main(int argc, char* argv[])
 {
-  if (argc != 2)
+  std::string directory;
+  if (!dynapack_test::FreshWorkDirectory(argc, argv, &directory))
   {
-    std::cerr << "usage: " << argv[0] << " WORK_DIRECTORY\n";
     return EXIT_FAILURE;
   }
-  const std::string directory = argv[1];
-  vtksys::SystemTools::RemoveADirectory(directory);
-  vtksys::SystemTools::MakeDirectory(directory);
 
   RoundTrip(directory + "/float.dpk", false, 0, 12);
   RoundTrip(directory + "/double.dpk", true, 0, 10);
@@ -591,11 +587,5 @@ int main(int argc, char* argv[])
   vtksys::SystemTools::MakeDirectory(changing);
   ChangedConnectivity(changing);
 
-  if (Failures)
-  {
-    std::cerr << Failures << " check(s) failed\n";
-    return EXIT_FAILURE;
-  }
-  std::cout << "all checks passed\n";
-  return EXIT_SUCCESS;
+  return dynapack_test::Verdict();
 }

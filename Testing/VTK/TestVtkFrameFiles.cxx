@@ -27,7 +27,6 @@
 
 namespace
 {
-using dynapack_test::Failures;
 
 // Two triangles and a quad on five points, as in a tiny mesh.
 const std::vector<double> Xyz = { 0, 0, 0, 1, 0, 0.1, 1, 1, 0.2, 0, 1, 1.0 / 3, 2, 0.5, 0.7 };
@@ -147,14 +146,11 @@ void PvdListing(const std::string& directory)
 
 int main(int argc, char* argv[])
 {
-  if (argc != 2)
+  std::string directory;
+  if (!dynapack_test::FreshWorkDirectory(argc, argv, &directory))
   {
-    std::cerr << "usage: " << argv[0] << " WORK_DIRECTORY\n";
     return EXIT_FAILURE;
   }
-  const std::string directory = argv[1];
-  vtksys::SystemTools::RemoveADirectory(directory);
-  vtksys::SystemTools::MakeDirectory(directory);
 
   CHECK(dynapack::io::IsVtkFrameFile("a/b.VTP") && dynapack::io::IsVtkFrameFile("x.stl") &&
       dynapack::io::IsVtkFrameFile("x.ply") && !dynapack::io::IsVtkFrameFile("x.obj") &&
@@ -166,11 +162,5 @@ int main(int argc, char* argv[])
   PolygonsAreFanned(directory);
   PvdListing(directory);
 
-  if (Failures)
-  {
-    std::cerr << Failures << " check(s) failed\n";
-    return EXIT_FAILURE;
-  }
-  std::cout << "all checks passed\n";
-  return EXIT_SUCCESS;
+  return dynapack_test::Verdict();
 }
