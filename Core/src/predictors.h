@@ -8,16 +8,10 @@
 #include <cmath>
 #include <cstdint>
 
+#include "rounding.h"
 #include "traversal.h"
 
 namespace dynapack {
-
-// floor() for |x| < 2^62, exact, with no libm call on baseline x86-64 (where
-// std::floor is not an instruction).
-inline int64_t FloorToInt64(double x) {
-  const int64_t t = int64_t(x);  // truncates toward zero
-  return t - (double(t) > x);
-}
 
 // Space only: the parallelogram n + p - o, reduced where neighbours lack.
 inline void PredictSpace(const VertexRecord& r, const int32_t* cur, uint32_t i, int64_t out[3]) {

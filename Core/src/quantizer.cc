@@ -4,7 +4,7 @@
 #include <string>
 
 #include "format.h"
-#include "predictors.h"
+#include "rounding.h"
 
 namespace dynapack {
 

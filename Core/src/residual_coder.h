@@ -33,8 +33,6 @@ struct ClassModel {
 
 
 constexpr uint64_t kEscapeBase = uint64_t(1) << 13;  // t = m - 1 at the escape
-// The escape's Elias-gamma length field has 6 bits: any 64-bit magnitude.
-constexpr int kMaxGammaBits = 64;
 
 inline int BitLength(uint64_t x) { return x ? 64 - __builtin_clzll(x) : 0; }
 

@@ -7,6 +7,7 @@
 #include <dynapack/dynapack.h>
 
 #include <cstdint>
+#include <cstring>
 #include <memory>
 #include <string>
 #include <vector>
@@ -64,6 +65,21 @@ class Codec {
   // the input's vertex order.
   virtual Status Decode(const DecodeShape& shape, const Encoded& in, float* xyz) = 0;
 };
+
+// A codec's small fixed header (plain struct) as one buffer, and back; the
+// read fails on a buffer of another size.
+template <typename Header>
+std::vector<uint8_t> HeaderBuffer(const Header& header) {
+  std::vector<uint8_t> bytes(sizeof header);
+  std::memcpy(bytes.data(), &header, sizeof header);
+  return bytes;
+}
+template <typename Header>
+bool ReadHeader(const std::vector<uint8_t>& bytes, Header* header) {
+  if (bytes.size() != sizeof *header) return false;
+  std::memcpy(header, bytes.data(), sizeof *header);
+  return true;
+}
 
 }  // namespace dynapack::bench
 

@@ -77,18 +77,15 @@ class DeltaCodec : public Codec {
     }
     auto packed = Compress(planes);
     if (!packed.ok()) return packed.status();
-    std::vector<uint8_t> header_bytes(sizeof header);
-    std::memcpy(header_bytes.data(), &header, sizeof header);
-    out->buffers.push_back(std::move(header_bytes));
+    out->buffers.push_back(HeaderBuffer(header));
     out->buffers.push_back(packed.take());
     return Status::Ok();
   }
 
   Status Decode(const DecodeShape& shape, const Encoded& in, float* xyz) override {
-    if (in.buffers.size() != 2 || in.buffers[0].size() != sizeof(DeltaHeader))
-      return Status(StatusCode::kCorruptData, "delta: header missing");
     DeltaHeader header;
-    std::memcpy(&header, in.buffers[0].data(), sizeof header);
+    if (in.buffers.size() != 2 || !ReadHeader(in.buffers[0], &header))
+      return Status(StatusCode::kCorruptData, "delta: header missing");
     if (header.value_bytes != 2 && header.value_bytes != 4)
       return Status(StatusCode::kCorruptData, "delta: bad value width");
     const uint32_t n = shape.num_vertices;

@@ -77,20 +77,17 @@ class MeshoptZstdCodec : public Codec {
     GridHeader header{};
     for (int k = 0; k < 3; ++k) header.origin[k] = grid_.origin[k];
     header.step = grid_.step;
-    std::vector<uint8_t> header_bytes(sizeof header);
-    std::memcpy(header_bytes.data(), &header, sizeof header);
     auto packed = ZstdCompress(stream.data(), stream.size(), 19, /*long_mode=*/false);
     if (!packed.ok()) return packed.status();
-    out->buffers.push_back(std::move(header_bytes));
+    out->buffers.push_back(HeaderBuffer(header));
     out->buffers.push_back(packed.take());
     return Status::Ok();
   }
 
   Status Decode(const DecodeShape& shape, const Encoded& in, float* xyz) override {
-    if (in.buffers.size() != 2 || in.buffers[0].size() != sizeof(GridHeader))
-      return Status(StatusCode::kCorruptData, "meshopt-zstd: header missing");
     GridHeader header;
-    std::memcpy(&header, in.buffers[0].data(), sizeof header);
+    if (in.buffers.size() != 2 || !ReadHeader(in.buffers[0], &header))
+      return Status(StatusCode::kCorruptData, "meshopt-zstd: header missing");
     QuantizationGrid grid;
     for (int k = 0; k < 3; ++k) grid.origin[k] = header.origin[k];
     grid.step = header.step;
