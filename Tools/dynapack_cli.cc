@@ -24,10 +24,13 @@ namespace {
 const char kUsage[] =
     "usage:\n"
     "  dynapack encode INPUT... -o OUT.dpk [--bits B | --max-error E]\n"
-    "                  [--predictor space|time|elp|replica] [--keyframe-interval K] [-q]\n"
+    "                  [--predictor space|time|elp|replica] [--keyframe-interval K]\n"
+    "                  [--reference-window W] [-q]\n"
     "      INPUT: frame files, or one directory of them (ordered by the number in\n"
     "      the name). Defaults: --bits 12 over the whole sequence's bounding box,\n"
-    "      --predictor elp, --keyframe-interval 0 (only the first frame).\n"
+    "      --predictor elp, --keyframe-interval 0 (only the first frame),\n"
+    "      --reference-window 1 (each frame predicted from the one before; up to\n"
+    "      255 lets looped motion refer to its last cycle, holding W + 1 frames).\n"
     "  dynapack decode IN.dpk -o OUTDIR [--format obj|vtp] [--frames A:B] [-q]\n"
     "  dynapack info IN.dpk [--json]\n"
     "  dynapack compare ORIGINAL... DECODED.dpk [--json]\n";
@@ -129,7 +132,7 @@ int Encode(int argc, char** argv) {
   Args args;
   std::string error;
   if (!Parse(argc, argv, {"-o", "--output", "--bits", "--max-error", "--predictor",
-                          "--keyframe-interval"},
+                          "--keyframe-interval", "--reference-window"},
              {"-q", "--quiet"}, &args, &error))
     return Fail(error);
   const std::string* out = args.Get("-o");
@@ -159,6 +162,11 @@ int Encode(int argc, char** argv) {
     if (!ParseNumber(*k, &value) || value != std::floor(value) || value < 0 || value > 1e9)
       return Fail("--keyframe-interval must be a non-negative integer");
     options.keyframe_interval = uint32_t(value);
+  }
+  if (const std::string* w = args.Get("--reference-window")) {
+    if (!ParseNumber(*w, &value) || value != std::floor(value) || value < 1 || value > 255)
+      return Fail("--reference-window must be an integer from 1 to 255");
+    options.reference_window = uint32_t(value);
   }
 
   Result<std::vector<io::FrameSource>> listed = io::ListFrames(args.positional);
@@ -320,12 +328,14 @@ int Info(int argc, char** argv) {
     std::printf("{\"file\": %s, \"version\": \"%u.%u\", \"frames\": %u, \"vertices\": %u, "
                 "\"triangles\": %u, \"components\": %u, \"predictor\": \"%s\", \"bits\": %d, "
                 "\"step\": %.17g, \"max_error\": %.17g, \"keyframe_interval\": %u, "
+                "\"reference_window\": %u, "
                 "\"point_type\": \"%s\", \"file_bytes\": %" PRIu64 ", \"connectivity_bytes\": %" PRIu64
                 ", \"complete\": %s, \"first_time\": %.17g, \"last_time\": %.17g, "
                 "\"bpc\": %.6f, \"bpvf\": %.6f}\n",
                 JsonString(args.positional[0]).c_str(), i.version_major, i.version_minor,
                 i.num_frames, i.num_vertices, i.num_triangles, i.num_components,
                 PredictorName(i.predictor), i.bits, i.step, i.max_error, i.keyframe_interval,
+                i.reference_window,
                 i.point_type == PointType::kFloat64 ? "float64" : "float32", i.file_bytes,
                 i.connectivity_bytes, i.complete ? "true" : "false",
                 times.empty() ? 0.0 : times.front(), times.empty() ? 0.0 : times.back(), bpc, 3 * bpc);
@@ -344,6 +354,8 @@ int Info(int argc, char** argv) {
   else std::printf("quantization:       step %.6g\n", i.step);
   std::printf("error bound:        %.6g per coordinate\n", i.max_error);
   std::printf("keyframe interval:  %u%s\n", i.keyframe_interval, i.keyframe_interval ? "" : " (first frame only)");
+  std::printf("reference window:   %u%s\n", i.reference_window,
+              i.reference_window > 1 ? " frames back" : " (the frame before)");
   std::printf("points:             %s\n", i.point_type == PointType::kFloat64 ? "float64" : "float32");
   std::printf("file bytes:         %" PRIu64 " (connectivity %" PRIu64 ")\n", i.file_bytes, i.connectivity_bytes);
   std::printf("bpc:                %.4f\n", bpc);

@@ -280,6 +280,7 @@ bool vtkDynapackWriter::OpenFile(vtkPolyData* input)
   options.bits = this->QuantizationBits;
   options.step = this->MaxError > 0 ? 2 * this->MaxError : 0;
   options.keyframe_interval = static_cast<uint32_t>(this->KeyframeInterval);
+  options.reference_window = static_cast<uint32_t>(this->ReferenceWindow);
   vtkPoints* points = input->GetPoints();
   internals.FirstIsDouble = points && points->GetDataType() == VTK_DOUBLE;
   options.point_type =
@@ -419,5 +420,6 @@ void vtkDynapackWriter::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "QuantizationBits: " << this->QuantizationBits << "\n";
   os << indent << "MaxError: " << this->MaxError << "\n";
   os << indent << "KeyframeInterval: " << this->KeyframeInterval << "\n";
+  os << indent << "ReferenceWindow: " << this->ReferenceWindow << "\n";
   os << indent << "WriteAllTimeSteps: " << this->WriteAllTimeSteps << "\n";
 }

@@ -79,6 +79,15 @@ public:
   ///@}
 
   ///@{
+  /// How many frames back a frame may be predicted from (1..255). 1, the
+  /// default, is the paper's scheme: each frame from the one before. More
+  /// lets a looped or periodic animation be coded from its last cycle; a
+  /// reader then holds up to ReferenceWindow + 1 frames.
+  vtkSetClampMacro(ReferenceWindow, int, 1, 255);
+  vtkGetMacro(ReferenceWindow, int);
+  ///@}
+
+  ///@{
   /// Write every input time step into the file (default on).
   vtkSetMacro(WriteAllTimeSteps, vtkTypeBool);
   vtkGetMacro(WriteAllTimeSteps, vtkTypeBool);
@@ -124,6 +133,7 @@ private:
   int QuantizationBits = 12;
   double MaxError = 0;
   int KeyframeInterval = 0;
+  int ReferenceWindow = 1;
   vtkTypeBool WriteAllTimeSteps = 1;
   int NumberOfTimeSteps = 0;
   int CurrentTimeIndex = 0;

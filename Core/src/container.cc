@@ -89,6 +89,7 @@ std::vector<uint8_t> FileHeader::Serialize() const {
   w.U32(keyframe_interval);
   w.U32(required_features);
   w.U32(num_components);
+  if (required_features & format::kFeatureReferences) w.U32(reference_window);
   return out;
 }
 
@@ -107,10 +108,13 @@ Result<FileHeader> FileHeader::Parse(const std::vector<uint8_t>& payload) {
   r.U32(&h.keyframe_interval);
   r.U32(&h.required_features);
   r.U32(&h.num_components);
+  if (h.required_features & format::kFeatureReferences) r.U32(&h.reference_window);
   // Later minor versions may append fields: extra bytes are fine.
   if (r.failed()) return Corrupt("header chunk too short");
   if (h.required_features & ~format::kKnownRequiredFeatures)
     return Status(StatusCode::kUnsupported, "file needs features this reader lacks");
+  if (h.reference_window < 1 || h.reference_window > format::kMaxReferenceWindow)
+    return Corrupt("reference window out of range");
   if (predictor > uint8_t(Predictor::kReplica)) return Corrupt("unknown predictor");
   if (point_type > uint8_t(PointType::kFloat64)) return Corrupt("unknown point type");
   h.predictor = Predictor(predictor);
@@ -125,7 +129,7 @@ Result<FileHeader> FileHeader::Parse(const std::vector<uint8_t>& payload) {
 }
 
 std::vector<uint8_t> FrameChunk::Serialize(uint32_t index, double time, uint8_t flags,
-                                           const std::vector<uint8_t>& extra,
+                                           uint32_t reference, const std::vector<uint8_t>& extra,
                                            const std::vector<std::vector<uint8_t>>& streams) {
   std::vector<uint8_t> out;
   size_t total = 32 + extra.size();
@@ -135,6 +139,7 @@ std::vector<uint8_t> FrameChunk::Serialize(uint32_t index, double time, uint8_t 
   w.U32(index);
   w.F64(time);
   w.U8(flags);
+  if (flags & format::kFrameFlagReference) w.U32(reference);
   w.U32(uint32_t(extra.size()));
   w.Bytes(extra.data(), extra.size());
   w.U8(uint8_t(streams.size()));
@@ -153,6 +158,8 @@ Result<FrameChunk> FrameChunk::Parse(const std::vector<uint8_t>& payload) {
   r.U32(&f.index);
   r.F64(&f.time);
   r.U8(&f.flags);
+  f.reference = f.index - 1;
+  if (f.flags & format::kFrameFlagReference) r.U32(&f.reference);
   r.U32(&extra_size);
   r.Span(extra_size, &f.extra.data);
   f.extra.size = extra_size;
@@ -172,6 +179,10 @@ Result<FrameChunk> FrameChunk::Parse(const std::vector<uint8_t>& payload) {
     source.U32(&f.copy_of);
     if (f.copy_of >= f.index) return Corrupt("copy frame repeats a later frame");
   }
+  if ((f.flags & format::kFrameFlagReference) &&
+      ((f.flags & (format::kFrameFlagCopy | format::kFrameFlagKeyframe)) || f.index < 2 ||
+       f.reference >= f.index - 1))
+    return Corrupt("frame reference malformed");
   return f;
 }
 
@@ -252,11 +263,11 @@ Result<std::vector<IndexEntry>> ParseIndex(const std::vector<uint8_t>& payload,
   return entries;
 }
 
-std::vector<uint8_t> Preamble() {
+std::vector<uint8_t> Preamble(uint16_t minor) {
   std::vector<uint8_t> out(format::kMagic, format::kMagic + 8);
   ByteWriter w(&out);
   w.U16(format::kVersionMajor);
-  w.U16(format::kVersionMinor);
+  w.U16(minor);
   w.U32(0);  // reserved
   return out;
 }

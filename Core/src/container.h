@@ -34,6 +34,9 @@ struct FileHeader {
   uint32_t keyframe_interval = 0;
   uint32_t required_features = 0;
   uint32_t num_components = 0;
+  // 1.1, with format::kFeatureReferences: how many frames back a frame may be
+  // predicted from (1 otherwise: the previous frame).
+  uint32_t reference_window = 1;
 
   std::vector<uint8_t> Serialize() const;
   static Result<FileHeader> Parse(const std::vector<uint8_t>& payload);
@@ -56,8 +59,12 @@ struct FrameChunk {
   ByteSpan extra;
   std::vector<ByteSpan> streams;  // the frame codec's, in its order
   uint32_t copy_of = 0xffffffffu;  // with kFrameFlagCopy: the repeated frame
+  // The frame this one is predicted from: index - 1 unless kFrameFlagReference.
+  uint32_t reference = 0;
 
+  // `reference` is written when flags has kFrameFlagReference.
   static std::vector<uint8_t> Serialize(uint32_t index, double time, uint8_t flags,
+                                        uint32_t reference,
                                         const std::vector<uint8_t>& extra,
                                         const std::vector<std::vector<uint8_t>>& streams);
   static Result<FrameChunk> Parse(const std::vector<uint8_t>& payload);
@@ -75,7 +82,7 @@ std::vector<uint8_t> SerializeIndex(const std::vector<IndexEntry>& entries, uint
 Result<std::vector<IndexEntry>> ParseIndex(const std::vector<uint8_t>& payload,
                                            uint64_t first_frame_offset);
 
-std::vector<uint8_t> Preamble();
+std::vector<uint8_t> Preamble(uint16_t minor);
 // Checks magic and major version; gives the minor version.
 Status CheckPreamble(ByteSource& source, uint16_t* minor);
 

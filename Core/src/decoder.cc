@@ -1,3 +1,4 @@
+#include <cstring>
 #include <map>
 #include <new>
 #include <stdexcept>
@@ -7,6 +8,7 @@
 #include "container.h"
 #include "format.h"
 #include "frame_codec.h"
+#include "frame_ring.h"
 #include "quantizer.h"
 
 namespace dynapack {
@@ -22,8 +24,9 @@ struct Decoder::Impl {
   std::vector<uint32_t> copy_of;  // per frame: format::kNotACopy or its source
   std::map<uint32_t, std::vector<uint8_t>> extra_chunks;
   std::unique_ptr<FrameCodec> codec;
-  std::vector<int32_t> current, previous;
-  int64_t current_frame = -1;  // which frame `current` holds
+  FrameRing held;  // the frames decoded last, references of the next
+  const int32_t* current = nullptr;  // current_frame's positions, in `held`
+  int64_t current_frame = -1;
   // The coded frame the models and `current` belong to: current_frame, or
   // the source when current_frame is a copy. Playing a looped clip on from
   // a copy continues from there instead of from the keyframe.
@@ -79,8 +82,9 @@ struct Decoder::Impl {
     quantizer.step = header.step;
     quantizer.origin = header.origin;
     codec.reset(new FrameCodec(&connectivity.order.records, header.predictor));
-    current.assign(3ull * header.num_vertices, 0);
-    previous.assign(3ull * header.num_vertices, 0);
+    // No more slots than frames; each is sized when a frame is decoded into it.
+    held = FrameRing(std::min<uint32_t>(header.reference_window, std::max<size_t>(1, frames.size())),
+                     3ull * header.num_vertices);
 
     info.version_major = format::kVersionMajor;
     info.num_vertices = header.num_vertices;
@@ -94,6 +98,7 @@ struct Decoder::Impl {
     info.max_error = header.step / 2;
     info.origin = header.origin;
     info.keyframe_interval = header.keyframe_interval;
+    info.reference_window = header.reference_window;
     info.file_bytes = source->size();
     return Status::Ok();
   }
@@ -210,10 +215,11 @@ struct Decoder::Impl {
     return true;
   }
 
-  // Brings `current` to `frame`: a copy brings its source; a coded frame is
-  // decoded from the nearest fresh start (a keyframe, or the frame after a
-  // copy, whose values the copy's source gives), or on from the frame held
-  // when that is on the way.
+  // Brings `current` to `frame`: a copy brings its source; a frame still
+  // held is there already; a coded frame is decoded from the nearest fresh
+  // start (a keyframe, or the frame after a copy, whose previous positions
+  // the copy's source gives), or on from the last frame decoded when that is
+  // on the way (its references are then held).
   Status Seek(uint32_t frame, int depth = 0) {
     if (frame >= frames.size())
       return Status(StatusCode::kOutOfRange, "frame " + std::to_string(frame) + " of " +
@@ -226,6 +232,11 @@ struct Decoder::Impl {
       if (s.ok()) current_frame = frame;
       return s;
     }
+    if (const int32_t* values = held.Find(frame)) {
+      current = values;
+      current_frame = frame;
+      return Status::Ok();
+    }
     uint32_t restart = frame;
     while (!Fresh(restart)) --restart;  // frame 0 is a keyframe
     uint32_t start = restart;
@@ -234,42 +245,56 @@ struct Decoder::Impl {
     } else if (!header.IsKeyframe(restart)) {
       Status s = Seek(restart - 1, depth + 1);  // the copy before: its values
       if (!s.ok()) return s;
+      int32_t* copy = held.Slot(restart - 1);
+      if (copy != current) std::memcpy(copy, current, 12ull * header.num_vertices);
+      held.Hold(restart - 1);
     }
     for (uint32_t g = start; g <= frame; ++g) {
-      Result<FrameChunk> f = LoadFrame(g);
-      Status s = f.status();
-      if (s.ok()) {
-        std::swap(current, previous);
-        const FrameChunk& c = f.value();
-        if (c.streams.size() != kStreamsPerFrame) {
-          s = Status(StatusCode::kCorruptData, "wrong number of streams");
-        } else if (!StreamsCanHold(c)) {
-          s = Status(StatusCode::kCorruptData, "frame too short for its vertex count");
-        } else {
-          const uint8_t* data[kStreamsPerFrame];
-          size_t sizes[kStreamsPerFrame];
-          for (int k = 0; k < kStreamsPerFrame; ++k) {
-            data[k] = c.streams[k].data;
-            sizes[k] = c.streams[k].size;
-          }
-          s = codec->Decode(data, sizes, previous.data(), header.IsKeyframe(g), Fresh(g),
-                            current.data());
-        }
-        ++frames_decoded;
-      }
+      Status s = DecodeInto(g, restart);
       if (!s.ok()) {
         current_frame = state_frame = -1;
+        current = nullptr;
         return Status(s.code(), "frame " + std::to_string(g) + ": " + s.message());
       }
+      current = held.Find(g);
       current_frame = state_frame = g;
     }
     return Status::Ok();
   }
 
+  // Decodes frame g of the run that starts at `restart` into the ring; its
+  // reference must be held.
+  Status DecodeInto(uint32_t g, uint32_t restart) {
+    Result<FrameChunk> f = LoadFrame(g);
+    if (!f.ok()) return f.status();
+    const FrameChunk& c = f.value();
+    if (c.streams.size() != kStreamsPerFrame)
+      return Status(StatusCode::kCorruptData, "wrong number of streams");
+    if (!StreamsCanHold(c))
+      return Status(StatusCode::kCorruptData, "frame too short for its vertex count");
+    const bool keyframe = header.IsKeyframe(g);
+    if (c.reference + 1 != g && (Fresh(g) || c.reference < restart || g - c.reference > held.window()))
+      return Status(StatusCode::kCorruptData, "reference frame " + std::to_string(c.reference) + " out of reach");
+    const int32_t* previous = keyframe ? nullptr : held.Find(c.reference);
+    if (!keyframe && !previous)
+      return Status(StatusCode::kCorruptData, "reference frame " + std::to_string(c.reference) + " not held");
+    int32_t* values = held.Slot(g);
+    const uint8_t* data[kStreamsPerFrame];
+    size_t sizes[kStreamsPerFrame];
+    for (int k = 0; k < kStreamsPerFrame; ++k) {
+      data[k] = c.streams[k].data;
+      sizes[k] = c.streams[k].size;
+    }
+    ++frames_decoded;
+    Status s = codec->Decode(data, sizes, previous ? previous : values, keyframe, Fresh(g), values);
+    if (s.ok()) held.Hold(g);
+    return s;
+  }
+
   template <typename T>
   Status Decode(uint32_t frame, T* xyz) {
     Status s = Seek(frame);
-    if (s.ok()) quantizer.Dequantize(current.data(), connectivity.order.input_vertex, xyz);
+    if (s.ok()) quantizer.Dequantize(current, connectivity.order.input_vertex, xyz);
     return s;
   }
 };

@@ -8,6 +8,7 @@
 #include "container.h"
 #include "format.h"
 #include "frame_codec.h"
+#include "frame_ring.h"
 #include "quantizer.h"
 
 namespace dynapack {
@@ -22,17 +23,33 @@ struct FingerprintHash {
 };
 
 // Two coordinates a step, in two independent chains.
-Fingerprint FingerprintOf(const std::vector<int32_t>& q) {
+Fingerprint FingerprintOf(const int32_t* q, size_t n) {
   uint64_t a = 0x9e3779b97f4a7c15ull, b = 0xc2b2ae3d27d4eb4full;
   size_t i = 0;
-  for (; i + 1 < q.size(); i += 2) {
+  for (; i + 1 < n; i += 2) {
     const uint64_t x = uint64_t(uint32_t(q[i])) | uint64_t(uint32_t(q[i + 1])) << 32;
     a = (a ^ x) * 0x100000001b3ull;
     b = (b + x) * 0xff51afd7ed558ccdull;
     b ^= b >> 29;
   }
-  if (i < q.size()) a = (a ^ uint32_t(q[i])) * 0x100000001b3ull;
+  if (i < n) a = (a ^ uint32_t(q[i])) * 0x100000001b3ull;
   return {a ^ (a >> 31), b};
+}
+
+// How far apart two frames are, on about a thousand vertices spread over the
+// coding order: a cheap screen for which reference is worth a trial.
+uint64_t SampledDistance(const int32_t* a, const int32_t* b, size_t vertices) {
+  const size_t stride = std::max<size_t>(1, vertices / 1024);
+  uint64_t d = 0;
+  for (size_t v = 0; v < vertices; v += stride)
+    for (int k = 0; k < 3; ++k) d += uint64_t(std::abs(int64_t(a[3 * v + k]) - b[3 * v + k]));
+  return d;
+}
+
+size_t StreamBytes(const std::vector<std::vector<uint8_t>>& streams) {
+  size_t n = 0;
+  for (const auto& s : streams) n += s.size();
+  return n;
 }
 
 }  // namespace
@@ -46,7 +63,7 @@ struct Encoder::Impl {
   std::vector<std::pair<uint32_t, std::vector<uint8_t>>> extra_chunks;
   std::optional<Quantizer> quantizer;
   std::unique_ptr<FrameCodec> codec;
-  std::vector<int32_t> current, previous;  // the two frames held
+  FrameRing held;  // this frame and the references before it
   std::vector<IndexEntry> index;
   // Fingerprints of the coded frames' quantized positions, to find exact
   // repeats (looped animations, still scenes): two independent 64-bit
@@ -83,13 +100,50 @@ struct Encoder::Impl {
     h.origin = quantizer->origin;
     h.keyframe_interval = options.keyframe_interval;
     h.num_components = connectivity.num_components;
-    std::vector<uint8_t> bytes = Preamble();
+    uint16_t minor = format::kVersionMinor;
+    if (options.reference_window > 1) {
+      h.required_features |= format::kFeatureReferences;
+      h.reference_window = options.reference_window;
+      minor = format::kVersionMinorReferences;
+    }
+    std::vector<uint8_t> bytes = Preamble(minor);
     AppendChunk(format::kTagHeader, h.Serialize(), &bytes);
     AppendChunk(format::kTagConnectivity, connectivity_payload, &bytes);
     for (const auto& [tag, payload] : extra_chunks) AppendChunk(tag, payload, &bytes);
     extra_chunks.clear();
     header_written = true;
     return Emit(bytes);
+  }
+
+  // Codes `current` from the frame just before or, when a frame between
+  // `oldest` and that one looks closer, from whichever of the two codes
+  // smaller (both are tried on the same models). Returns the reference.
+  uint32_t Code(const int32_t* current, uint32_t frame, bool fresh, bool keyframe, uint32_t oldest,
+                std::vector<std::vector<uint8_t>>* streams) {
+    // (A copy frame is held too: its slot has the positions it repeats.)
+    const uint32_t previous = frame ? frame - 1 : 0;
+    const int32_t* previous_values = frame == 0 ? current : held.Find(previous);
+    uint32_t best = previous;
+    if (!keyframe && !fresh) {
+      uint64_t best_distance = SampledDistance(current, previous_values, num_vertices);
+      for (uint32_t r = oldest; r + 1 < frame && best_distance > 0; ++r) {
+        const uint64_t d = SampledDistance(current, held.Find(r), num_vertices);
+        if (d < best_distance) best_distance = d, best = r;
+      }
+    }
+    if (best == previous) {
+      *streams = codec->Encode(current, previous_values, keyframe, fresh);
+      return previous;
+    }
+    FrameCodec trial = *codec;
+    *streams = codec->Encode(current, previous_values, false, false);
+    std::vector<std::vector<uint8_t>> older = trial.Encode(current, held.Find(best), false, false);
+    if (StreamBytes(older) < StreamBytes(*streams)) {
+      std::swap(*codec, trial);
+      std::swap(*streams, older);
+      return best;
+    }
+    return previous;
   }
 
   template <typename T>
@@ -110,15 +164,20 @@ struct Encoder::Impl {
       if (!q.ok()) return q.status();
       quantizer = q.value();
     }
-    std::swap(current, previous);
-    Status s = quantizer->Quantize(xyz, connectivity.order.input_vertex, frame, current.data());
-    if (!s.ok()) {
-      std::swap(current, previous);  // the frame is refused, the stream stays valid
-      return s;
-    }
+    // The slot held a frame older than any reference: a refused frame
+    // leaves the stream valid.
+    int32_t* current = held.Slot(frame);
+    Status s = quantizer->Quantize(xyz, connectivity.order.input_vertex, frame, current);
+    if (!s.ok()) return s;
     if (!header_written && !(s = WriteHeader()).ok()) return failure = s;
     const bool keyframe = FileHeader::IsKeyframe(frame, options.keyframe_interval);
-    const Fingerprint fingerprint = FingerprintOf(current);
+    const Fingerprint fingerprint = FingerprintOf(current, 3ull * num_vertices);
+    // References reach back to the run's fresh start, within the window.
+    const bool fresh = keyframe || previous_was_copy;
+    // (The space predictor uses no earlier frame, so it has none to reach.)
+    const uint32_t window = options.predictor == Predictor::kSpace ? 1 : options.reference_window;
+    const uint32_t oldest_reference =
+        fresh ? frame : std::max<uint32_t>(restart, frame - std::min(frame, window));
     // A repeat of the frame just before is cheap to code (zero residuals, the
     // models keep learning); a copy pays off for older repeats (loops).
     const bool still = frame > 0 && fingerprint == previous_fingerprint;
@@ -128,24 +187,31 @@ struct Encoder::Impl {
       const CodedFrame& source = repeat->second;
       const bool on_the_way = player_state >= source.restart && player_state < source.frame;
       const int64_t decodes = on_the_way ? source.frame - player_state : source.frame - source.restart + 1;
-      if (decodes <= 2) copy_of = source.frame;
+      // A repeat within reach of a reference is coded from it instead (all
+      // residuals zero), so the models go on learning.
+      const bool in_reach = source.frame >= oldest_reference && source.restart == restart;
+      if (decodes <= 2 && !in_reach) copy_of = source.frame;
     }
     std::vector<std::vector<uint8_t>> streams;
     uint8_t flags = keyframe ? format::kFrameFlagKeyframe : 0;
+    uint32_t reference = frame - 1;
     if (copy_of != format::kNotACopy) {
       // An exact repeat: name the frame, code nothing.
       streams.emplace_back(4);
       for (int k = 0; k < 4; ++k) streams[0][k] = uint8_t(copy_of >> (8 * k));
       flags |= format::kFrameFlagCopy;
     } else {
-      streams = codec->Encode(current.data(), previous.data(), keyframe, previous_was_copy);
-      if (keyframe || previous_was_copy) restart = frame;
+      reference = Code(current, frame, fresh, keyframe, oldest_reference, &streams);
+      if (reference + 1 != frame && !keyframe) flags |= format::kFrameFlagReference;
+      if (fresh) restart = frame;
       coded_frames.emplace(fingerprint, CodedFrame{frame, restart});
     }
     std::vector<uint8_t> chunk;
-    AppendChunk(format::kTagFrame, FrameChunk::Serialize(frame, time, flags, extra, streams), &chunk);
+    AppendChunk(format::kTagFrame,
+                FrameChunk::Serialize(frame, time, flags, reference, extra, streams), &chunk);
     const uint64_t offset = bytes_written;
     if (!(s = Emit(chunk)).ok() || !(s = sink->Flush()).ok()) return failure = s;
+    held.Hold(frame);
     previous_was_copy = copy_of != format::kNotACopy;
     previous_fingerprint = fingerprint;
     player_state = previous_was_copy ? copy_of : frame;
@@ -169,6 +235,9 @@ Result<std::unique_ptr<Encoder>> Encoder::Open(Sink* sink, const Mesh& mesh,
     return Status(StatusCode::kInvalidArgument, "step must be finite and positive");
   if (int(options.predictor) > int(Predictor::kReplica))
     return Status(StatusCode::kInvalidArgument, "unknown predictor");
+  if (options.reference_window < 1 || options.reference_window > format::kMaxReferenceWindow)
+    return Status(StatusCode::kInvalidArgument,
+                  "reference window must be 1.." + std::to_string(format::kMaxReferenceWindow));
   std::unique_ptr<Encoder> encoder(new Encoder());
   Impl& d = *encoder->impl_;
   d.sink = sink;
@@ -184,8 +253,7 @@ Result<std::unique_ptr<Encoder>> Encoder::Open(Sink* sink, const Mesh& mesh,
   d.connectivity = c.take();
   d.connectivity.triangles.clear();  // the encoder needs the order only
   d.codec.reset(new FrameCodec(&d.connectivity.order.records, options.predictor));
-  d.current.assign(3ull * mesh.num_vertices, 0);
-  d.previous.assign(3ull * mesh.num_vertices, 0);
+  d.held = FrameRing(options.reference_window, 3ull * mesh.num_vertices);
   return encoder;
 }
 

@@ -13,7 +13,10 @@ namespace dynapack::format {
 // mangling of the file.
 constexpr uint8_t kMagic[8] = {0x89, 'D', 'P', 'K', '\r', '\n', 0x1a, '\n'};
 constexpr uint16_t kVersionMajor = 1;  // readers refuse other majors
-constexpr uint16_t kVersionMinor = 0;  // readers accept any minor
+// Readers accept any minor. A file that uses no 1.1 feature is written as
+// 1.0, byte for byte.
+constexpr uint16_t kVersionMinor = 0;
+constexpr uint16_t kVersionMinorReferences = 1;
 constexpr size_t kPreambleBytes = 8 + 2 + 2 + 4;  // magic, versions, reserved
 
 // Chunk: tag u32, payload length u32, payload, CRC32 of tag+length+payload.
@@ -32,9 +35,15 @@ constexpr uint8_t kTrailerMarker[8] = {'D', 'P', 'K', 'I', 'N', 'D', 'E', 'X'};
 constexpr size_t kTrailerPayloadBytes = 16;
 constexpr size_t kTrailerChunkBytes = kChunkOverheadBytes + kTrailerPayloadBytes;
 
-// HEAD.required_features: bits a reader must understand. This version
-// defines none; a reader refuses a file with a bit it does not know.
-constexpr uint32_t kKnownRequiredFeatures = 0;
+// HEAD.required_features: bits a reader must understand; a reader refuses a
+// file with a bit it does not know.
+// 1.1: frames may be predicted from an older frame than the one just before
+// (FRAM flag kFrameFlagReference); HEAD then carries the reference window.
+constexpr uint32_t kFeatureReferences = 1;
+constexpr uint32_t kKnownRequiredFeatures = kFeatureReferences;
+// The most frames back a reference may reach: encoder and decoder hold this
+// many frames plus the one being coded.
+constexpr uint32_t kMaxReferenceWindow = 255;
 
 // FRAM.flags
 constexpr uint8_t kFrameFlagKeyframe = 1;
@@ -42,6 +51,9 @@ constexpr uint8_t kFrameFlagKeyframe = 1;
 // stream holds that frame's index (u32). The next frame starts fresh models.
 constexpr uint8_t kFrameFlagCopy = 2;
 constexpr uint32_t kNotACopy = 0xffffffffu;
+// Predicted from the frame named by a u32 after the flags (older than the
+// frame just before, which is the reference otherwise). kFeatureReferences.
+constexpr uint8_t kFrameFlagReference = 4;
 // How many copies deep a seek may follow (a copy's source may sit after
 // another copy): a bound against hostile files, far above real ones.
 constexpr int kMaxCopyDepth = 256;

@@ -70,6 +70,19 @@
           time decodes at most that many frames (0: only the first frame).
         </Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="ReferenceWindow"
+                         command="SetReferenceWindow"
+                         number_of_elements="1"
+                         default_values="1"
+                         panel_visibility="advanced">
+        <IntRangeDomain name="range" min="1" max="255"/>
+        <Documentation>
+          How many frames back a frame may be predicted from. 1 (the
+          paper's scheme) predicts each frame from the one before; more lets
+          a looped or periodic animation be coded from its last cycle, and a
+          reader then holds up to that many frames more.
+        </Documentation>
+      </IntVectorProperty>
       <IntVectorProperty name="WriteAllTimeSteps"
                          command="SetWriteAllTimeSteps"
                          number_of_elements="1"

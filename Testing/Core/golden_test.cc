@@ -28,6 +28,7 @@ struct GoldenCase {
   const char* file;
   Predictor predictor;
   uint32_t keyframe_interval;
+  uint32_t reference_window = 1;  // above 1: a looped clip, coded from its last cycle
 };
 
 class Golden : public ::testing::TestWithParam<GoldenCase> {};
@@ -39,8 +40,14 @@ TEST_P(Golden, BytesAreUnchanged) {
   options.predictor = c.predictor;
   options.bits = 12;
   options.keyframe_interval = c.keyframe_interval;
-  const std::vector<uint8_t> bytes =
-      testing::EncodeFrames(m.mesh, testing::Wobble(m.positions, 8, 21), options);
+  options.reference_window = c.reference_window;
+  std::vector<std::vector<double>> frames = testing::Wobble(m.positions, 8, 21);
+  if (c.reference_window > 1) {
+    // Frames 4..7 replay 0..3 with one vertex elsewhere: near repeats.
+    for (int f = 4; f < 8; ++f) frames[f] = frames[f - 4];
+    for (int f = 4; f < 8; ++f) frames[f][0] += 0.05;
+  }
+  const std::vector<uint8_t> bytes = testing::EncodeFrames(m.mesh, frames, options);
   const std::string path = GoldenPath(c.file);
   if (std::getenv("DYNAPACK_REGENERATE_GOLDEN")) {
     std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()),
@@ -68,7 +75,8 @@ INSTANTIATE_TEST_SUITE_P(Format, Golden,
                          ::testing::Values(GoldenCase{"golden-elp.dpk", Predictor::kElp, 0},
                                            GoldenCase{"golden-replica-k4.dpk", Predictor::kReplica, 4},
                                            GoldenCase{"golden-space.dpk", Predictor::kSpace, 0},
-                                           GoldenCase{"golden-time.dpk", Predictor::kTime, 3}),
+                                           GoldenCase{"golden-time.dpk", Predictor::kTime, 3},
+                                           GoldenCase{"golden-elp-w4.dpk", Predictor::kElp, 0, 4}),
                          [](const ::testing::TestParamInfo<GoldenCase>& info) {
                            std::string name = info.param.file;
                            name = name.substr(7, name.size() - 11);  // golden-X.dpk -> X

@@ -114,10 +114,12 @@ def main():
     writer = CreateWriter(dpk, series)
     check(writer.GetXMLName() == "DynapackWriter", "the .dpk writer is " + writer.GetXMLName())
     check(writer.QuantizationBits == 12 and writer.Predictor == "ELP" and writer.MaxError == 0
-          and writer.KeyframeInterval == 0 and writer.WriteAllTimeSteps == 1,
+          and writer.KeyframeInterval == 0 and writer.ReferenceWindow == 1
+          and writer.WriteAllTimeSteps == 1,
           "writer defaults differ")
     Delete(writer)
-    SaveData(dpk, proxy=series, Predictor="ELP", QuantizationBits=12, KeyframeInterval=32)
+    SaveData(dpk, proxy=series, Predictor="ELP", QuantizationBits=12, KeyframeInterval=32,
+             ReferenceWindow=8)
     check(os.path.exists(dpk), "SaveData wrote no file")
     print("chicken.dpk: %d bytes for %d frames" % (os.path.getsize(dpk), len(frames)))
 

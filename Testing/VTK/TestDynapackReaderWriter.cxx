@@ -335,6 +335,7 @@ void RoundTrip(const std::string& path, bool doublePoints, double maxError, int 
   writer->SetQuantizationBits(bits);
   writer->SetPredictor(vtkDynapackWriter::REPLICA);
   writer->SetKeyframeInterval(4);
+  writer->SetReferenceWindow(3);
   std::vector<double> progress;
   vtkNew<vtkCallbackCommand> onProgress;
   onProgress->SetClientData(&progress);

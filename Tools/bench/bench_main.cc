@@ -33,6 +33,8 @@ const char kUsage[] =
     "  --runs N         encode and decode runs per setting; speeds are medians (3)\n"
     "  --bits LIST      bit depths for Dynapack and the quantizing peers\n"
     "                   (default 7,8,9,10,11,12,13,14,16)\n"
+    "  --windows LIST   Dynapack reference windows, each at every --bits (1,32;\n"
+    "                   1 is the paper's scheme, more refers back to older frames)\n"
     "  --fpzip LIST     fpzip precisions in bits, 32 = lossless (16,20,24,28,32)\n"
     "  --methods LIST   only these methods (see --list-methods)\n"
     "  --scratch DIR    for unpacked archives and file-based methods\n"
@@ -88,6 +90,7 @@ bool ParseSlice(const std::string& text, Options* options) {
 std::string ParseArguments(int argc, char** argv, Options* options) {
   options->plan.bits = {7, 8, 9, 10, 11, 12, 13, 14, 16};
   options->plan.fpzip_precisions = {16, 20, 24, 28, 32};
+  options->plan.reference_windows = {1, 32};
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     auto value = [&](std::string* out) {
@@ -104,6 +107,9 @@ std::string ParseArguments(int argc, char** argv, Options* options) {
     } else if (arg == "--bits") {
       if (!value(&text) || !ParseIntList(text, 1, 30, &options->plan.bits))
         return "--bits wants a comma list of 1..30";
+    } else if (arg == "--windows") {
+      if (!value(&text) || !ParseIntList(text, 1, 255, &options->plan.reference_windows))
+        return "--windows wants a comma list of 1..255";
     } else if (arg == "--fpzip") {
       if (!value(&text) || !ParseIntList(text, 2, 32, &options->plan.fpzip_precisions))
         return "--fpzip wants a comma list of 2..32";
@@ -194,6 +200,25 @@ int WritePlots(const std::vector<BenchRow>& rows, const std::string& title,
 #endif
 }
 
+// What follows a Dynapack setting's bits (", window 32"): rows of one method
+// and variant form one series.
+std::string Variant(const BenchRow& row) {
+  const size_t bits = row.setting.find(" bits");
+  return bits == std::string::npos ? row.setting : row.setting.substr(bits + 5);
+}
+
+// Keeps the table grouped by series and ordered by depth within each.
+void InsertInSeries(BenchRow row, int bits, std::vector<BenchRow>* rows) {
+  auto same_series = [&](const BenchRow& r) {
+    return r.method == row.method && Variant(r) == Variant(row);
+  };
+  auto after = std::find_if(rows->begin(), rows->end(), [&](const BenchRow& r) {
+    return same_series(r) && std::atoi(r.setting.c_str()) > bits;
+  });
+  if (after == rows->end()) after = std::find_if(rows->rbegin(), rows->rend(), same_series).base();
+  rows->insert(after, std::move(row));
+}
+
 // The acceptance asks, for each peer setting, for some Dynapack setting at
 // least as accurate and smaller. A peer setting that --bits does not match
 // (more accurate than the deepest depth, or far coarser than the shallowest)
@@ -227,21 +252,13 @@ void AddDynapackDepthsForAcceptance(const BenchAnimation& animation, const Optio
                  bits);
     for (Predictor predictor :
          {Predictor::kSpace, Predictor::kTime, Predictor::kElp, Predictor::kReplica}) {
-      std::unique_ptr<Codec> codec = MakeDynapackCodec(predictor, bits, animation.bounds);
-      const auto& wanted = options.plan.methods;
-      if (!wanted.empty() && std::find(wanted.begin(), wanted.end(), codec->method()) == wanted.end())
-        continue;
-      BenchRow row = RunCodec(*codec, animation, options.runs);
-      // Keep the table grouped and ordered by depth within each method.
-      auto after = std::find_if(rows->begin(), rows->end(), [&](const BenchRow& r) {
-        return r.method == row.method && std::atoi(r.setting.c_str()) > bits;
-      });
-      if (after == rows->end()) {
-        auto last = std::find_if(rows->rbegin(), rows->rend(),
-                                 [&](const BenchRow& r) { return r.method == row.method; });
-        after = last.base();
+      for (int window : options.plan.reference_windows) {
+        if (window > 1 && predictor == Predictor::kSpace) continue;  // it has no references
+        std::unique_ptr<Codec> codec = MakeDynapackCodec(predictor, bits, window, animation.bounds);
+        const auto& wanted = options.plan.methods;
+        if (wanted.empty() || std::find(wanted.begin(), wanted.end(), codec->method()) != wanted.end())
+          InsertInSeries(RunCodec(*codec, animation, options.runs), bits, rows);
       }
-      rows->insert(after, std::move(row));
     }
   }
 }

@@ -40,7 +40,9 @@ CodecList MakeCodecs(const BenchAnimation& animation, const CodecPlan& plan) {
 
   for (Predictor predictor :
        {Predictor::kSpace, Predictor::kTime, Predictor::kElp, Predictor::kReplica})
-    for (int bits : plan.bits) add(MakeDynapackCodec(predictor, bits, box));
+    for (int window : plan.reference_windows)
+      if (window == 1 || predictor != Predictor::kSpace)  // space-only has no references
+        for (int bits : plan.bits) add(MakeDynapackCodec(predictor, bits, window, box));
 
 #ifdef DYNAPACK_BENCH_HAVE_DRACO
   for (int bits : plan.bits) add(MakeDracoCodec(bits, box));

@@ -12,7 +12,9 @@
 
 namespace dynapack::bench {
 
-std::unique_ptr<Codec> MakeDynapackCodec(Predictor predictor, int bits,
+// reference_window 1 is the paper's scheme (setting "B bits"); more adds
+// ", window W" to the setting.
+std::unique_ptr<Codec> MakeDynapackCodec(Predictor predictor, int bits, int reference_window,
                                          const Bounds& sequence_bounds);
 std::unique_ptr<Codec> MakeRawCodec();
 #ifdef DYNAPACK_BENCH_HAVE_DRACO
@@ -39,6 +41,7 @@ std::unique_ptr<Codec> MakeVtkXmlCodec(const std::string& scratch_dir);
 
 struct CodecPlan {
   std::vector<int> bits;             // Dynapack and the quantizing peers
+  std::vector<int> reference_windows;  // Dynapack's, each with every bits
   std::vector<int> fpzip_precisions;  // 32 = lossless
   std::vector<std::string> methods;  // only these; empty = all
   std::string scratch_dir;           // for methods that write files

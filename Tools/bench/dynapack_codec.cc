@@ -9,17 +9,21 @@ namespace {
 
 class DynapackCodec : public Codec {
  public:
-  DynapackCodec(Predictor predictor, int bits, const Bounds& sequence_bounds)
+  DynapackCodec(Predictor predictor, int bits, int reference_window, const Bounds& sequence_bounds)
       : predictor_(predictor), bits_(bits) {
     options_.predictor = predictor;
     options_.bits = bits;
+    options_.reference_window = uint32_t(reference_window);
     // The whole sequence's box, so that `bits` means what it means in the paper.
     options_.bounds = sequence_bounds;
   }
   std::string method() const override {
     return std::string("dynapack-") + PredictorName(predictor_);
   }
-  std::string setting() const override { return std::to_string(bits_) + " bits"; }
+  std::string setting() const override {
+    const uint32_t window = options_.reference_window;
+    return std::to_string(bits_) + " bits" + (window > 1 ? ", window " + std::to_string(window) : "");
+  }
   bool lossy() const override { return true; }
 
   Status Encode(const BenchAnimation& animation, Encoded* out) override {
@@ -66,9 +70,9 @@ class DynapackCodec : public Codec {
 
 }  // namespace
 
-std::unique_ptr<Codec> MakeDynapackCodec(Predictor predictor, int bits,
+std::unique_ptr<Codec> MakeDynapackCodec(Predictor predictor, int bits, int reference_window,
                                          const Bounds& sequence_bounds) {
-  return std::make_unique<DynapackCodec>(predictor, bits, sequence_bounds);
+  return std::make_unique<DynapackCodec>(predictor, bits, reference_window, sequence_bounds);
 }
 
 }  // namespace dynapack::bench

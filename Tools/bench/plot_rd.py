@@ -20,9 +20,10 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 
 def curve_name(row):
-    """The method, plus the delta order: order 1 and order 2 are two curves."""
-    order = re.search(r"order \d+", row["setting"])
-    return row["method"] + (" " + order.group(0) if order else "")
+    """The method, plus the delta order or Dynapack's reference window: order 1
+    and order 2 are two curves, and so are windows 1 and 32."""
+    variant = re.search(r"(order|window) \d+", row["setting"])
+    return row["method"] + (" " + variant.group(0) if variant else "")
 
 
 def curves(rows):

@@ -99,6 +99,12 @@ struct EncoderOptions {
   // Every keyframe_interval-th frame is coded space-only with fresh models,
   // so a seek decodes at most that many frames. 0: only frame 0 is a keyframe.
   uint32_t keyframe_interval = 0;
+  // How many frames back a frame may be predicted from. 1: the frame just
+  // before, the paper's scheme, and encoder and decoder hold two frames.
+  // More lets a looped or periodic animation refer to its last cycle (the
+  // encoder picks the reference per frame, never across a keyframe); both
+  // sides then hold up to window + 1 frames. 1..255.
+  uint32_t reference_window = 1;
   PointType point_type = PointType::kFloat32;
 };
 
@@ -220,6 +226,7 @@ struct FileInfo {
   double max_error = 0;         // step / 2: bound on every coordinate
   std::array<double, 3> origin{0, 0, 0};
   uint32_t keyframe_interval = 0;
+  uint32_t reference_window = 1;  // frames a decoder holds: this + 1
   uint64_t file_bytes = 0;
   uint64_t connectivity_bytes = 0;
   bool complete = false;  // false: no index, recovered up to the last frame
