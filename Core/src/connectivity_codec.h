@@ -5,17 +5,23 @@
 // -> input triangle and its rotation (the input's order and corner order),
 // and the degenerate triangles verbatim. All integers go through the same
 // adaptive coder as residuals, as deltas, so locality in the input's
-// numbering is cheap.
+// numbering is cheap. The vertex numbers and rotations come in one of two
+// layouts, whichever is smaller for the mesh: in walk order (1.0), or in the
+// input's triangle order (1.1), where vertices numbered by first use and
+// triangles that start at their lowest vertex cost next to nothing.
 #ifndef DYNAPACK_CONNECTIVITY_CODEC_H_
 #define DYNAPACK_CONNECTIVITY_CODEC_H_
 
 #include <dynapack/dynapack.h>
 
+#include <optional>
 #include <vector>
 
 #include "traversal.h"
 
 namespace dynapack {
+
+enum class MapLayout { kWalkOrder, kInputOrder };
 
 struct Connectivity {
   Walk walk;
@@ -23,13 +29,17 @@ struct Connectivity {
   CodingOrder order;
   std::vector<uint32_t> triangles;  // the input's, 3 per triangle
   uint32_t num_components = 0;
+  // Encoder: the payload uses MapLayout::kInputOrder (HEAD feature bit).
+  bool input_order_maps = false;
 };
 
-// Builds the manifold, walks it and serializes everything into `payload`.
-Result<Connectivity> EncodeConnectivity(const Mesh& mesh, std::vector<uint8_t>* payload);
+// Builds the manifold, walks it and serializes everything into `payload`, in
+// `layout`, or in the smaller one when none is given.
+Result<Connectivity> EncodeConnectivity(const Mesh& mesh, std::vector<uint8_t>* payload,
+                                        std::optional<MapLayout> layout = std::nullopt);
 
-Result<Connectivity> DecodeConnectivity(const uint8_t* data, size_t size,
-                                        uint32_t num_vertices, uint32_t num_triangles);
+Result<Connectivity> DecodeConnectivity(const uint8_t* data, size_t size, uint32_t num_vertices,
+                                        uint32_t num_triangles, MapLayout layout);
 
 }  // namespace dynapack
 

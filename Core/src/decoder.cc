@@ -74,7 +74,9 @@ struct Decoder::Impl {
     if (!ReadIndex(first_frame_offset)) RecoverFrames(first_frame_offset);
     if (!(s = CheckClaims()).ok()) return s;
     Result<Connectivity> conn = DecodeConnectivity(
-        connectivity_bytes.data(), connectivity_bytes.size(), header.num_vertices, header.num_triangles);
+        connectivity_bytes.data(), connectivity_bytes.size(), header.num_vertices, header.num_triangles,
+        header.required_features & format::kFeatureInputOrderMaps ? MapLayout::kInputOrder
+                                                                   : MapLayout::kWalkOrder);
     if (!conn.ok()) return conn.status();
     connectivity = conn.take();
     connectivity_bytes = {};

@@ -100,13 +100,13 @@ struct Encoder::Impl {
     h.origin = quantizer->origin;
     h.keyframe_interval = options.keyframe_interval;
     h.num_components = connectivity.num_components;
-    uint16_t minor = format::kVersionMinor;
     if (options.reference_window > 1) {
       h.required_features |= format::kFeatureReferences;
       h.reference_window = options.reference_window;
-      minor = format::kVersionMinorReferences;
     }
-    std::vector<uint8_t> bytes = Preamble(minor);
+    if (connectivity.input_order_maps) h.required_features |= format::kFeatureInputOrderMaps;
+    std::vector<uint8_t> bytes =
+        Preamble(h.required_features ? format::kVersionMinorFeatures : format::kVersionMinor);
     AppendChunk(format::kTagHeader, h.Serialize(), &bytes);
     AppendChunk(format::kTagConnectivity, connectivity_payload, &bytes);
     for (const auto& [tag, payload] : extra_chunks) AppendChunk(tag, payload, &bytes);

@@ -16,7 +16,7 @@ constexpr uint16_t kVersionMajor = 1;  // readers refuse other majors
 // Readers accept any minor. A file that uses no 1.1 feature is written as
 // 1.0, byte for byte.
 constexpr uint16_t kVersionMinor = 0;
-constexpr uint16_t kVersionMinorReferences = 1;
+constexpr uint16_t kVersionMinorFeatures = 1;  // with any feature bit
 constexpr size_t kPreambleBytes = 8 + 2 + 2 + 4;  // magic, versions, reserved
 
 // Chunk: tag u32, payload length u32, payload, CRC32 of tag+length+payload.
@@ -40,7 +40,9 @@ constexpr size_t kTrailerChunkBytes = kChunkOverheadBytes + kTrailerPayloadBytes
 // 1.1: frames may be predicted from an older frame than the one just before
 // (FRAM flag kFrameFlagReference); HEAD then carries the reference window.
 constexpr uint32_t kFeatureReferences = 1;
-constexpr uint32_t kKnownRequiredFeatures = kFeatureReferences;
+// 1.1: CONN codes vertex numbers and rotations in the input's triangle order.
+constexpr uint32_t kFeatureInputOrderMaps = 2;
+constexpr uint32_t kKnownRequiredFeatures = kFeatureReferences | kFeatureInputOrderMaps;
 // The most frames back a reference may reach: encoder and decoder hold this
 // many frames plus the one being coded.
 constexpr uint32_t kMaxReferenceWindow = 255;

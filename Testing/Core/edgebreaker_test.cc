@@ -10,13 +10,20 @@ namespace {
 
 using testing::TestMesh;
 
-// Encodes and decodes the connectivity; the triangles must come back exactly.
+void ExpectRoundTrip(const TestMesh& m, MapLayout layout);
+
+// Encodes and decodes the connectivity in each layout of the maps; the
+// triangles must come back exactly.
 void ExpectRoundTrip(const TestMesh& m) {
+  for (MapLayout layout : {MapLayout::kWalkOrder, MapLayout::kInputOrder}) ExpectRoundTrip(m, layout);
+}
+
+void ExpectRoundTrip(const TestMesh& m, MapLayout layout) {
   std::vector<uint8_t> payload;
-  Result<Connectivity> encoded = EncodeConnectivity(m.mesh, &payload);
+  Result<Connectivity> encoded = EncodeConnectivity(m.mesh, &payload, layout);
   ASSERT_TRUE(encoded.ok()) << m.name << ": " << encoded.status().message();
-  Result<Connectivity> decoded =
-      DecodeConnectivity(payload.data(), payload.size(), m.mesh.num_vertices, m.mesh.num_triangles());
+  Result<Connectivity> decoded = DecodeConnectivity(payload.data(), payload.size(), m.mesh.num_vertices,
+                                                    m.mesh.num_triangles(), layout);
   ASSERT_TRUE(decoded.ok()) << m.name << ": " << decoded.status().message();
   EXPECT_EQ(decoded.value().triangles, m.mesh.triangles) << m.name;
   EXPECT_EQ(decoded.value().num_components, encoded.value().num_components) << m.name;
@@ -49,6 +56,29 @@ TEST(Edgebreaker, RandomTriangleSoupsRoundTrip) {
   for (uint32_t seed = 1; seed <= 60; ++seed) {
     ExpectRoundTrip(testing::RandomSoup(seed, 5 + seed % 17, 3 + seed * 2));
   }
+}
+
+// Vertices numbered by first use in a triangle list whose triangles start
+// at their lowest vertex (what many exporters write): the input-order layout
+// codes the numbering in well under a bit a vertex, and is chosen.
+TEST(Edgebreaker, FirstUseNumberingIsCodedInTheInputsOrder) {
+  TestMesh m = testing::SphereLike(12);
+  std::vector<uint32_t> number(m.mesh.num_vertices, 0xffffffffu);
+  uint32_t next = 0;
+  for (uint32_t& v : m.mesh.triangles) {
+    if (number[v] == 0xffffffffu) number[v] = next++;
+    v = number[v];
+  }
+  std::vector<uint8_t> by_walk, by_input, chosen;
+  ASSERT_TRUE(EncodeConnectivity(m.mesh, &by_walk, MapLayout::kWalkOrder).ok());
+  ASSERT_TRUE(EncodeConnectivity(m.mesh, &by_input, MapLayout::kInputOrder).ok());
+  Result<Connectivity> c = EncodeConnectivity(m.mesh, &chosen);
+  ASSERT_TRUE(c.ok());
+  EXPECT_TRUE(c.value().input_order_maps);
+  EXPECT_EQ(chosen, by_input);
+  EXPECT_LT(double(by_input.size()), 0.8 * double(by_walk.size()))
+      << by_input.size() << " vs " << by_walk.size() << " bytes";
+  ExpectRoundTrip(m);
 }
 
 TEST(Edgebreaker, GenusTwoSurfaceIsOneComponent) {

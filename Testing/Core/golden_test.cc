@@ -33,9 +33,8 @@ struct GoldenCase {
 
 class Golden : public ::testing::TestWithParam<GoldenCase> {};
 
-TEST_P(Golden, BytesAreUnchanged) {
-  const GoldenCase c = GetParam();
-  const testing::TestMesh m = testing::ManyComponents();
+// The case's animation, encoded by the encoder of today.
+std::vector<uint8_t> EncodeCase(const GoldenCase& c, const testing::TestMesh& m) {
   EncoderOptions options;
   options.predictor = c.predictor;
   options.bits = 12;
@@ -47,21 +46,16 @@ TEST_P(Golden, BytesAreUnchanged) {
     for (int f = 4; f < 8; ++f) frames[f] = frames[f - 4];
     for (int f = 4; f < 8; ++f) frames[f][0] += 0.05;
   }
-  const std::vector<uint8_t> bytes = testing::EncodeFrames(m.mesh, frames, options);
-  const std::string path = GoldenPath(c.file);
-  if (std::getenv("DYNAPACK_REGENERATE_GOLDEN")) {
-    std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()),
-                                                std::streamsize(bytes.size()));
-  }
-  const std::vector<uint8_t> golden = ReadFile(path);
-  ASSERT_FALSE(golden.empty()) << "missing " << path;
-  EXPECT_EQ(bytes.size(), golden.size());
-  EXPECT_EQ(Crc32(bytes.data(), bytes.size()), Crc32(golden.data(), golden.size()))
-      << "the encoder's output changed; if on purpose, regenerate (see the file's comment)";
-  // And the stored file still decodes to the same geometry.
-  Result<std::unique_ptr<Decoder>> d = Decoder::OpenBuffer(golden);
+  return testing::EncodeFrames(m.mesh, frames, options);
+}
+
+// The stored file decodes to the integers of today's encoding.
+void ExpectSameFrames(const std::vector<uint8_t>& stored, const std::vector<uint8_t>& fresh_bytes,
+                      const testing::TestMesh& m) {
+  Result<std::unique_ptr<Decoder>> d = Decoder::OpenBuffer(stored);
   ASSERT_TRUE(d.ok()) << d.status().message();
-  Result<std::unique_ptr<Decoder>> fresh = Decoder::OpenBuffer(bytes);
+  EXPECT_EQ(d.value()->triangles(), m.mesh.triangles);
+  Result<std::unique_ptr<Decoder>> fresh = Decoder::OpenBuffer(fresh_bytes);
   ASSERT_TRUE(fresh.ok());
   std::vector<int32_t> a(3 * m.mesh.num_vertices), b(a.size());
   for (uint32_t f = 0; f < 8; ++f) {
@@ -71,19 +65,55 @@ TEST_P(Golden, BytesAreUnchanged) {
   }
 }
 
+TEST_P(Golden, BytesAreUnchanged) {
+  const testing::TestMesh m = testing::ManyComponents();
+  const std::vector<uint8_t> bytes = EncodeCase(GetParam(), m);
+  const std::string path = GoldenPath(GetParam().file);
+  if (std::getenv("DYNAPACK_REGENERATE_GOLDEN")) {
+    std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()),
+                                                std::streamsize(bytes.size()));
+  }
+  const std::vector<uint8_t> golden = ReadFile(path);
+  ASSERT_FALSE(golden.empty()) << "missing " << path;
+  EXPECT_EQ(bytes.size(), golden.size());
+  EXPECT_EQ(Crc32(bytes.data(), bytes.size()), Crc32(golden.data(), golden.size()))
+      << "the encoder's output changed; if on purpose, regenerate (see the file's comment)";
+  ExpectSameFrames(golden, bytes, m);
+}
+
+// Files that version 1.0 wrote (before the 1.1 features) still decode.
+class Version10 : public ::testing::TestWithParam<GoldenCase> {};
+
+TEST_P(Version10, FilesStillDecode) {
+  const std::vector<uint8_t> old = ReadFile(GoldenPath(std::string("v1.0/") + GetParam().file));
+  ASSERT_FALSE(old.empty()) << "missing v1.0/" << GetParam().file;
+  Result<std::unique_ptr<Decoder>> d = Decoder::OpenBuffer(old);
+  ASSERT_TRUE(d.ok()) << d.status().message();
+  EXPECT_EQ(d.value()->info().version_minor, 0);
+  const testing::TestMesh m = testing::ManyComponents();
+  ExpectSameFrames(old, EncodeCase(GetParam(), m), m);
+}
+
+std::string CaseName(const ::testing::TestParamInfo<GoldenCase>& info) {
+  std::string name = info.param.file;
+  name = name.substr(7, name.size() - 11);  // golden-X.dpk -> X
+  for (char& ch : name)
+    if (ch == '-') ch = '_';
+  return name;
+}
+
+// The cases version 1.0 had, whose files are kept in Testing/Data/v1.0.
+const GoldenCase kVersion10Cases[] = {{"golden-elp.dpk", Predictor::kElp, 0},
+                                      {"golden-replica-k4.dpk", Predictor::kReplica, 4},
+                                      {"golden-space.dpk", Predictor::kSpace, 0},
+                                      {"golden-time.dpk", Predictor::kTime, 3}};
+
 INSTANTIATE_TEST_SUITE_P(Format, Golden,
-                         ::testing::Values(GoldenCase{"golden-elp.dpk", Predictor::kElp, 0},
-                                           GoldenCase{"golden-replica-k4.dpk", Predictor::kReplica, 4},
-                                           GoldenCase{"golden-space.dpk", Predictor::kSpace, 0},
-                                           GoldenCase{"golden-time.dpk", Predictor::kTime, 3},
+                         ::testing::Values(kVersion10Cases[0], kVersion10Cases[1], kVersion10Cases[2],
+                                           kVersion10Cases[3],
                                            GoldenCase{"golden-elp-w4.dpk", Predictor::kElp, 0, 4}),
-                         [](const ::testing::TestParamInfo<GoldenCase>& info) {
-                           std::string name = info.param.file;
-                           name = name.substr(7, name.size() - 11);  // golden-X.dpk -> X
-                           for (char& ch : name)
-                             if (ch == '-') ch = '_';
-                           return name;
-                         });
+                         CaseName);
+INSTANTIATE_TEST_SUITE_P(Format, Version10, ::testing::ValuesIn(kVersion10Cases), CaseName);
 
 }  // namespace
 }  // namespace dynapack

@@ -7,6 +7,7 @@
 #include <random>
 
 #include "codec_helpers.h"
+#include "connectivity_codec.h"
 #include "crc32.h"
 #include "test_meshes.h"
 
@@ -125,15 +126,33 @@ TEST(ReferenceFrames, ExactRepeatsOutOfReachStayCopies) {
   EXPECT_LT(double(bytes.size()), 1.1 * double(EncodeFrames(m.mesh, frames, options).size()));
 }
 
+// A file that uses no 1.1 feature is a 1.0 file, readable by 1.0 readers.
 TEST(ReferenceFrames, WindowOneWritesTheVersion10Format) {
-  const testing::TestMesh m = testing::SphereLike(3);
-  const auto frames = testing::Wobble(m.positions, 6, 2);
+  testing::TestMesh m = testing::SphereLike(3);
+  // Scrambled vertex numbers, so that the connectivity keeps its 1.0 layout.
+  std::vector<uint32_t> scrambled(m.mesh.num_vertices);
+  for (uint32_t v = 0; v < scrambled.size(); ++v) scrambled[v] = v;
+  std::shuffle(scrambled.begin(), scrambled.end(), std::mt19937(7));
+  for (uint32_t& v : m.mesh.triangles) v = scrambled[v];
+  std::vector<double> positions(m.positions.size());
+  for (uint32_t v = 0; v < scrambled.size(); ++v)
+    for (int k = 0; k < 3; ++k) positions[3 * scrambled[v] + k] = m.positions[3 * v + k];
+  std::vector<uint8_t> payload;
+  Result<Connectivity> c = EncodeConnectivity(m.mesh, &payload);
+  ASSERT_TRUE(c.ok());
+  ASSERT_FALSE(c.value().input_order_maps);
+  const auto frames = testing::Wobble(positions, 6, 2);
   EncoderOptions options;
   const std::vector<uint8_t> plain = EncodeFrames(m.mesh, frames, options);
   Result<std::unique_ptr<Decoder>> d = Decoder::OpenBuffer(plain);
   ASSERT_TRUE(d.ok());
   EXPECT_EQ(d.value()->info().version_minor, 0);
   EXPECT_EQ(d.value()->info().reference_window, 1u);
+  std::vector<double> out(positions.size());
+  for (uint32_t f = 0; f < frames.size(); ++f) {
+    ASSERT_TRUE(d.value()->DecodeFrame(f, out.data()).ok());
+    EXPECT_LE(MaxError(out, frames[f]), d.value()->info().max_error * (1 + 1e-9));
+  }
   for (uint32_t bad : {0u, 256u}) {
     options.reference_window = bad;
     MemorySink sink;
