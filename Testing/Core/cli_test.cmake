@@ -26,6 +26,21 @@ run(${DYNAPACK} compare ${WORK}/chicken-40 ${WORK}/c.dpk --json)
 if(NOT last_output MATCHES "\"within_bound\": true" OR NOT last_output MATCHES "\"connectivity_identical\": true")
   message(FATAL_ERROR "compare: error above the bound or connectivity changed")
 endif()
+# A reference window: reported by info, and the frames still within the bound.
+run(${DYNAPACK} encode ${WORK}/chicken-40 -o ${WORK}/w.dpk --reference-window 8 -q)
+run(${DYNAPACK} info ${WORK}/w.dpk --json)
+if(NOT last_output MATCHES "\"reference_window\": 8" OR NOT last_output MATCHES "\"version\": \"1.1\"")
+  message(FATAL_ERROR "info does not show reference window 8 in a 1.1 file")
+endif()
+run(${DYNAPACK} compare ${WORK}/chicken-40 ${WORK}/w.dpk --json)
+if(NOT last_output MATCHES "\"within_bound\": true")
+  message(FATAL_ERROR "compare: reference-window file above the bound")
+endif()
+execute_process(COMMAND ${DYNAPACK} encode ${WORK}/chicken-40 -o ${WORK}/x.dpk --reference-window 0
+                RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(NOT rc OR NOT err MATCHES "reference-window")
+  message(FATAL_ERROR "--reference-window 0 must fail with a clear message: ${err}")
+endif()
 # Bad input: one clear line and a non-zero exit.
 execute_process(COMMAND ${DYNAPACK} encode ${WORK}/missing -o ${WORK}/x.dpk
                 RESULT_VARIABLE rc ERROR_VARIABLE err)

@@ -33,7 +33,7 @@ const char kUsage[] =
     "  --runs N         encode and decode runs per setting; speeds are medians (3)\n"
     "  --bits LIST      bit depths for Dynapack and the quantizing peers\n"
     "                   (default 7,8,9,10,11,12,13,14,16)\n"
-    "  --windows LIST   Dynapack reference windows, each at every --bits (1,32;\n"
+    "  --windows LIST   Dynapack reference windows, each at every --bits (1,64;\n"
     "                   1 is the paper's scheme, more refers back to older frames)\n"
     "  --fpzip LIST     fpzip precisions in bits, 32 = lossless (16,20,24,28,32)\n"
     "  --methods LIST   only these methods (see --list-methods)\n"
@@ -90,7 +90,7 @@ bool ParseSlice(const std::string& text, Options* options) {
 std::string ParseArguments(int argc, char** argv, Options* options) {
   options->plan.bits = {7, 8, 9, 10, 11, 12, 13, 14, 16};
   options->plan.fpzip_precisions = {16, 20, 24, 28, 32};
-  options->plan.reference_windows = {1, 32};
+  options->plan.reference_windows = {1, 64};
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     auto value = [&](std::string* out) {
@@ -200,7 +200,7 @@ int WritePlots(const std::vector<BenchRow>& rows, const std::string& title,
 #endif
 }
 
-// What follows a Dynapack setting's bits (", window 32"): rows of one method
+// What follows a Dynapack setting's bits (", window 64"): rows of one method
 // and variant form one series.
 std::string Variant(const BenchRow& row) {
   const size_t bits = row.setting.find(" bits");
