@@ -76,6 +76,37 @@ TEST(Container, CorruptedBytesGiveAnErrorNotACrash) {
   EXPECT_GT(errors, int(full.size() / 3) * 9 / 10);
 }
 
+// Damage that a CRC cannot see (the CRC recomputed, as a buggy writer might
+// have done): the decoder's own checks must turn it into an error or into
+// frames, never a crash, a hang or a read out of bounds. Covers a 1.1 file
+// (reference frames, input-order maps) and every chunk: HEAD, CONN, FRAM.
+TEST(Container, DamageBehindValidCrcsIsAnErrorNotACrash) {
+  const testing::TestMesh m = testing::ManyComponents();
+  auto frames = testing::Wobble(m.positions, 6, 2);
+  for (int f = 0; f < 6; ++f) frames.push_back(frames[size_t(f)]);  // a replayed loop
+  EncoderOptions options;
+  options.reference_window = 8;
+  options.keyframe_interval = 7;
+  const std::vector<uint8_t> full = testing::EncodeFrames(m.mesh, frames, options);
+  std::mt19937 rng(11);
+  int errors = 0, tries = 0;
+  for (size_t chunk = 16; chunk + 12 <= full.size();) {
+    uint32_t length = 0;
+    std::memcpy(&length, &full[chunk + 4], 4);
+    for (int t = 0; t < 24 && length; ++t, ++tries) {
+      std::vector<uint8_t> bad = full;
+      bad[chunk + 8 + rng() % length] ^= uint8_t(1 + rng() % 255);
+      const uint32_t crc = Crc32(&bad[chunk], 8 + length);
+      std::memcpy(&bad[chunk + 8 + length], &crc, 4);
+      uint32_t decoded;
+      errors += !DecodeAll(bad, &decoded).ok();
+    }
+    chunk += 12 + length;
+  }
+  // Most damage is noticed; the rest decodes to some frames, which is fine.
+  EXPECT_GT(errors, tries / 4);
+}
+
 TEST(Container, GarbageIsRefused) {
   std::mt19937 rng(9);
   for (int t = 0; t < 200; ++t) {
