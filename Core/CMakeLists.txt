@@ -8,6 +8,8 @@ add_library(dynapack_core
   src/edgebreaker.cc
   src/traversal.cc
   src/range_coder.cc
+  src/rans_coder.cc
+  src/residual_coder.cc
   src/container.cc
   src/connectivity_codec.cc
   src/frame_codec.cc

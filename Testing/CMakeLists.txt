@@ -7,6 +7,7 @@ add_executable(dynapack_core_tests
   Core/edgebreaker_test.cc
   Core/predictor_test.cc
   Core/range_coder_test.cc
+  Core/rans_coder_test.cc
   Core/codec_roundtrip_test.cc
   Core/container_test.cc
   Core/golden_test.cc

@@ -12,7 +12,7 @@ namespace dynapack::format {
 // PNG-style: a non-ASCII first byte and CR LF / SUB / LF catch text-mode
 // mangling of the file.
 constexpr uint8_t kMagic[8] = {0x89, 'D', 'P', 'K', '\r', '\n', 0x1a, '\n'};
-constexpr uint16_t kVersionMajor = 1;  // readers refuse other majors
+constexpr uint16_t kVersionMajor = 2;  // readers refuse other majors
 constexpr uint16_t kVersionMinor = 0;  // readers accept any minor
 constexpr size_t kPreambleBytes = 8 + 2 + 2 + 4;  // magic, versions, reserved
 

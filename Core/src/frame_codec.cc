@@ -6,85 +6,134 @@
 #include "predictors.h"
 
 namespace dynapack {
+namespace {
+
+// The context formula of frame_codec.h, tabulated over the ClassAndSign
+// bytes (32 values) it reads: a model's index within its axis is
+// own_and_hint[own][a] + neighbours[a][b].
+struct ContextTables {
+  uint8_t own_and_hint[32][32];  // own class bucket, direction hint
+  uint8_t neighbours[32][32];    // neighbour class bucket
+};
+
+constexpr ContextTables MakeContextTables() {
+  ContextTables t{};
+  for (int x = 0; x < 32; ++x) {
+    for (int y = 0; y < 32; ++y) {
+      // x = own, y = a: which way a moved this frame, else the vertex last frame.
+      const int hint = (y & 15) ? y : x;
+      const int direction = (hint & 15) == 0 ? 0 : 1 + (hint >> 4);
+      const int own = std::min(x & 15, FrameCodec::kClassBuckets - 1);
+      t.own_and_hint[x][y] = uint8_t(own * FrameCodec::kNeighbourBuckets * FrameCodec::kSignStates +
+                                     direction);
+      // x = a, y = b.
+      const int bucket = std::min(std::max(x & 15, y & 15), FrameCodec::kNeighbourBuckets - 1);
+      t.neighbours[x][y] = uint8_t(bucket * FrameCodec::kSignStates);
+    }
+  }
+  return t;
+}
+constexpr ContextTables kContextTables = MakeContextTables();
+
+constexpr int kAxisContexts =
+    FrameCodec::kClassBuckets * FrameCodec::kNeighbourBuckets * FrameCodec::kSignStates;
+
+}  // namespace
 
 FrameCodec::FrameCodec(const std::vector<VertexRecord>* records, Predictor predictor)
     : records_(records), predictor_(predictor) {
+  const uint32_t n = uint32_t(records->size());
+  loop_.resize(n);
+  for (uint32_t i = 0; i < n; ++i) {
+    const VertexRecord& r = (*records)[i];
+    LoopVertex& v = loop_[i];
+    v.context_group = r.level == Neighbourhood::kTriangle ? 0 : 3 * kAxisContexts;
+    v.parallelogram = r.level == Neighbourhood::kTriangle || r.level == Neighbourhood::kOne;
+    switch (r.level) {
+      case Neighbourhood::kTriangle: v.a = r.a, v.b = r.b, v.o = r.o; break;
+      case Neighbourhood::kEdge: v.a = r.a, v.b = r.b, v.o = r.a; break;
+      case Neighbourhood::kOne: v.a = v.b = v.o = r.a; break;
+      case Neighbourhood::kNone: v.a = v.b = v.o = n; break;  // the sentinel
+    }
+  }
   Reset();
 }
 
 void FrameCodec::Reset() {
-  models_.assign(kContexts, ResidualModel());
-  previous_class_.assign(3 * records_->size(), ClassMemory{0});
+  low_models_.assign(kContexts, ResidualLowModel());
+  high_models_.assign(kContexts, ResidualHighModel());
+  previous_class_.assign(3 * (records_->size() + 1), ClassMemory{0});
 }
 
-template <bool kEncode, Predictor kPredictor, typename Coder, typename Bits>
-bool FrameCodec::Run(Coder* coder, Bits* bits, int32_t* cur, const int32_t* prev) {
+template <bool kEncode, Predictor kPredictor, typename Coder>
+bool FrameCodec::Run(Coder* coder, int32_t* cur, const int32_t* prev) {
   const VertexRecord* records = records_->data();
-  const uint32_t n = uint32_t(records_->size());
+  const LoopVertex* loop = loop_.data();
+  const uint32_t n = uint32_t(loop_.size());
   ClassMemory* previous_class = previous_class_.data();
-  ResidualModel* models = models_.data();
+  ResidualLowModel* low_models = low_models_.data();
+  ResidualHighModel* high_models = high_models_.data();
   bool corrupt = false;
-  int64_t out_of_range = 0;
-  // Local copies of the three axes' coders: with the axis loop unrolled their
-  // state stays in registers instead of going through memory every symbol.
-  Coder c[3] = {coder[0], coder[1], coder[2]};
-  Bits b[3] = {bits[0], bits[1], bits[2]};
+  uint64_t out_of_range = 0;
+  // Three local coders, not an array: the compiler then keeps each
+  // decoder's state in registers instead of going through memory.
+  Coder x_coder = std::move(coder[0]), y_coder = std::move(coder[1]),
+        z_coder = std::move(coder[2]);
   for (uint32_t i = 0; i < n; ++i) {
-    const VertexRecord& r = records[i];
+    const LoopVertex& v = loop[i];
     int64_t predicted[3] = {0, 0, 0};
-    switch (kPredictor) {
-      case Predictor::kSpace: PredictSpace(r, cur, i, predicted); break;
-      case Predictor::kTime: PredictTime(prev, i, predicted); break;
-      case Predictor::kElp: PredictElp(r, cur, prev, i, predicted); break;
-      case Predictor::kReplica: PredictReplica(r, cur, prev, i, predicted); break;
+    if (__builtin_expect(v.parallelogram, 1)) {
+      switch (kPredictor) {
+        case Predictor::kSpace: PredictSpaceParallelogram(v.a, v.b, v.o, cur, predicted); break;
+        case Predictor::kTime: PredictTime(prev, i, predicted); break;
+        case Predictor::kElp: PredictElpParallelogram(v.a, v.b, v.o, cur, prev, i, predicted); break;
+        case Predictor::kReplica: PredictReplica(records[i], cur, prev, i, predicted); break;
+      }
+    } else {
+      switch (kPredictor) {
+        case Predictor::kSpace: PredictSpace(records[i], cur, i, predicted); break;
+        case Predictor::kTime: PredictTime(prev, i, predicted); break;
+        case Predictor::kElp: PredictElp(records[i], cur, prev, i, predicted); break;
+        case Predictor::kReplica: PredictReplica(records[i], cur, prev, i, predicted); break;
+      }
     }
-    constexpr int kGroup = 3 * kClassBuckets * kNeighbourBuckets * kSignStates;
-    const int group = r.level == Neighbourhood::kTriangle ? 0 : kGroup;
-    const bool has_a = r.level != Neighbourhood::kNone;
-    const bool has_b = r.level >= Neighbourhood::kEdge;
-#pragma GCC unroll 3
-    for (int k = 0; k < 3; ++k) {
-      ClassMemory& memory = previous_class[3 * i + k];
-      const int own = int(memory);
-      const int a = has_a ? int(previous_class[3 * r.a + k]) : 0;
-      const int b_class = has_b ? int(previous_class[3 * r.b + k]) & 15 : 0;
-      const int neighbour_bucket = std::min(std::max(a & 15, b_class), kNeighbourBuckets - 1);
-      // Which way: neighbour a this frame, else the vertex last frame.
-      const int hint = (a & 15) ? a : own;
-      const int direction = (hint & 15) == 0 ? 0 : 1 + (hint >> 4);
-      ResidualModel& model =
-          models[group + ((k * kClassBuckets + std::min(own & 15, kClassBuckets - 1)) *
-                              kNeighbourBuckets + neighbour_bucket) * kSignStates + direction];
-      int cls;
-      int64_t residual;
+    auto axis = [&](Coder& c, uint32_t k) {
+      const uint32_t own = uint32_t(previous_class[3 * i + k]);
+      const uint32_t a = uint32_t(previous_class[3 * v.a + k]);
+      const uint32_t b = uint32_t(previous_class[3 * v.b + k]);
+      const uint32_t context = v.context_group + k * kAxisContexts +
+                               kContextTables.own_and_hint[own][a] + kContextTables.neighbours[a][b];
+      ResidualLowModel& low = low_models[context];
+      ResidualHighModel& high = high_models[context];
+      uint8_t class_and_sign;
       if constexpr (kEncode) {
-        residual = int64_t(cur[3 * i + k]) - predicted[k];
-        cls = EncodeResidual(c[k], b[k], model, residual);
+        class_and_sign = EncodeResidual(c, low, high, int64_t(cur[3 * i + k]) - predicted[k]);
       } else {
-        residual = DecodeResidual(c[k], b[k], model, &cls, &corrupt);
-        const int64_t q = predicted[k] + residual;
-        // Out-of-range values only come from corrupt data; flag, don't branch.
-        out_of_range |= (q + format::kMaxQuantized) >> 31;
+        const int64_t q = predicted[k] + DecodeResidual(c, low, high, &class_and_sign, &corrupt);
+        // Out-of-range values only come from corrupt data; flag, don't
+        // branch: q + 2^30 has a bit above 30 set (or wrapped) iff |q| >= 2^30.
+        out_of_range |= uint64_t(q) + format::kMaxQuantized;
         cur[3 * i + k] = int32_t(q);
       }
-      memory = ClassMemory(cls | (residual < 0) << 4);
-    }
+      previous_class[3 * i + k] = ClassMemory(class_and_sign);
+    };
+    axis(x_coder, 0);
+    axis(y_coder, 1);
+    axis(z_coder, 2);
   }
-  for (int k = 0; k < 3; ++k) {
-    coder[k] = c[k];
-    bits[k] = b[k];
-  }
-  return !corrupt && out_of_range == 0;
+  coder[0] = std::move(x_coder);
+  coder[1] = std::move(y_coder);
+  coder[2] = std::move(z_coder);
+  return !corrupt && (out_of_range >> 31) == 0;
 }
 
-template <bool kEncode, typename Coder, typename Bits>
-bool FrameCodec::Dispatch(Predictor p, Coder* coder, Bits* bits, int32_t* cur,
-                          const int32_t* prev) {
+template <bool kEncode, typename Coder>
+bool FrameCodec::Dispatch(Predictor p, Coder* coder, int32_t* cur, const int32_t* prev) {
   switch (p) {
-    case Predictor::kSpace: return Run<kEncode, Predictor::kSpace>(coder, bits, cur, prev);
-    case Predictor::kTime: return Run<kEncode, Predictor::kTime>(coder, bits, cur, prev);
-    case Predictor::kElp: return Run<kEncode, Predictor::kElp>(coder, bits, cur, prev);
-    case Predictor::kReplica: return Run<kEncode, Predictor::kReplica>(coder, bits, cur, prev);
+    case Predictor::kSpace: return Run<kEncode, Predictor::kSpace>(coder, cur, prev);
+    case Predictor::kTime: return Run<kEncode, Predictor::kTime>(coder, cur, prev);
+    case Predictor::kElp: return Run<kEncode, Predictor::kElp>(coder, cur, prev);
+    case Predictor::kReplica: return Run<kEncode, Predictor::kReplica>(coder, cur, prev);
   }
   return false;
 }
@@ -92,26 +141,19 @@ bool FrameCodec::Dispatch(Predictor p, Coder* coder, Bits* bits, int32_t* cur,
 std::vector<std::vector<uint8_t>> FrameCodec::Encode(const int32_t* cur, const int32_t* prev,
                                                      bool keyframe, bool fresh) {
   if (keyframe || fresh) Reset();
-  RangeEncoder coders[3];
-  BitWriter bits[3];
-  Dispatch<true>(keyframe ? Predictor::kSpace : predictor_, coders, bits,
-                 const_cast<int32_t*>(cur), prev);
+  Dispatch<true>(keyframe ? Predictor::kSpace : predictor_, encoders_, const_cast<int32_t*>(cur),
+                 prev);
   std::vector<std::vector<uint8_t>> streams;
-  for (RangeEncoder& c : coders) streams.push_back(c.Finish());
-  for (BitWriter& b : bits) streams.push_back(b.Finish());
+  for (RansEncoder& e : encoders_) streams.push_back(e.Finish());
   return streams;
 }
 
 Status FrameCodec::Decode(const uint8_t* const* streams, const size_t* sizes, const int32_t* prev,
                           bool keyframe, bool fresh, int32_t* cur) {
   if (keyframe || fresh) Reset();
-  RangeDecoder coders[3] = {{streams[0], sizes[0]}, {streams[1], sizes[1]}, {streams[2], sizes[2]}};
-  std::vector<uint8_t> padded[3];
-  for (int k = 0; k < 3; ++k) padded[k] = BitReader::PaddedCopy(streams[3 + k], sizes[3 + k]);
-  BitReader bits[3] = {{padded[0].data(), sizes[3]}, {padded[1].data(), sizes[4]},
-                       {padded[2].data(), sizes[5]}};
-  bool ok = Dispatch<false>(keyframe ? Predictor::kSpace : predictor_, coders, bits, cur, prev);
-  for (int k = 0; k < 3; ++k) ok = ok && !coders[k].overran() && !bits[k].overran();
+  RansDecoder decoders[3] = {{streams[0], sizes[0]}, {streams[1], sizes[1]}, {streams[2], sizes[2]}};
+  bool ok = Dispatch<false>(keyframe ? Predictor::kSpace : predictor_, decoders, cur, prev);
+  for (const RansDecoder& d : decoders) ok = ok && d.Finished();
   if (!ok) return Status(StatusCode::kCorruptData, "frame data damaged");
   return Status::Ok();
 }

@@ -16,14 +16,15 @@
 #include <memory>
 #include <vector>
 
+#include "rans_coder.h"
 #include "residual_coder.h"
 #include "traversal.h"
 
 namespace dynapack {
 
-// Each axis has its own range coder and raw-bit stream: three independent
-// dependency chains that the processor decodes side by side.
-constexpr int kStreamsPerFrame = 6;  // x, y, z arithmetic, then x, y, z raw bits
+// Each axis has its own rANS stream: three independent dependency chains
+// that the processor decodes side by side.
+constexpr int kStreamsPerFrame = 3;  // x, y, z
 
 class FrameCodec {
  public:
@@ -46,19 +47,33 @@ class FrameCodec {
   static constexpr int kContexts = 2 * 3 * kClassBuckets * kNeighbourBuckets * kSignStates;
 
  private:
-  template <bool kEncode, Predictor kPredictor, typename Coder, typename Bits>
-  bool Run(Coder* coder, Bits* bits, int32_t* cur, const int32_t* prev);
-  template <bool kEncode, typename Coder, typename Bits>
-  bool Dispatch(Predictor p, Coder* coder, Bits* bits, int32_t* cur, const int32_t* prev);
+  // Per vertex, its neighbours as the loop reads them. A lone neighbour
+  // stands as a, b and o: a + a - a = a and max(a, a) = a give the
+  // one-neighbour predictions and contexts without a branch. A missing
+  // neighbour's class memory is a sentinel vertex's, which stays 0.
+  struct LoopVertex {
+    uint32_t a, b, o;          // coding indices
+    uint16_t context_group;    // 0 with the full neighbourhood, else the second half
+    bool parallelogram;        // a + b - o predicts (kTriangle, kOne); else see records_
+  };
+
+  template <bool kEncode, Predictor kPredictor, typename Coder>
+  bool Run(Coder* coder, int32_t* cur, const int32_t* prev);
+  template <bool kEncode, typename Coder>
+  bool Dispatch(Predictor p, Coder* coder, int32_t* cur, const int32_t* prev);
 
   const std::vector<VertexRecord>* records_;
   Predictor predictor_;
-  std::vector<ResidualModel> models_;
-  // Per coordinate: class | negative << 4 of its last residual (this frame's
-  // once coded, else the previous frame's). Not a character type, so its
-  // stores cannot alias the coders' state and force it out of registers.
+  std::vector<LoopVertex> loop_;
+  std::vector<ResidualLowModel> low_models_;  // per context
+  std::vector<ResidualHighModel> high_models_;
+  // Per coordinate (and the sentinel's three): ClassAndSign of its last
+  // residual (this frame's once coded, else the previous frame's). Not a
+  // character type, so its stores cannot alias the coders' state and force
+  // it out of registers.
   enum class ClassMemory : uint8_t {};
   std::vector<ClassMemory> previous_class_;
+  RansEncoder encoders_[kStreamsPerFrame];  // kept for their buffers
 };
 
 }  // namespace dynapack

@@ -13,14 +13,29 @@
 
 namespace dynapack {
 
+// The full-neighbourhood rules on their own, for the frame coder's loop;
+// a, b, o are coding indices.
+inline void PredictSpaceParallelogram(uint32_t a, uint32_t b, uint32_t o, const int32_t* cur,
+                                      int64_t out[3]) {
+  for (int k = 0; k < 3; ++k) out[k] = int64_t(cur[3 * a + k]) + cur[3 * b + k] - cur[3 * o + k];
+}
+inline void PredictElpParallelogram(uint32_t a, uint32_t b, uint32_t o, const int32_t* cur,
+                                    const int32_t* prev, uint32_t i, int64_t out[3]) {
+  for (int k = 0; k < 3; ++k) {
+    const int64_t motion = (int64_t(cur[3 * a + k]) - prev[3 * a + k]) +
+                           (int64_t(cur[3 * b + k]) - prev[3 * b + k]) -
+                           (int64_t(cur[3 * o + k]) - prev[3 * o + k]);
+    out[k] = prev[3 * i + k] + motion;
+  }
+}
+
 // Space only: the parallelogram n + p - o, reduced where neighbours lack.
 inline void PredictSpace(const VertexRecord& r, const int32_t* cur, uint32_t i, int64_t out[3]) {
   const int32_t* a = cur + 3 * r.a;
   const int32_t* b = cur + 3 * r.b;
-  const int32_t* o = cur + 3 * r.o;
   switch (r.level) {
     case Neighbourhood::kTriangle:
-      for (int k = 0; k < 3; ++k) out[k] = int64_t(a[k]) + b[k] - o[k];
+      PredictSpaceParallelogram(r.a, r.b, r.o, cur, out);
       break;
     case Neighbourhood::kEdge:
       for (int k = 0; k < 3; ++k) out[k] = (int64_t(a[k]) + b[k]) >> 1;
@@ -43,14 +58,12 @@ inline void PredictTime(const int32_t* prev, uint32_t i, int64_t out[3]) {
 // is exact for translations; with fewer neighbours, the neighbours' motion.
 inline void PredictElp(const VertexRecord& r, const int32_t* cur, const int32_t* prev, uint32_t i,
                        int64_t out[3]) {
-  const uint32_t a = 3 * r.a, b = 3 * r.b, o = 3 * r.o;
+  if (r.level == Neighbourhood::kTriangle)
+    return PredictElpParallelogram(r.a, r.b, r.o, cur, prev, i, out);
+  const uint32_t a = 3 * r.a, b = 3 * r.b;
   for (int k = 0; k < 3; ++k) {
     int64_t motion = 0;
     switch (r.level) {
-      case Neighbourhood::kTriangle:
-        motion = (int64_t(cur[a + k]) - prev[a + k]) + (int64_t(cur[b + k]) - prev[b + k]) -
-                 (int64_t(cur[o + k]) - prev[o + k]);
-        break;
       case Neighbourhood::kEdge:
         motion = ((int64_t(cur[a + k]) - prev[a + k]) + (int64_t(cur[b + k]) - prev[b + k])) >> 1;
         break;
@@ -58,6 +71,7 @@ inline void PredictElp(const VertexRecord& r, const int32_t* cur, const int32_t*
         motion = int64_t(cur[a + k]) - prev[a + k];
         break;
       case Neighbourhood::kNone:
+      case Neighbourhood::kTriangle:  // returned above
         break;
     }
     out[k] = prev[3 * i + k] + motion;

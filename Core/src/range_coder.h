@@ -26,8 +26,27 @@ namespace dynapack {
 constexpr int kProbabilityBits = 15;
 constexpr uint32_t kProbabilityOne = 1u << kProbabilityBits;
 
+// Per symbol s, where Update moves lanes 1..N of the cumulative table:
+// i > s ? kTop + i : i (mod 2^16), as AdaptiveModel<N>::Update says.
 template <int N>
-class AdaptiveModel {
+struct ModelTargets {
+  alignas(16) int16_t lanes[N][N];
+};
+template <int N>
+constexpr ModelTargets<N> MakeModelTargets() {
+  ModelTargets<N> t{};
+  for (int s = 0; s < N; ++s)
+    for (int i = 1; i <= N; ++i)
+      t.lanes[s][i - 1] = int16_t(uint16_t(i > s ? int(kProbabilityOne) - N + i : i));
+  return t;
+}
+template <int N>
+inline constexpr ModelTargets<N> kModelTargets = MakeModelTargets<N>();
+
+// 32 bytes (64 for N > 8): an array of models is indexed by a shift, and a
+// model's lanes never straddle a cache line.
+template <int N>
+class alignas(32) AdaptiveModel {
   static_assert(N >= 2 && N <= 16, "alphabet of 2 to 16 symbols");
 
  public:
@@ -68,30 +87,28 @@ class AdaptiveModel {
   // wraps to itself. Branch-free so it compiles to a few SIMD operations.
   void Update(int s) {
     const int rate = kRates[count_];
-    count_ += count_ < kRateSteps - 1;
 #if defined(__SSE2__)
     if constexpr (N % 8 == 0) {
-      // The same arithmetic, 8 lanes a register; whole-register stores also
-      // let the next Find's loads forward from them.
-      const __m128i symbol = _mm_set1_epi16(int16_t(s));
-      const __m128i top = _mm_set1_epi16(int16_t(kTop));
+      // The same arithmetic, 8 lanes a register, the targets from a table;
+      // whole-register stores also let the next Find's loads forward from them.
       const __m128i shift = _mm_cvtsi32_si128(rate);
       for (int h = 0; h < N / 8; ++h) {
-        const __m128i index = _mm_add_epi16(_mm_setr_epi16(1, 2, 3, 4, 5, 6, 7, 8),
-                                            _mm_set1_epi16(int16_t(8 * h)));
         const __m128i low = Lanes(h);
         const __m128i target =
-            _mm_add_epi16(index, _mm_and_si128(_mm_cmpgt_epi16(index, symbol), top));
+            _mm_load_si128(reinterpret_cast<const __m128i*>(kModelTargets<N>.lanes[s] + 8 * h));
         const __m128i step = _mm_sra_epi16(_mm_sub_epi16(target, low), shift);
         _mm_storeu_si128(reinterpret_cast<__m128i*>(low_ + 1 + 8 * h), _mm_add_epi16(low, step));
       }
-      return;
-    }
+    } else
 #endif
-    for (int i = 1; i <= N; ++i) {
-      const int16_t target = int16_t(uint16_t(i > s ? kTop + i : i));
-      low_[i] = int16_t(low_[i] + int16_t(int16_t(target - low_[i]) >> rate));
+    {
+      for (int i = 1; i <= N; ++i) {
+        const int16_t target = int16_t(uint16_t(i > s ? kTop + i : i));
+        low_[i] = int16_t(low_[i] + int16_t(int16_t(target - low_[i]) >> rate));
+      }
     }
+    // Last: a store that may alias the lanes would make them load again.
+    count_ += count_ < kRateSteps - 1;
   }
 
  private:
@@ -108,7 +125,7 @@ class AdaptiveModel {
       5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5,  //
       5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5};
   int16_t low_[N + 1];
-  uint8_t count_ = 0;
+  uint16_t count_ = 0;  // not a character type: its stores alias no lanes, no coder state
 };
 
 class RangeEncoder {

@@ -17,6 +17,7 @@
 #include <cstdint>
 
 #include "range_coder.h"
+#include "rans_coder.h"
 
 namespace dynapack {
 
@@ -123,69 +124,99 @@ inline int64_t DecodeSigned(RangeDecoder& rc, BitReader& bits, ClassModel& model
   return (int64_t(m) ^ negative) - negative;
 }
 
-// Residuals of the frame coder. Small residuals carry their sign in the
-// symbol, so a context that knows which way the neighbours moved predicts it
-// at no extra symbol:
-//   low model (8-ary): 0, +1, -1, +2, -2, +3..4, -3..4 (one raw bit), larger
-//   high model (16-ary, 12 used): magnitude class 4..15 of |r| >= 5, then
-//   its raw bits as above and a raw sign bit (an adaptive sign there gains
-//   little and costs a serial symbol on the decoder's critical path).
-struct ResidualModel {
-  AdaptiveModel<8> low;
-  AdaptiveModel<16> high;
-};
+// Residuals of the frame coder, on its rANS streams. Small residuals carry
+// their sign in the symbol, so a context that knows which way the
+// neighbours moved predicts it at no extra symbol:
+//   low model (8-ary): 0, +1, -1, +2, -2, +3..4, -3..4 (one raw bit in the
+//   same step: |r| - 3), larger
+//   high model (16-ary, 12 used): magnitude class 4..15 of |r| >= 5; below
+//   the escape, its c - 2 raw bits and then a raw sign bit in the same step
+//   (an adaptive sign there gains little and costs a serial symbol on the
+//   decoder's critical path); the escape's Elias-gamma bits and sign follow
+//   in steps of raw bits alone.
+using ResidualLowModel = AdaptiveModel<8>;
+using ResidualHighModel = AdaptiveModel<16>;
 constexpr int kLowLarger = 7;
 constexpr int kFirstHighClass = 4;
+// Above any residual of a valid frame (|q| < 2^30, predictions within 2^40).
+constexpr uint64_t kMaxResidual = uint64_t(1) << 42;
 
-// Returns the magnitude class (0..15) for the context memory.
-inline int EncodeResidual(RangeEncoder& rc, BitWriter& bits, ResidualModel& model, int64_t r) {
+// What the frame coder's contexts remember of a residual: its class and
+// whether it was negative, in one byte.
+constexpr uint8_t ClassAndSign(int cls, bool negative) { return uint8_t(cls | negative << 4); }
+
+// The escape's raw bits after class 15 (m > 8192): a 6-bit length n - 1 of
+// x = m - 8192, the n - 1 bits of x below its leading one, in steps of at
+// most 16, then the sign.
+inline void PutEscape(RansEncoder& rc, uint64_t m, bool negative) {
+  const uint64_t x = m - kEscapeBase;  // >= 1
+  const int n = BitLength(x);
+  rc.Put(uint32_t(n - 1), 6);
+  const uint64_t low = x - (uint64_t(1) << (n - 1));
+  for (int done = 0; done < n - 1; done += kRansMaxRawBits)
+    rc.Put(uint32_t(low >> done), std::min(n - 1 - done, kRansMaxRawBits));
+  rc.Put(negative, 1);
+}
+
+// Returns ClassAndSign of r for the context memory.
+inline uint8_t EncodeResidual(RansEncoder& rc, ResidualLowModel& low, ResidualHighModel& high,
+                              int64_t r) {
   const uint64_t m = r < 0 ? uint64_t(0) - uint64_t(r) : uint64_t(r);
-  const int negative = r < 0;
+  const bool negative = r < 0;
   if (m <= 4) {
     // Table-driven: the common case without data-dependent branches.
     static constexpr uint8_t kSymbol[5][2] = {{0, 0}, {1, 2}, {3, 4}, {5, 6}, {5, 6}};
     static constexpr uint8_t kClass[5] = {0, 1, 2, 3, 3};
-    rc.Encode(model.low, kSymbol[m][negative]);
-    bits.Put(m - 3, m >= 3);  // 3..4: which one
-    return kClass[m];
+    rc.Encode(low, kSymbol[m][negative], uint32_t(m - 3), m >= 3);  // 3..4: which one
+    return ClassAndSign(kClass[m], negative);
   }
-  rc.Encode(model.low, kLowLarger);
+  rc.Encode(low, kLowLarger);
   const int cls = ClassOf(m);
-  rc.Encode(model.high, cls - kFirstHighClass);
-  PutClassBits(bits, m, cls);
-  bits.Put(uint64_t(negative), 1);
-  return cls;
+  if (cls < kEscapeClass) {
+    const int bits = cls - 2;
+    const uint32_t offset = uint32_t(m - 1 - (uint64_t(1) << bits));
+    rc.Encode(high, cls - kFirstHighClass, offset | uint32_t(negative) << bits, bits + 1);
+  } else {
+    rc.Encode(high, cls - kFirstHighClass);
+    PutEscape(rc, m, negative);
+  }
+  return ClassAndSign(cls, negative);
 }
 
-// Per low symbol: magnitude, sign and class; kLowLarger goes on.
+// Per low symbol: its raw bit (for +-3..4), the residual for each value of
+// that bit, and what the context memory keeps.
 struct LowSymbol {
-  uint8_t magnitude, negative, cls;
+  uint8_t raw_bit, class_and_sign;
 };
-constexpr LowSymbol kLowSymbols[8] = {{0, 0, 0}, {1, 0, 1}, {1, 1, 1}, {2, 0, 2},
-                                      {2, 1, 2}, {3, 0, 3}, {3, 1, 3}, {0, 0, 0}};
+constexpr LowSymbol kLowSymbols[8] = {
+    {0, ClassAndSign(0, false)}, {0, ClassAndSign(1, false)}, {0, ClassAndSign(1, true)},
+    {0, ClassAndSign(2, false)}, {0, ClassAndSign(2, true)},  {1, ClassAndSign(3, false)},
+    {1, ClassAndSign(3, true)},  {0, 0}};
+constexpr int8_t kLowResiduals[8][2] = {{0, 0},  {1, 1},   {-1, -1}, {2, 2},
+                                        {-2, -2}, {3, 4}, {-3, -4}, {0, 0}};
 
-inline int64_t DecodeResidual(RangeDecoder& rc, BitReader& bits, ResidualModel& model, int* cls,
-                              bool* corrupt) {
-  const int s = rc.Decode(model.low);
-  uint64_t m;
-  int64_t negative;  // 0 or all ones
-  if (__builtin_expect(s != kLowLarger, 1)) {
-    const LowSymbol& l = kLowSymbols[s];
-    *cls = l.cls;
-    m = l.magnitude + bits.Get(l.cls == 3);  // 3..4 carries one bit
-    negative = -int64_t(l.negative);
-  } else {
-    const int c = kFirstHighClass + rc.Decode(model.high);
-    *cls = c;
-    if (c >= kEscapeClass) {
-      if (c > kEscapeClass) *corrupt = true;
-      m = DecodeEscape(bits, corrupt);
-    } else {
-      m = kClasses[c].base + bits.Get(kClasses[c].extra_bits);
-    }
-    negative = -int64_t(bits.Get(1));
+// The rare path: |r| >= 5, after the low symbol's step.
+int64_t DecodeLargeResidual(RansDecoder& rc, ResidualHighModel& high, uint8_t* class_and_sign,
+                            bool* corrupt);
+
+// Decodes a residual and sets *class_and_sign; sets *corrupt on an
+// impossible class or escape.
+inline int64_t DecodeResidual(RansDecoder& rc, ResidualLowModel& low, ResidualHighModel& high,
+                              uint8_t* class_and_sign, bool* corrupt) {
+  const int s = rc.DecodeSymbol(low);
+  if (__builtin_expect(s == kLowLarger, 0)) {
+    rc.EndStep(0);
+    // On a copy: a decoder whose address escapes to a call could not live
+    // in registers.
+    RansDecoder slow = rc;
+    const int64_t r = DecodeLargeResidual(slow, high, class_and_sign, corrupt);
+    rc = slow;
+    return r;
   }
-  return (int64_t(m) ^ negative) - negative;
+  const LowSymbol& l = kLowSymbols[s];
+  const uint32_t raw = rc.EndStepWithBit(l.raw_bit);
+  *class_and_sign = l.class_and_sign;
+  return kLowResiduals[s][raw];
 }
 
 }  // namespace dynapack

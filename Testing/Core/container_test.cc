@@ -4,7 +4,9 @@
 #include <random>
 
 #include "codec_helpers.h"
+#include "container.h"
 #include "crc32.h"
+#include "format.h"
 
 #include <cstring>
 #include "test_meshes.h"
@@ -74,6 +76,43 @@ TEST(Container, CorruptedBytesGiveAnErrorNotACrash) {
     if (!s.ok()) ++errors;
   }
   EXPECT_GT(errors, int(full.size() / 3) * 9 / 10);
+}
+
+TEST(Container, DamagedFrameStreamsBehindAValidCrcGiveAnError) {
+  const std::vector<uint8_t> full = SampleFile(6);
+  int damaged = 0, noticed = 0;
+  size_t offset = format::kPreambleBytes;
+  while (offset + format::kChunkOverheadBytes <= full.size()) {
+    uint32_t tag, length;
+    std::memcpy(&tag, &full[offset], 4);
+    std::memcpy(&length, &full[offset + 4], 4);
+    const size_t payload = offset + format::kChunkHeaderBytes;
+    if (tag == format::kTagFrame) {
+      const std::vector<uint8_t> bytes(full.begin() + payload, full.begin() + payload + length);
+      Result<FrameChunk> f = FrameChunk::Parse(bytes);
+      ASSERT_TRUE(f.ok());
+      // Every byte of every stream, the CRC made to match: the frame
+      // decoder runs on the damage. It must not crash or read outside the
+      // buffers (the sanitizer builds watch), and it notices most: a stream
+      // must end where the encoder began, but a change that only lands in
+      // raw bits can decode to other values of the same length.
+      for (const ByteSpan& stream : f.value().streams) {
+        const size_t start = payload + size_t(stream.data - bytes.data());
+        for (size_t i = start; i < start + stream.size; ++i) {
+          std::vector<uint8_t> bad = full;
+          bad[i] ^= 0x21;
+          const uint32_t crc = Crc32(&bad[offset], format::kChunkHeaderBytes + length);
+          std::memcpy(&bad[payload + length], &crc, 4);
+          uint32_t frames;
+          noticed += !DecodeAll(bad, &frames).ok();
+          ++damaged;
+        }
+      }
+    }
+    offset = payload + length + 4;
+  }
+  EXPECT_GT(damaged, 1000);
+  EXPECT_GT(noticed, damaged * 3 / 4);
 }
 
 TEST(Container, GarbageIsRefused) {
