@@ -263,23 +263,24 @@ Result<std::vector<IndexEntry>> ParseIndex(const std::vector<uint8_t>& payload,
   return entries;
 }
 
-std::vector<uint8_t> Preamble(uint16_t minor) {
+std::vector<uint8_t> Preamble() {
   std::vector<uint8_t> out(format::kMagic, format::kMagic + 8);
   ByteWriter w(&out);
   w.U16(format::kVersionMajor);
-  w.U16(minor);
+  w.U16(format::kVersionMinor);
   w.U32(0);  // reserved
   return out;
 }
 
-Status CheckPreamble(ByteSource& source, uint16_t* minor) {
+Status CheckPreamble(ByteSource& source, uint16_t* major, uint16_t* minor) {
   uint8_t p[format::kPreambleBytes];
   if (!source.Read(0, sizeof p, p)) return Corrupt("file too short to be a Dynapack file");
   if (std::memcmp(p, format::kMagic, 8) != 0) return Corrupt("not a Dynapack file (bad magic)");
-  const uint16_t major = uint16_t(p[8] | p[9] << 8);
-  if (major != format::kVersionMajor)
+  *major = uint16_t(p[8] | p[9] << 8);
+  if (*major != format::kVersionMajor && *major != format::kVersionMajorRangeCodedFrames)
     return Status(StatusCode::kUnsupported,
-                  "format version " + std::to_string(major) + " is not supported (this reader: " +
+                  "format version " + std::to_string(*major) + " is not supported (this reader: " +
+                      std::to_string(format::kVersionMajorRangeCodedFrames) + " and " +
                       std::to_string(format::kVersionMajor) + ")");
   *minor = uint16_t(p[10] | p[11] << 8);
   return Status::Ok();

@@ -82,9 +82,9 @@ std::vector<uint8_t> SerializeIndex(const std::vector<IndexEntry>& entries, uint
 Result<std::vector<IndexEntry>> ParseIndex(const std::vector<uint8_t>& payload,
                                            uint64_t first_frame_offset);
 
-std::vector<uint8_t> Preamble(uint16_t minor);
-// Checks magic and major version; gives the minor version.
-Status CheckPreamble(ByteSource& source, uint16_t* minor);
+std::vector<uint8_t> Preamble();
+// Checks magic and major version (one this reader knows); gives both.
+Status CheckPreamble(ByteSource& source, uint16_t* major, uint16_t* minor);
 
 // Appends tag, length, payload and CRC to `out`.
 void AppendChunk(uint32_t tag, const std::vector<uint8_t>& payload, std::vector<uint8_t>* out);

@@ -24,6 +24,7 @@ struct Decoder::Impl {
   std::vector<uint32_t> copy_of;  // per frame: format::kNotACopy or its source
   std::map<uint32_t, std::vector<uint8_t>> extra_chunks;
   std::unique_ptr<FrameCodec> codec;
+  FrameCoding coding = FrameCoding::kRans;  // kRangeCoded in 1.0 files
   FrameRing held;  // the frames decoded last, references of the next
   const int32_t* current = nullptr;  // current_frame's positions, in `held`
   int64_t current_frame = -1;
@@ -36,7 +37,7 @@ struct Decoder::Impl {
   std::vector<uint8_t> connectivity_bytes;  // until decoded, at the end of Open
 
   Status Open() {
-    Status s = CheckPreamble(*source, &info.version_minor);
+    Status s = CheckPreamble(*source, &info.version_major, &info.version_minor);
     if (!s.ok()) return s;
     // HEAD, CONN, then any chunks up to the first frame.
     uint64_t offset = format::kPreambleBytes;
@@ -70,6 +71,10 @@ struct Decoder::Impl {
     }
     if (!have_header || !have_connectivity)
       return Status(StatusCode::kCorruptData, "header or connectivity missing");
+    if (info.version_major == format::kVersionMajorRangeCodedFrames) {
+      if (header.required_features) return Status(StatusCode::kCorruptData, "1.0 file with 2.0 features");
+      coding = FrameCoding::kRangeCoded;
+    }
     if (first_frame_offset == 0) first_frame_offset = offset;
     if (!ReadIndex(first_frame_offset)) RecoverFrames(first_frame_offset);
     if (!(s = CheckClaims()).ok()) return s;
@@ -88,7 +93,6 @@ struct Decoder::Impl {
     held = FrameRing(std::min<uint32_t>(header.reference_window, std::max<size_t>(1, frames.size())),
                      3ull * header.num_vertices);
 
-    info.version_major = format::kVersionMajor;
     info.num_vertices = header.num_vertices;
     info.num_triangles = header.num_triangles;
     info.num_components = connectivity.num_components;
@@ -270,7 +274,7 @@ struct Decoder::Impl {
     Result<FrameChunk> f = LoadFrame(g);
     if (!f.ok()) return f.status();
     const FrameChunk& c = f.value();
-    if (c.streams.size() != kStreamsPerFrame)
+    if (c.streams.size() != size_t(StreamsPerFrame(coding)))
       return Status(StatusCode::kCorruptData, "wrong number of streams");
     if (!StreamsCanHold(c))
       return Status(StatusCode::kCorruptData, "frame too short for its vertex count");
@@ -281,14 +285,15 @@ struct Decoder::Impl {
     if (!keyframe && !previous)
       return Status(StatusCode::kCorruptData, "reference frame " + std::to_string(c.reference) + " not held");
     int32_t* values = held.Slot(g);
-    const uint8_t* data[kStreamsPerFrame];
-    size_t sizes[kStreamsPerFrame];
-    for (int k = 0; k < kStreamsPerFrame; ++k) {
+    const uint8_t* data[kStreamsPerRangeCodedFrame];
+    size_t sizes[kStreamsPerRangeCodedFrame];
+    for (int k = 0; k < StreamsPerFrame(coding); ++k) {
       data[k] = c.streams[k].data;
       sizes[k] = c.streams[k].size;
     }
     ++frames_decoded;
-    Status s = codec->Decode(data, sizes, previous ? previous : values, keyframe, Fresh(g), values);
+    Status s =
+        codec->Decode(data, sizes, previous ? previous : values, keyframe, Fresh(g), values, coding);
     if (s.ok()) held.Hold(g);
     return s;
   }

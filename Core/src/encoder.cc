@@ -105,8 +105,7 @@ struct Encoder::Impl {
       h.reference_window = options.reference_window;
     }
     if (connectivity.input_order_maps) h.required_features |= format::kFeatureInputOrderMaps;
-    std::vector<uint8_t> bytes =
-        Preamble(h.required_features ? format::kVersionMinorFeatures : format::kVersionMinor);
+    std::vector<uint8_t> bytes = Preamble();
     AppendChunk(format::kTagHeader, h.Serialize(), &bytes);
     AppendChunk(format::kTagConnectivity, connectivity_payload, &bytes);
     for (const auto& [tag, payload] : extra_chunks) AppendChunk(tag, payload, &bytes);

@@ -12,11 +12,11 @@ namespace dynapack::format {
 // PNG-style: a non-ASCII first byte and CR LF / SUB / LF catch text-mode
 // mangling of the file.
 constexpr uint8_t kMagic[8] = {0x89, 'D', 'P', 'K', '\r', '\n', 0x1a, '\n'};
-constexpr uint16_t kVersionMajor = 1;  // readers refuse other majors
-// Readers accept any minor. A file that uses no 1.1 feature is written as
-// 1.0, byte for byte.
-constexpr uint16_t kVersionMinor = 0;
-constexpr uint16_t kVersionMinorFeatures = 1;  // with any feature bit
+constexpr uint16_t kVersionMajor = 2;  // what this writer writes
+constexpr uint16_t kVersionMinor = 0;  // readers accept any minor
+// Files of major 1 are read too: their frames are on the 1.0 range coder
+// (Core/src/frame_codec_v1.cc).
+constexpr uint16_t kVersionMajorRangeCodedFrames = 1;
 constexpr size_t kPreambleBytes = 8 + 2 + 2 + 4;  // magic, versions, reserved
 
 // Chunk: tag u32, payload length u32, payload, CRC32 of tag+length+payload.
@@ -37,10 +37,10 @@ constexpr size_t kTrailerChunkBytes = kChunkOverheadBytes + kTrailerPayloadBytes
 
 // HEAD.required_features: bits a reader must understand; a reader refuses a
 // file with a bit it does not know.
-// 1.1: frames may be predicted from an older frame than the one just before
+// Frames may be predicted from an older frame than the one just before
 // (FRAM flag kFrameFlagReference); HEAD then carries the reference window.
 constexpr uint32_t kFeatureReferences = 1;
-// 1.1: CONN codes vertex numbers and rotations in the input's triangle order.
+// CONN codes vertex numbers and rotations in the input's triangle order.
 constexpr uint32_t kFeatureInputOrderMaps = 2;
 constexpr uint32_t kKnownRequiredFeatures = kFeatureReferences | kFeatureInputOrderMaps;
 // The most frames back a reference may reach: encoder and decoder hold this

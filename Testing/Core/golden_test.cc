@@ -89,7 +89,7 @@ TEST_P(Version10, FilesStillDecode) {
   ASSERT_FALSE(old.empty()) << "missing v1.0/" << GetParam().file;
   Result<std::unique_ptr<Decoder>> d = Decoder::OpenBuffer(old);
   ASSERT_TRUE(d.ok()) << d.status().message();
-  EXPECT_EQ(d.value()->info().version_minor, 0);
+  EXPECT_EQ(d.value()->info().version_major, 1);
   const testing::TestMesh m = testing::ManyComponents();
   ExpectSameFrames(old, EncodeCase(GetParam(), m), m);
 }

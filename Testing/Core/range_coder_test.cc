@@ -1,4 +1,5 @@
 #include "range_coder.h"
+#include "rans_coder.h"
 
 #include <gtest/gtest.h>
 
@@ -35,12 +36,18 @@ TEST(RangeCoder, SymbolsRoundTripForEveryAlphabetSize) {
   RoundTripSymbols<16>(6);
 }
 
-TEST(RangeCoder, AdaptsToASkewedSource) {
+template <typename Encoder>
+size_t SkewedSourceBytes() {
   AdaptiveModel<8> model;
-  RangeEncoder enc;
+  Encoder enc;
   for (int i = 0; i < 80000; ++i) enc.Encode(model, i % 100 == 0 ? 3 : 0);
+  return enc.Finish().size();
+}
+
+TEST(RangeCoder, BothCodersAdaptToASkewedSource) {
   // Entropy is 0.081 bits a symbol: 810 bytes; allow the adaptation's cost.
-  EXPECT_LT(enc.Finish().size(), 1400u);
+  EXPECT_LT(SkewedSourceBytes<RangeEncoder>(), 1400u);
+  EXPECT_LT(SkewedSourceBytes<RansEncoder>(), 1400u);
 }
 
 TEST(RangeCoder, EveryModelKeepsEverySymbolPossible) {
