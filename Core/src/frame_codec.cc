@@ -75,28 +75,26 @@ bool FrameCodec::Run(Coder* coder, int32_t* cur, const int32_t* prev) {
   ResidualLowModel* low_models = low_models_.data();
   ResidualHighModel* high_models = high_models_.data();
   bool corrupt = false;
-  uint64_t out_of_range = 0;
   // Three local coders, not an array: the compiler then keeps each
   // decoder's state in registers instead of going through memory.
   Coder x_coder = std::move(coder[0]), y_coder = std::move(coder[1]),
         z_coder = std::move(coder[2]);
   for (uint32_t i = 0; i < n; ++i) {
     const LoopVertex& v = loop[i];
-    int64_t predicted[3] = {0, 0, 0};
-    if (__builtin_expect(v.parallelogram, 1)) {
-      switch (kPredictor) {
-        case Predictor::kSpace: PredictSpaceParallelogram(v.a, v.b, v.o, cur, predicted); break;
-        case Predictor::kTime: PredictTime(prev, i, predicted); break;
-        case Predictor::kElp: PredictElpParallelogram(v.a, v.b, v.o, cur, prev, i, predicted); break;
-        case Predictor::kReplica: PredictReplica(records[i], cur, prev, i, predicted); break;
-      }
+    // Modulo 2^32, as the residuals are (format 2): see predictors.h.
+    alignas(16) int32_t predicted[4];
+    if (__builtin_expect(v.parallelogram, 1) &&
+        (kPredictor == Predictor::kSpace || kPredictor == Predictor::kElp)) {
+      PredictParallelogramWrapped<kPredictor == Predictor::kElp>(v.a, v.b, v.o, cur, prev, i, predicted);
     } else {
+      int64_t exact[3] = {0, 0, 0};
       switch (kPredictor) {
-        case Predictor::kSpace: PredictSpace(records[i], cur, i, predicted); break;
-        case Predictor::kTime: PredictTime(prev, i, predicted); break;
-        case Predictor::kElp: PredictElp(records[i], cur, prev, i, predicted); break;
-        case Predictor::kReplica: PredictReplica(records[i], cur, prev, i, predicted); break;
+        case Predictor::kSpace: PredictSpace(records[i], cur, i, exact); break;
+        case Predictor::kTime: PredictTime(prev, i, exact); break;
+        case Predictor::kElp: PredictElp(records[i], cur, prev, i, exact); break;
+        case Predictor::kReplica: PredictReplica(records[i], cur, prev, i, exact); break;
       }
+      for (int k = 0; k < 3; ++k) predicted[k] = Wrap32(exact[k]);
     }
     auto axis = [&](Coder& c, uint32_t k) {
       const uint32_t own = uint32_t(previous_class[3 * i + k]);
@@ -108,13 +106,11 @@ bool FrameCodec::Run(Coder* coder, int32_t* cur, const int32_t* prev) {
       ResidualHighModel& high = high_models[context];
       uint8_t class_and_sign;
       if constexpr (kEncode) {
-        class_and_sign = EncodeResidual(c, low, high, int64_t(cur[3 * i + k]) - predicted[k]);
+        const int32_t residual = int32_t(uint32_t(cur[3 * i + k]) - uint32_t(predicted[k]));
+        class_and_sign = EncodeResidual(c, low, high, residual);
       } else {
-        const int64_t q = predicted[k] + DecodeResidual(c, low, high, &class_and_sign, &corrupt);
-        // Out-of-range values only come from corrupt data; flag, don't
-        // branch: q + 2^30 has a bit above 30 set (or wrapped) iff |q| >= 2^30.
-        out_of_range |= uint64_t(q) + format::kMaxQuantized;
-        cur[3 * i + k] = int32_t(q);
+        const int64_t residual = DecodeResidual(c, low, high, &class_and_sign, &corrupt);
+        cur[3 * i + k] = int32_t(uint32_t(predicted[k]) + uint32_t(uint64_t(residual)));
       }
       previous_class[3 * i + k] = ClassMemory(class_and_sign);
     };
@@ -125,7 +121,7 @@ bool FrameCodec::Run(Coder* coder, int32_t* cur, const int32_t* prev) {
   coder[0] = std::move(x_coder);
   coder[1] = std::move(y_coder);
   coder[2] = std::move(z_coder);
-  return !corrupt && (out_of_range >> 31) == 0;
+  return !corrupt;
 }
 
 template <bool kEncode, typename Coder>

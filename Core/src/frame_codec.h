@@ -40,8 +40,9 @@ class FrameCodec {
   // Fresh models: at a keyframe (or before a seek to one).
   void Reset();
 
-  // cur, prev: quantized positions in coding order. prev is ignored at
-  // keyframes, which are coded space-only. Keyframes, and frames after a
+  // cur, prev: quantized positions in coding order, each with one more
+  // readable int32 after the last vertex. prev is ignored at keyframes,
+  // which are coded space-only. Keyframes, and frames after a
   // copy frame, start with fresh models (`fresh`).
   std::vector<std::vector<uint8_t>> Encode(const int32_t* cur, const int32_t* prev, bool keyframe,
                                            bool fresh);

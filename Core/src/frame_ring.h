@@ -23,7 +23,8 @@ class FrameRing {
   int32_t* Slot(uint32_t f) {
     const size_t j = f % slots_.size();
     held_[j] = -1;
-    if (slots_[j].size() != values_) slots_[j].assign(values_, 0);
+    // One spare value: the frame codec loads four at a time (predictors.h).
+    if (slots_[j].size() != values_ + 1) slots_[j].assign(values_ + 1, 0);
     return slots_[j].data();
   }
   void Hold(uint32_t f) { held_[f % slots_.size()] = f; }

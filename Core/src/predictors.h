@@ -8,13 +8,50 @@
 #include <cmath>
 #include <cstdint>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "rounding.h"
 #include "traversal.h"
 
 namespace dynapack {
 
-// The full-neighbourhood rules on their own, for the frame coder's loop;
-// a, b, o are coding indices.
+// Format 2 codes each residual as q - p modulo 2^32 (a signed 32-bit
+// value), so q comes back exactly whatever p is, and a prediction only
+// matters modulo 2^32. The frame loop takes the parallelogram rules in
+// 32-bit lanes, all three axes at once; the rules below give the same
+// values exactly, modulo 2^32.
+inline int32_t Wrap32(int64_t p) { return int32_t(uint32_t(uint64_t(p))); }
+
+// The full-neighbourhood rule of space (kElp false: a + b - o) or ELP
+// (prev_i + motion of a + motion of b - motion of o), modulo 2^32, into
+// out[0..2] (out[3] is scratch). a, b, o are coding indices. Reads the
+// value after each vertex it reads: the frame buffers keep a spare one.
+template <bool kElp>
+inline void PredictParallelogramWrapped(uint32_t a, uint32_t b, uint32_t o, const int32_t* cur,
+                                        const int32_t* prev, uint32_t i, int32_t out[4]) {
+#if defined(__SSE2__)
+  auto load = [](const int32_t* p) { return _mm_loadu_si128(reinterpret_cast<const __m128i*>(p)); };
+  __m128i p = _mm_sub_epi32(_mm_add_epi32(load(cur + 3 * a), load(cur + 3 * b)), load(cur + 3 * o));
+  if constexpr (kElp) {
+    const __m128i before = _mm_sub_epi32(_mm_add_epi32(load(prev + 3 * a), load(prev + 3 * b)),
+                                         load(prev + 3 * o));
+    p = _mm_add_epi32(_mm_sub_epi32(p, before), load(prev + 3 * i));
+  }
+  _mm_store_si128(reinterpret_cast<__m128i*>(out), p);
+#else
+  for (int k = 0; k < 3; ++k) {
+    uint32_t p = uint32_t(cur[3 * a + k]) + uint32_t(cur[3 * b + k]) - uint32_t(cur[3 * o + k]);
+    if constexpr (kElp)
+      p += uint32_t(prev[3 * i + k]) - uint32_t(prev[3 * a + k]) - uint32_t(prev[3 * b + k]) +
+           uint32_t(prev[3 * o + k]);
+    out[k] = int32_t(p);
+  }
+#endif
+}
+
+// The same rules exactly, for every other caller.
 inline void PredictSpaceParallelogram(uint32_t a, uint32_t b, uint32_t o, const int32_t* cur,
                                       int64_t out[3]) {
   for (int k = 0; k < 3; ++k) out[k] = int64_t(cur[3 * a + k]) + cur[3 * b + k] - cur[3 * o + k];

@@ -44,6 +44,31 @@ TEST(Codec, SyntheticAnimationsRoundTripWithinHalfAStep) {
   }
 }
 
+// At 30 bits, vertices thrown from one end of the box to the other and
+// back: predictions and residuals leave the int32 range, which the
+// modulo-2^32 residuals must carry exactly.
+TEST(Codec, ExtremeJumpsAt30BitsRoundTrip) {
+  const testing::TestMesh m = testing::SphereLike(4);
+  std::mt19937 rng(23);
+  std::vector<std::vector<double>> frames(6, m.positions);
+  for (size_t f = 0; f < frames.size(); ++f)
+    for (double& x : frames[f]) x = (rng() % 2) ? 100.0 : -100.0;
+  for (Predictor p : kAllPredictors) {
+    EncoderOptions options;
+    options.predictor = p;
+    options.bits = 30;
+    std::vector<uint8_t> bytes = EncodeFrames(m.mesh, frames, options);
+    Result<std::unique_ptr<Decoder>> d = Decoder::OpenBuffer(bytes);
+    ASSERT_TRUE(d.ok()) << d.status().message();
+    std::vector<double> out(3 * m.mesh.num_vertices);
+    for (uint32_t f = 0; f < frames.size(); ++f) {
+      ASSERT_TRUE(d.value()->DecodeFrame(f, out.data()).ok()) << PredictorName(p) << " " << f;
+      EXPECT_LE(MaxError(out, frames[f]), d.value()->info().max_error * (1 + 1e-9))
+          << PredictorName(p) << " frame " << f;
+    }
+  }
+}
+
 TEST(Codec, SameInputGivesSameBytes) {
   const testing::TestMesh m = testing::ManyComponents();
   const auto frames = testing::Wobble(m.positions, 6, 11);

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <random>
 
 #include "connectivity_codec.h"
 #include "test_meshes.h"
@@ -94,6 +95,27 @@ TEST(Predictors, ReplicaFallsBackOnDegenerateTriangles) {
 TEST(Predictors, FloorToInt64IsExact) {
   for (double x : {-2.5, -2.0, -1.5, -0.5, -0.0, 0.0, 0.49999999999999994, 0.5, 1.0, 2.5, 1e15 + 0.5})
     EXPECT_EQ(FloorToInt64(x), int64_t(std::floor(x))) << x;
+}
+
+// The frame loop's 32-bit-lane parallelogram rules equal the exact ones
+// modulo 2^32, even where the exact sums leave the int32 range.
+TEST(Predictors, WrappedParallelogramsEqualTheExactOnesModulo2To32) {
+  std::mt19937 rng(17);
+  std::vector<int32_t> cur(3 * 64 + 1), prev(3 * 64 + 1);  // one spare value
+  for (int32_t* v : {cur.data(), prev.data()})
+    for (size_t j = 0; j < cur.size(); ++j)
+      v[j] = int32_t(rng() % (1u << 31)) - (1 << 30);  // |q| < 2^30, as quantized
+  for (int t = 0; t < 2000; ++t) {
+    const uint32_t i = 1 + rng() % 63, a = rng() % i, b = rng() % i, o = rng() % i;
+    alignas(16) int32_t wrapped[4];
+    int64_t exact[3];
+    PredictParallelogramWrapped<false>(a, b, o, cur.data(), prev.data(), i, wrapped);
+    PredictSpaceParallelogram(a, b, o, cur.data(), exact);
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(wrapped[k], Wrap32(exact[k]));
+    PredictParallelogramWrapped<true>(a, b, o, cur.data(), prev.data(), i, wrapped);
+    PredictElpParallelogram(a, b, o, cur.data(), prev.data(), i, exact);
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(wrapped[k], Wrap32(exact[k]));
+  }
 }
 
 }  // namespace
