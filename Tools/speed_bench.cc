@@ -2,7 +2,7 @@
 // dequantize to float32) in million vertices per second, median of --runs.
 //
 //   dynapack-speed FRAMES...|ARCHIVE.tar.xz [--bits B] [--predictor P]
-//                  [--runs N] [--scratch DIR]
+//                  [--reference-window W] [--runs N] [--scratch DIR]
 #include <cstdio>
 #include <cstring>
 #include <cstdlib>
@@ -18,6 +18,8 @@ int main(int argc, char** argv) {
   int runs = 7;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--bits") && i + 1 < argc) options.bits = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--reference-window") && i + 1 < argc)
+      options.reference_window = uint32_t(std::atoi(argv[++i]));
     else if (!std::strcmp(argv[i], "--runs") && i + 1 < argc) runs = std::max(1, std::atoi(argv[++i]));
     else if (!std::strcmp(argv[i], "--scratch") && i + 1 < argc) scratch = argv[++i];
     else if (!std::strcmp(argv[i], "--predictor") && i + 1 < argc) {

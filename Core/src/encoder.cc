@@ -37,11 +37,12 @@ Fingerprint FingerprintOf(const int32_t* q, size_t n) {
 }
 
 // How far apart two frames are, on about a thousand vertices spread over the
-// coding order: a cheap screen for which reference is worth a trial.
-uint64_t SampledDistance(const int32_t* a, const int32_t* b, size_t vertices) {
+// coding order: a cheap screen for which reference is worth a trial. Stops
+// early once at `limit` (a candidate no better than the best so far).
+uint64_t SampledDistance(const int32_t* a, const int32_t* b, size_t vertices, uint64_t limit) {
   const size_t stride = std::max<size_t>(1, vertices / 1024);
   uint64_t d = 0;
-  for (size_t v = 0; v < vertices; v += stride)
+  for (size_t v = 0; v < vertices && d < limit; v += stride)
     for (int k = 0; k < 3; ++k) d += uint64_t(std::abs(int64_t(a[3 * v + k]) - b[3 * v + k]));
   return d;
 }
@@ -124,9 +125,11 @@ struct Encoder::Impl {
     const int32_t* previous_values = frame == 0 ? current : held.Find(previous);
     uint32_t best = previous;
     if (!keyframe && !fresh) {
-      uint64_t best_distance = SampledDistance(current, previous_values, num_vertices);
+      // Only a frame at under 3/4 of the distance is worth a second encode:
+      // smooth motion (the frame before is nearest) then costs one pass.
+      uint64_t best_distance = SampledDistance(current, previous_values, num_vertices, ~0ull) * 3 / 4;
       for (uint32_t r = oldest; r + 1 < frame && best_distance > 0; ++r) {
-        const uint64_t d = SampledDistance(current, held.Find(r), num_vertices);
+        const uint64_t d = SampledDistance(current, held.Find(r), num_vertices, best_distance);
         if (d < best_distance) best_distance = d, best = r;
       }
     }
