@@ -472,10 +472,16 @@ void RoundTrip(const std::string& path, bool doublePoints, double maxError, int 
   const vtkIdType decodedAgain = reader->GetNumberOfFramesDecoded();
   loaded(StepTime(6));
   CHECK(reader->GetNumberOfFramesDecoded() == decodedAgain, label);
-  // Stepping back from 6 (a keyframe is at 4) decodes 4 and 5 again.
+  // Stepping back from 6 to 5 decodes nothing: the decoder still holds 5
+  // (it keeps the frames of its reference window, 3 here, and the one
+  // decoded). Stepping back to 1 decodes from the keyframe at 0: 0 and 1.
   loaded(StepTime(5));
-  CHECK(reader->GetNumberOfFramesDecoded() - decodedAgain == 2,
+  CHECK(reader->GetNumberOfFramesDecoded() == decodedAgain,
     label << ": stepping back decoded " << reader->GetNumberOfFramesDecoded() - decodedAgain);
+  loaded(StepTime(1));
+  CHECK(reader->GetNumberOfFramesDecoded() - decodedAgain == 2,
+    label << ": stepping back past a keyframe decoded "
+          << reader->GetNumberOfFramesDecoded() - decodedAgain);
   CHECK(reader->GetNumberOfOpens() == 1, label << ": re-opened while scrubbing");
   CHECK(readerLog.Errors.empty(), label << ": " << readerLog.Errors);
 }
