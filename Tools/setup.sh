@@ -13,7 +13,7 @@ packages=(cmake g++ make pkg-config xz-utils libgtest-dev)
 if [ "$core_only" != 1 ]; then
   # ParaView 5.11's SDK and what its CMake config asks for.
   packages+=(paraview-dev paraview python3-paraview libdouble-conversion-dev
-             libutfcpp-dev liblz4-dev mpi-default-dev xvfb xauth python3-numpy)
+             libutfcpp-dev liblz4-dev mpi-default-dev xvfb xauth x11-utils python3-numpy)
   # The benchmark's peers.
   packages+=(libdraco-dev libmeshoptimizer-dev libfpzip-dev libzfp-dev libzstd-dev
              liblzma-dev python3-matplotlib)

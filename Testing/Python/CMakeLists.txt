@@ -6,11 +6,12 @@
 
 if(DYNAPACK_WITH_PARAVIEW AND DYNAPACK_HAVE_CHICKEN)
   # Debian's ParaView renders through X even offscreen: give it a virtual
-  # display when xvfb-run is there.
-  find_program(DYNAPACK_XVFB_RUN xvfb-run)
+  # display of its own when Xvfb is there (run_with_display.sh says how).
+  find_program(DYNAPACK_XVFB Xvfb)
+  find_program(DYNAPACK_XDPYINFO xdpyinfo)
   set(_dynapack_display_wrapper)
-  if(DYNAPACK_XVFB_RUN)
-    set(_dynapack_display_wrapper "${DYNAPACK_XVFB_RUN}" -a)
+  if(DYNAPACK_XVFB AND DYNAPACK_XDPYINFO)
+    set(_dynapack_display_wrapper "${CMAKE_CURRENT_SOURCE_DIR}/run_with_display.sh")
   endif()
   add_test(NAME paraview_plugin_chicken
     COMMAND ${_dynapack_display_wrapper}
@@ -19,7 +20,7 @@ if(DYNAPACK_WITH_PARAVIEW AND DYNAPACK_HAVE_CHICKEN)
             --plugin "$<TARGET_FILE:Dynapack>"
             --archive "${DYNAPACK_CHICKEN_ARCHIVE}"
             --work "${CMAKE_CURRENT_BINARY_DIR}/paraview_plugin")
-  # xvfb-run -a can pick the same display for two tests started together.
+  # One ParaView with a display at a time: the two-core machine is loaded enough.
   set_tests_properties(paraview_plugin_chicken PROPERTIES
     TIMEOUT 600
     RESOURCE_LOCK dynapack_virtual_display)
