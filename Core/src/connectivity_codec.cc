@@ -290,7 +290,7 @@ Result<Connectivity> DecodeConnectivity(const uint8_t* data, size_t size, uint32
     const WalkedFace& f = out.walk.faces[j];
     const uint32_t v[3] = {out.walk_input_vertex[f.tip], out.walk_input_vertex[f.b],
                            out.walk_input_vertex[f.a]};
-    if (rotation[j] < 0 || rotation[j] > 2 || !place(t, v, rotation[j]))
+    if (!place(t, v, rotation[j]))  // every listed face got its rotation above
       return corrupt("triangle order out of range");
   }
   const uint64_t num_degenerate = DecodeMagnitude(rc, bits, models.count, &cls, &bad);

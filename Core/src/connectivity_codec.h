@@ -7,7 +7,7 @@
 // adaptive coder as residuals, as deltas, so locality in the input's
 // numbering is cheap. The vertex numbers and rotations come in one of two
 // layouts, whichever is smaller for the mesh: in walk order (1.0), or in the
-// input's triangle order (1.1), where vertices numbered by first use and
+// input's triangle order (format 2.0), where vertices numbered by first use and
 // triangles that start at their lowest vertex cost next to nothing.
 #ifndef DYNAPACK_CONNECTIVITY_CODEC_H_
 #define DYNAPACK_CONNECTIVITY_CODEC_H_

@@ -34,7 +34,7 @@ struct FileHeader {
   uint32_t keyframe_interval = 0;
   uint32_t required_features = 0;
   uint32_t num_components = 0;
-  // 1.1, with format::kFeatureReferences: how many frames back a frame may be
+  // With format::kFeatureReferences: how many frames back a frame may be
   // predicted from (1 otherwise: the previous frame).
   uint32_t reference_window = 1;
 

@@ -176,10 +176,9 @@ struct Encoder::Impl {
     const Fingerprint fingerprint = FingerprintOf(current, 3ull * num_vertices);
     // References reach back to the run's fresh start, within the window.
     const bool fresh = keyframe || previous_was_copy;
-    // (The space predictor uses no earlier frame, so it has none to reach.)
-    const uint32_t window = options.predictor == Predictor::kSpace ? 1 : options.reference_window;
     const uint32_t oldest_reference =
-        fresh ? frame : std::max<uint32_t>(restart, frame - std::min(frame, window));
+        fresh ? frame
+              : std::max<uint32_t>(restart, frame - std::min(frame, options.reference_window));
     // A repeat of the frame just before is cheap to code (zero residuals, the
     // models keep learning); a copy pays off for older repeats (loops).
     const bool still = frame > 0 && fingerprint == previous_fingerprint;
@@ -244,6 +243,9 @@ Result<std::unique_ptr<Encoder>> Encoder::Open(Sink* sink, const Mesh& mesh,
   Impl& d = *encoder->impl_;
   d.sink = sink;
   d.options = options;
+  // The space predictor uses no earlier frame: it has no reference to reach,
+  // and its files (and players) hold two frames.
+  if (options.predictor == Predictor::kSpace) d.options.reference_window = 1;
   d.num_vertices = mesh.num_vertices;
   d.num_triangles = mesh.num_triangles();
   Result<Connectivity> c = Status(StatusCode::kInvalidArgument, "mesh too large for memory");
@@ -255,7 +257,7 @@ Result<std::unique_ptr<Encoder>> Encoder::Open(Sink* sink, const Mesh& mesh,
   d.connectivity = c.take();
   d.connectivity.triangles.clear();  // the encoder needs the order only
   d.codec.reset(new FrameCodec(&d.connectivity.order.records, options.predictor));
-  d.held = FrameRing(options.reference_window, 3ull * mesh.num_vertices);
+  d.held = FrameRing(d.options.reference_window, 3ull * mesh.num_vertices);
   return encoder;
 }
 

@@ -65,7 +65,8 @@ constexpr uint32_t kMaxVertices = 1u << 28;
 constexpr uint32_t kMaxTriangles = 1u << 28;
 constexpr uint32_t kMaxFrames = 1u << 28;
 constexpr int kMaxBits = 30;
-// |quantized coordinate| stays below this so predictions cannot overflow.
+// |quantized coordinate| stays below this (FORMAT.md); 1.0's exact residuals
+// relied on it, 2.0's residuals modulo 2^32 need no bound.
 constexpr int64_t kMaxQuantized = int64_t(1) << 30;
 
 }  // namespace dynapack::format

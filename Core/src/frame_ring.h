@@ -34,7 +34,6 @@ class FrameRing {
     const size_t j = size_t(f) % slots_.size();
     return held_[j] == f ? slots_[j].data() : nullptr;
   }
-  void Clear() { held_.assign(held_.size(), -1); }
 
  private:
   std::vector<std::vector<int32_t>> slots_;

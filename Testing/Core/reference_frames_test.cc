@@ -133,6 +133,14 @@ TEST(ReferenceFrames, WindowOneIsTheDefaultAndBadWindowsAreRefused) {
   Result<std::unique_ptr<Decoder>> d = Decoder::OpenBuffer(EncodeFrames(m.mesh, frames, options));
   ASSERT_TRUE(d.ok());
   EXPECT_EQ(d.value()->info().reference_window, 1u);
+  // The space predictor uses no earlier frame: its files hold two frames
+  // whatever window was asked for.
+  options.predictor = Predictor::kSpace;
+  options.reference_window = 16;
+  Result<std::unique_ptr<Decoder>> space = Decoder::OpenBuffer(EncodeFrames(m.mesh, frames, options));
+  ASSERT_TRUE(space.ok());
+  EXPECT_EQ(space.value()->info().reference_window, 1u);
+  options.predictor = Predictor::kElp;
   for (uint32_t bad : {0u, 256u}) {
     options.reference_window = bad;
     MemorySink sink;

@@ -9,8 +9,7 @@ namespace {
 
 class DynapackCodec : public Codec {
  public:
-  DynapackCodec(Predictor predictor, int bits, int reference_window, const Bounds& sequence_bounds)
-      : predictor_(predictor), bits_(bits) {
+  DynapackCodec(Predictor predictor, int bits, int reference_window, const Bounds& sequence_bounds) {
     options_.predictor = predictor;
     options_.bits = bits;
     options_.reference_window = uint32_t(reference_window);
@@ -18,11 +17,11 @@ class DynapackCodec : public Codec {
     options_.bounds = sequence_bounds;
   }
   std::string method() const override {
-    return std::string("dynapack-") + PredictorName(predictor_);
+    return std::string("dynapack-") + PredictorName(options_.predictor);
   }
   std::string setting() const override {
     const uint32_t window = options_.reference_window;
-    return std::to_string(bits_) + " bits" + (window > 1 ? ", window " + std::to_string(window) : "");
+    return std::to_string(options_.bits) + " bits" + (window > 1 ? ", window " + std::to_string(window) : "");
   }
   bool lossy() const override { return true; }
 
@@ -63,8 +62,6 @@ class DynapackCodec : public Codec {
   }
 
  private:
-  Predictor predictor_;
-  int bits_;
   EncoderOptions options_;
 };
 
