@@ -250,16 +250,8 @@ void AddDynapackDepthsForAcceptance(const BenchAnimation& animation, const Optio
   for (int bits : depths) {
     std::fprintf(stderr, "acceptance: adding dynapack at %d bits to match a peer's max error\n",
                  bits);
-    for (Predictor predictor :
-         {Predictor::kSpace, Predictor::kTime, Predictor::kElp, Predictor::kReplica}) {
-      for (int window : options.plan.reference_windows) {
-        if (window > 1 && predictor == Predictor::kSpace) continue;  // it has no references
-        std::unique_ptr<Codec> codec = MakeDynapackCodec(predictor, bits, window, animation.bounds);
-        const auto& wanted = options.plan.methods;
-        if (wanted.empty() || std::find(wanted.begin(), wanted.end(), codec->method()) != wanted.end())
-          InsertInSeries(RunCodec(*codec, animation, options.runs), bits, rows);
-      }
-    }
+    for (const auto& codec : MakeDynapackCodecs(options.plan, {bits}, animation.bounds))
+      InsertInSeries(RunCodec(*codec, animation, options.runs), bits, rows);
   }
 }
 

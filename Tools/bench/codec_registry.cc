@@ -24,25 +24,39 @@ std::vector<std::string> AllMethodNames() {
           "raw"};
 }
 
-CodecList MakeCodecs(const BenchAnimation& animation, const CodecPlan& plan) {
-  CodecList list;
-  const Bounds& box = animation.bounds;
-  auto wanted = [&](const std::string& method) {
-    return plan.methods.empty() ||
-           std::find(plan.methods.begin(), plan.methods.end(), method) != plan.methods.end();
-  };
-  [[maybe_unused]] auto skip = [&](const std::string& method, const std::string& why) {
-    if (wanted(method)) list.skipped.push_back(method + " (" + why + ")");
-  };
-  auto add = [&](std::unique_ptr<Codec> codec) {
-    if (wanted(codec->method())) list.codecs.push_back(std::move(codec));
-  };
+namespace {
+bool Wanted(const CodecPlan& plan, const std::string& method) {
+  return plan.methods.empty() ||
+         std::find(plan.methods.begin(), plan.methods.end(), method) != plan.methods.end();
+}
+}  // namespace
 
+std::vector<std::unique_ptr<Codec>> MakeDynapackCodecs(const CodecPlan& plan,
+                                                       const std::vector<int>& bits,
+                                                       const Bounds& sequence_bounds) {
+  std::vector<std::unique_ptr<Codec>> codecs;
   for (Predictor predictor :
        {Predictor::kSpace, Predictor::kTime, Predictor::kElp, Predictor::kReplica})
     for (int window : plan.reference_windows)
-      if (window == 1 || predictor != Predictor::kSpace)  // space-only has no references
-        for (int bits : plan.bits) add(MakeDynapackCodec(predictor, bits, window, box));
+      if (window == 1 || predictor != Predictor::kSpace)
+        for (int b : bits) {
+          std::unique_ptr<Codec> codec = MakeDynapackCodec(predictor, b, window, sequence_bounds);
+          if (Wanted(plan, codec->method())) codecs.push_back(std::move(codec));
+        }
+  return codecs;
+}
+
+CodecList MakeCodecs(const BenchAnimation& animation, const CodecPlan& plan) {
+  CodecList list;
+  const Bounds& box = animation.bounds;
+  [[maybe_unused]] auto skip = [&](const std::string& method, const std::string& why) {
+    if (Wanted(plan, method)) list.skipped.push_back(method + " (" + why + ")");
+  };
+  auto add = [&](std::unique_ptr<Codec> codec) {
+    if (Wanted(plan, codec->method())) list.codecs.push_back(std::move(codec));
+  };
+
+  list.codecs = MakeDynapackCodecs(plan, plan.bits, box);
 
 #ifdef DYNAPACK_BENCH_HAVE_DRACO
   for (int bits : plan.bits) add(MakeDracoCodec(bits, box));

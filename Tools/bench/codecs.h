@@ -53,6 +53,13 @@ struct CodecList {
   std::vector<std::string> skipped;
 };
 
+// Dynapack at each of `bits`: every predictor at every reference window of
+// the plan (space at window 1 only: it uses no earlier frame), the plan's
+// methods only; grouped by predictor and window, then by bits.
+std::vector<std::unique_ptr<Codec>> MakeDynapackCodecs(const CodecPlan& plan,
+                                                       const std::vector<int>& bits,
+                                                       const Bounds& sequence_bounds);
+
 // Every method and setting of the plan that this build has, in table order.
 CodecList MakeCodecs(const BenchAnimation& animation, const CodecPlan& plan);
 
