@@ -164,8 +164,10 @@ int Encode(int argc, char** argv) {
     options.keyframe_interval = uint32_t(value);
   }
   if (const std::string* w = args.Get("--reference-window")) {
-    if (!ParseNumber(*w, &value) || value != std::floor(value) || value < 1 || value > 255)
-      return Fail("--reference-window must be an integer from 1 to 255");
+    if (!ParseNumber(*w, &value) || value != std::floor(value) || value < 1 ||
+        value > kMaxReferenceWindow)
+      return Fail("--reference-window must be an integer from 1 to " +
+                  std::to_string(kMaxReferenceWindow));
     options.reference_window = uint32_t(value);
   }
 

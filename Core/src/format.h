@@ -45,7 +45,7 @@ constexpr uint32_t kFeatureInputOrderMaps = 2;
 constexpr uint32_t kKnownRequiredFeatures = kFeatureReferences | kFeatureInputOrderMaps;
 // The most frames back a reference may reach: encoder and decoder hold this
 // many frames plus the one being coded.
-constexpr uint32_t kMaxReferenceWindow = 255;
+constexpr uint32_t kMaxReferenceWindow = dynapack::kMaxReferenceWindow;
 
 // FRAM.flags
 constexpr uint8_t kFrameFlagKeyframe = 1;

@@ -108,8 +108,9 @@ std::string ParseArguments(int argc, char** argv, Options* options) {
       if (!value(&text) || !ParseIntList(text, 1, 30, &options->plan.bits))
         return "--bits wants a comma list of 1..30";
     } else if (arg == "--windows") {
-      if (!value(&text) || !ParseIntList(text, 1, 255, &options->plan.reference_windows))
-        return "--windows wants a comma list of 1..255";
+      if (!value(&text) ||
+          !ParseIntList(text, 1, int(kMaxReferenceWindow), &options->plan.reference_windows))
+        return "--windows wants a comma list of 1.." + std::to_string(kMaxReferenceWindow);
     } else if (arg == "--fpzip") {
       if (!value(&text) || !ParseIntList(text, 2, 32, &options->plan.fpzip_precisions))
         return "--fpzip wants a comma list of 2..32";

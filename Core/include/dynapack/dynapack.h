@@ -87,6 +87,9 @@ struct Bounds {
   double LargestExtent() const;
 };
 
+// The most frames back EncoderOptions::reference_window may reach.
+constexpr uint32_t kMaxReferenceWindow = 255;
+
 struct EncoderOptions {
   Predictor predictor = Predictor::kElp;
   // Quantization. When step > 0 it is the absolute step (max error step/2 on
@@ -103,7 +106,7 @@ struct EncoderOptions {
   // before, the paper's scheme, and encoder and decoder hold two frames.
   // More lets a looped or periodic animation refer to its last cycle (the
   // encoder picks the reference per frame, never across a keyframe); both
-  // sides then hold up to window + 1 frames. 1..255.
+  // sides then hold up to window + 1 frames. 1..kMaxReferenceWindow.
   uint32_t reference_window = 1;
   PointType point_type = PointType::kFloat32;
 };
