@@ -18,41 +18,31 @@ struct RangeCodedAxis {
   BitReader bits;
 };
 
-// 1.0's low symbols: magnitude, sign and class; kLowLarger goes on.
-struct LowSymbolV1 {
-  uint8_t magnitude, negative, cls;
-};
-constexpr LowSymbolV1 kLowSymbolsV1[8] = {{0, 0, 0}, {1, 0, 1}, {1, 1, 1}, {2, 0, 2},
-                                          {2, 1, 2}, {3, 0, 3}, {3, 1, 3}, {0, 0, 0}};
-
 // The same residual as the rANS DecodeResidual, from 1.0's streams: the
 // +-3..4 bit, a class's low bits (or the escape's Elias-gamma code) and the
 // sign are in the raw-bit stream.
 inline int64_t DecodeResidual(RangeCodedAxis& c, ResidualLowModel& low, ResidualHighModel& high,
                               uint8_t* class_and_sign, bool* corrupt) {
   const int s = c.symbols.Decode(low);
-  uint64_t m;
-  bool negative;
-  int cls;
   if (__builtin_expect(s != kLowLarger, 1)) {
-    const LowSymbolV1& l = kLowSymbolsV1[s];
-    cls = l.cls;
-    m = l.magnitude + c.bits.Get(l.cls == 3);  // 3..4 carries one bit
-    negative = l.negative;
+    // The rANS coder's table: the same symbols, the +-3..4 bit read here.
+    const LowSymbol& l = kLowSymbols[s];
+    *class_and_sign = l.class_and_sign;
+    return kLowResiduals[s][c.bits.Get(l.raw_bit)];
+  }
+  int cls = kFirstHighClass + c.symbols.Decode(high);
+  uint64_t m;
+  if (cls >= kEscapeClass) {
+    if (cls > kEscapeClass) *corrupt = true;
+    cls = kEscapeClass;
+    m = DecodeEscape(c.bits, corrupt);
   } else {
-    cls = kFirstHighClass + c.symbols.Decode(high);
-    if (cls >= kEscapeClass) {
-      if (cls > kEscapeClass) *corrupt = true;
-      cls = kEscapeClass;
-      m = DecodeEscape(c.bits, corrupt);
-    } else {
-      m = kClasses[cls].base + c.bits.Get(kClasses[cls].extra_bits);
-    }
-    negative = c.bits.Get(1) != 0;
-    if (m > kMaxResidual) {  // no valid frame holds it; keeps the sums in range
-      *corrupt = true;
-      m = 0;
-    }
+    m = kClasses[cls].base + c.bits.Get(kClasses[cls].extra_bits);
+  }
+  const bool negative = c.bits.Get(1) != 0;
+  if (m > kMaxResidual) {  // no valid frame holds it; keeps the sums in range
+    *corrupt = true;
+    m = 0;
   }
   *class_and_sign = ClassAndSign(cls, negative);
   return negative ? -int64_t(m) : int64_t(m);
