@@ -106,7 +106,8 @@ struct EncoderOptions {
   // before, the paper's scheme, and encoder and decoder hold two frames.
   // More lets a looped or periodic animation refer to its last cycle (the
   // encoder picks the reference per frame, never across a keyframe); both
-  // sides then hold up to window + 1 frames. 1..kMaxReferenceWindow.
+  // sides then hold up to window + 1 frames. 1..kMaxReferenceWindow. The
+  // space predictor uses no earlier frame, so its files get window 1.
   uint32_t reference_window = 1;
   PointType point_type = PointType::kFloat32;
 };
