@@ -13,6 +13,11 @@ add_library(dynapack_core
   src/container.cc
   src/connectivity_codec.cc
   src/frame_codec.cc
+  src/value_mapping.cc
+  src/attribute_codec.cc
+  src/cell_structure.cc
+  src/cell_order.cc
+  src/array_chunks.cc
   src/encoder.cc
   src/decoder.cc
 )

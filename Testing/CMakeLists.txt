@@ -12,6 +12,7 @@ add_executable(dynapack_core_tests
   Core/container_test.cc
   Core/golden_test.cc
   Core/reference_frames_test.cc
+  Core/attributes_test.cc
 )
 target_include_directories(dynapack_core_tests PRIVATE
   ${PROJECT_SOURCE_DIR}/Core/src ${CMAKE_CURRENT_SOURCE_DIR}/Core ${PROJECT_SOURCE_DIR}/Tools)

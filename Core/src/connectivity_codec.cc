@@ -153,6 +153,11 @@ Result<Connectivity> EncodeConnectivity(const Mesh& mesh, std::vector<uint8_t>* 
   if (!order.ok()) return order.status();
   out.order = order.take();
   out.triangles = mesh.triangles;
+  out.face_triangle.resize(out.walk.faces.size());
+  for (size_t j = 0; j < out.walk.faces.size(); ++j) {
+    const FaceIndex input = InputFace(manifold, out.walk, j);
+    out.face_triangle[j] = input.valid() ? input.value : Connectivity::kNoTriangle;
+  }
 
   // The input's numbering in the layout that codes it smaller.
   std::vector<uint8_t> by_walk, by_input;
@@ -274,6 +279,9 @@ Result<Connectivity> DecodeConnectivity(const uint8_t* data, size_t size, uint32
   Result<CodingOrder> order = BuildCodingOrder(out.walk, out.walk_input_vertex, num_vertices);
   if (!order.ok()) return order.status();
   out.order = order.take();
+  out.face_triangle.assign(out.walk.faces.size(), Connectivity::kNoTriangle);
+  for (uint32_t t = 0; t < num_triangles; ++t)
+    if (walk_face[t] != kUnnumbered) out.face_triangle[walk_face[t]] = t;
 
   // Rebuild the input's triangle list; every slot must be filled once.
   out.triangles.assign(3ull * num_triangles, 0);

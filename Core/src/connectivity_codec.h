@@ -28,6 +28,9 @@ struct Connectivity {
   std::vector<uint32_t> walk_input_vertex;  // kDummyVertex for dummies
   CodingOrder order;
   std::vector<uint32_t> triangles;  // the input's, 3 per triangle
+  // Per walked face: the input triangle, or kNoTriangle for a dummy face.
+  std::vector<uint32_t> face_triangle;
+  static constexpr uint32_t kNoTriangle = 0xffffffffu;
   uint32_t num_components = 0;
   // Encoder: the payload uses MapLayout::kInputOrder (HEAD feature bit).
   bool input_order_maps = false;

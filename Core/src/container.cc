@@ -130,9 +130,10 @@ Result<FileHeader> FileHeader::Parse(const std::vector<uint8_t>& payload) {
 
 std::vector<uint8_t> FrameChunk::Serialize(uint32_t index, double time, uint8_t flags,
                                            uint32_t reference, const std::vector<uint8_t>& extra,
-                                           const std::vector<std::vector<uint8_t>>& streams) {
+                                           const std::vector<std::vector<uint8_t>>& streams,
+                                           const std::vector<uint8_t>* attributes) {
   std::vector<uint8_t> out;
-  size_t total = 32 + extra.size();
+  size_t total = 32 + extra.size() + (attributes ? attributes->size() : 0);
   for (const auto& stream : streams) total += 4 + stream.size();
   out.reserve(total);
   ByteWriter w(&out);
@@ -147,10 +148,11 @@ std::vector<uint8_t> FrameChunk::Serialize(uint32_t index, double time, uint8_t 
     w.U32(uint32_t(stream.size()));
     w.Bytes(stream.data(), stream.size());
   }
+  if (attributes) w.Bytes(attributes->data(), attributes->size());
   return out;
 }
 
-Result<FrameChunk> FrameChunk::Parse(const std::vector<uint8_t>& payload) {
+Result<FrameChunk> FrameChunk::Parse(const std::vector<uint8_t>& payload, bool with_attributes) {
   ByteReader r(payload.data(), payload.size());
   FrameChunk f;
   uint32_t extra_size = 0;
@@ -171,6 +173,10 @@ Result<FrameChunk> FrameChunk::Parse(const std::vector<uint8_t>& payload) {
     r.U32(&size);
     r.Span(size, &stream.data);
     stream.size = size;
+  }
+  if (with_attributes) {
+    f.attributes.size = r.remaining();
+    r.Span(f.attributes.size, &f.attributes.data);
   }
   if (r.failed() || r.remaining() != 0) return Corrupt("frame chunk sizes do not add up");
   if (f.flags & format::kFrameFlagCopy) {

@@ -61,13 +61,17 @@ struct FrameChunk {
   uint32_t copy_of = 0xffffffffu;  // with kFrameFlagCopy: the repeated frame
   // The frame this one is predicted from: index - 1 unless kFrameFlagReference.
   uint32_t reference = 0;
+  // With format::kFeatureAttributes: what follows the streams.
+  ByteSpan attributes;
 
   // `reference` is written when flags has kFrameFlagReference.
   static std::vector<uint8_t> Serialize(uint32_t index, double time, uint8_t flags,
                                         uint32_t reference,
                                         const std::vector<uint8_t>& extra,
-                                        const std::vector<std::vector<uint8_t>>& streams);
-  static Result<FrameChunk> Parse(const std::vector<uint8_t>& payload);
+                                        const std::vector<std::vector<uint8_t>>& streams,
+                                        const std::vector<uint8_t>* attributes = nullptr);
+  // with_attributes: the file has format::kFeatureAttributes.
+  static Result<FrameChunk> Parse(const std::vector<uint8_t>& payload, bool with_attributes = false);
 };
 
 struct IndexEntry {

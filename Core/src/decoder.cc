@@ -3,15 +3,34 @@
 #include <new>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
+#include "array_chunks.h"
+#include "attribute_codec.h"
+#include "cell_order.h"
+#include "cell_structure.h"
 #include "connectivity_codec.h"
 #include "container.h"
 #include "format.h"
 #include "frame_codec.h"
 #include "frame_ring.h"
 #include "quantizer.h"
+#include "value_mapping.h"
 
 namespace dynapack {
+
+// A coded attribute (or the lossless positions): its integers for the
+// frames held, in coding order.
+struct DecodedAttributeState {
+  AttributeInfo info;
+  ValueMapping mapping;
+  const std::vector<uint32_t>* order = nullptr;
+  std::unique_ptr<AttributeCodec> codec;
+  BasicFrameRing<int64_t> held;
+  const int64_t* current = nullptr;
+  size_t values = 0;
+  bool enabled = true;
+};
 
 struct Decoder::Impl {
   std::unique_ptr<ByteSource> source;
@@ -35,6 +54,15 @@ struct Decoder::Impl {
   uint64_t frames_decoded = 0;
   std::vector<uint8_t> payload;  // reused between frames
   std::vector<uint8_t> connectivity_bytes;  // until decoded, at the end of Open
+  Cells cells;
+  CellOrder cell_order;
+  std::vector<AttributeInfo> attribute_infos;  // the file's, as ATTR lists them
+  std::vector<DecodedAttributeState> coded;  // lossless positions first, then the attributes
+  bool lossless = false, with_attributes = false;
+  std::vector<uint8_t> attribute_table_bytes, cells_bytes;
+  bool have_cells = false, have_table = false;
+  std::vector<LooseArray> legacy_frame_zero;  // format 2.0's VTK arrays of frame 0
+  bool legacy_frame_zero_loaded = false;
 
   Status Open() {
     Status s = CheckPreamble(*source, &info.version_major, &info.version_minor);
@@ -64,6 +92,12 @@ struct Decoder::Impl {
         connectivity_bytes = std::move(bytes);
         have_connectivity = true;
         info.connectivity_bytes = chunk.size;
+      } else if (chunk.tag == format::kTagAttributes) {
+        attribute_table_bytes = std::move(bytes);
+        have_table = true;
+      } else if (chunk.tag == format::kTagCells) {
+        cells_bytes = std::move(bytes);
+        have_cells = true;
       } else {
         extra_chunks[chunk.tag] = std::move(bytes);  // unknown chunks are skipped, kept
       }
@@ -86,6 +120,7 @@ struct Decoder::Impl {
     connectivity = conn.take();
     connectivity_bytes = {};
 
+    if (!(s = OpenCellsAndAttributes()).ok()) return s;
     quantizer.step = header.step;
     quantizer.origin = header.origin;
     codec.reset(new FrameCodec(&connectivity.order.records, header.predictor));
@@ -106,7 +141,90 @@ struct Decoder::Impl {
     info.keyframe_interval = header.keyframe_interval;
     info.reference_window = header.reference_window;
     info.file_bytes = source->size();
+    info.lossless = lossless;
+    if (lossless) info.step = info.max_error = 0, info.bits = 0;
+    info.num_cells = cells.num_cells();
     return Status::Ok();
+  }
+
+  Status OpenCellsAndAttributes() {
+    const uint32_t features = header.required_features;
+    lossless = features & format::kFeatureLosslessPositions;
+    with_attributes = features & format::kFeatureAttributes;
+    if ((features & format::kFeatureCells) && !have_cells)
+      return Status(StatusCode::kCorruptData, "cells chunk missing");
+    if ((lossless && !with_attributes) || (with_attributes && !have_table))
+      return Status(StatusCode::kCorruptData, "attribute table missing");
+    if (features & format::kFeatureCells) {
+      Result<Cells> c = RestoreCells(cells_bytes.data(), cells_bytes.size(), connectivity.triangles,
+                                     header.num_vertices, false);
+      if (!c.ok()) return c.status();
+      cells = c.take();
+    } else if (const std::vector<uint8_t>* legacy = Find(format::kTagLegacyCells)) {
+      // Format 2.0's VTK writer: a file of it whose CELL chunk does not fit
+      // its triangles gives them as they are.
+      Result<Cells> c = RestoreCells(legacy->data(), legacy->size(), connectivity.triangles,
+                                     header.num_vertices, true);
+      if (!c.ok()) return c.status();
+      cells = c.take();
+    } else {
+      cells = CellsOfTriangles(connectivity.triangles);
+    }
+    cells_bytes = {};
+    if (!with_attributes) return Status::Ok();
+    Result<std::vector<AttributeInfo>> table =
+        ParseAttributeTable(attribute_table_bytes.data(), attribute_table_bytes.size());
+    if (!table.ok()) return table.status();
+    attribute_infos = table.take();
+    attribute_table_bytes = {};
+    const uint32_t window = std::min<uint32_t>(header.reference_window, std::max<size_t>(1, frames.size()));
+    if (lossless) {
+      AttributeInfo positions;
+      positions.spec.name = "points";
+      positions.spec.components = 3;
+      positions.spec.type = header.point_type == PointType::kFloat64 ? ValueType::kFloat64 : ValueType::kFloat32;
+      AddCoded(positions, &connectivity.order.input_vertex, &connectivity.order.records, window);
+    }
+    bool any_cell = false;
+    for (const AttributeInfo& a : attribute_infos) any_cell = any_cell || a.spec.association == Association::kCell;
+    if (any_cell) {
+      Result<CellOrder> order = BuildCellOrder(connectivity, TriangleCells(cells), cells.num_cells());
+      if (!order.ok()) return order.status();
+      cell_order = order.take();
+    }
+    for (const AttributeInfo& a : attribute_infos) {
+      const bool point = a.spec.association == Association::kPoint;
+      AddCoded(a, point ? &connectivity.order.input_vertex : &cell_order.input_cell,
+               point ? &connectivity.order.records : &cell_order.records, window);
+    }
+    return Status::Ok();
+  }
+
+  void AddCoded(const AttributeInfo& info, const std::vector<uint32_t>* order,
+                const std::vector<VertexRecord>* records, uint32_t window) {
+    DecodedAttributeState a;
+    a.info = info;
+    a.mapping.type = info.spec.type;
+    a.mapping.step = info.step;
+    a.order = order;
+    a.codec.reset(new AttributeCodec(records, info.spec.components));
+    a.values = size_t(info.spec.components) * order->size();
+    a.held = BasicFrameRing<int64_t>(window, a.values);
+    coded.push_back(std::move(a));
+  }
+
+  const std::vector<uint8_t>* Find(uint32_t tag) const {
+    auto it = extra_chunks.find(tag);
+    return it == extra_chunks.end() ? nullptr : &it->second;
+  }
+
+  // Forgets every frame held, so the next seek decodes from a fresh start
+  // (after an attribute was enabled: it has no values for the frames held).
+  void ForgetFrames() {
+    held.Forget();
+    for (DecodedAttributeState& a : coded) a.held.Forget();
+    current = nullptr;
+    current_frame = state_frame = -1;
   }
 
   // Counts in the header are checked against the bytes that must back them
@@ -174,7 +292,7 @@ struct Decoder::Impl {
       Result<ChunkRef> c = ReadChunkHeader(*source, offset);
       if (!c.ok() || c.value().tag != format::kTagFrame) break;
       if (!ReadChunkPayload(*source, c.value(), &bytes).ok()) break;
-      Result<FrameChunk> f = FrameChunk::Parse(bytes);
+      Result<FrameChunk> f = FrameChunk::Parse(bytes, Sectioned());
       if (!f.ok() || f.value().index != frames.size()) break;
       if (!times.empty() && !(f.value().time > times.back())) break;
       if (!ValidCopy(f.value().copy_of, uint32_t(times.size()))) break;
@@ -185,6 +303,8 @@ struct Decoder::Impl {
     }
     info.complete = false;
   }
+
+  bool Sectioned() const { return header.required_features & format::kFeatureAttributes; }
 
   // A copy repeats an earlier frame that is itself coded, and never stands
   // in for a keyframe.
@@ -201,7 +321,7 @@ struct Decoder::Impl {
   Result<FrameChunk> LoadFrame(uint32_t frame) {
     Status s = ReadChunkPayload(*source, frames[frame], &payload);
     if (!s.ok()) return s;
-    Result<FrameChunk> f = FrameChunk::Parse(payload);
+    Result<FrameChunk> f = FrameChunk::Parse(payload, Sectioned());
     if (!f.ok()) return f.status();
     const bool keyframe = (f.value().flags & format::kFrameFlagKeyframe) != 0;
     if (f.value().index != frame || keyframe != header.IsKeyframe(frame) ||
@@ -238,8 +358,10 @@ struct Decoder::Impl {
       if (s.ok()) current_frame = frame;
       return s;
     }
-    if (const int32_t* values = held.Find(frame)) {
-      current = values;
+    if (HoldsFrame(frame)) {
+      current = held.Find(frame);
+      for (DecodedAttributeState& a : coded)
+        if (a.enabled) a.current = a.held.Find(frame);
       current_frame = frame;
       return Status::Ok();
     }
@@ -251,9 +373,18 @@ struct Decoder::Impl {
     } else if (!header.IsKeyframe(restart)) {
       Status s = Seek(restart - 1, depth + 1);  // the copy before: its values
       if (!s.ok()) return s;
-      int32_t* copy = held.Slot(restart - 1);
-      if (copy != current) std::memcpy(copy, current, 12ull * header.num_vertices);
-      held.Hold(restart - 1);
+      if (!lossless) {
+        int32_t* copy = held.Slot(restart - 1);
+        if (copy != current) std::memcpy(copy, current, 12ull * header.num_vertices);
+        held.Hold(restart - 1);
+      }
+      for (DecodedAttributeState& a : coded) {
+        if (!a.enabled) continue;
+        int64_t* copy = a.held.Slot(restart - 1);
+        if (copy != a.current) std::memcpy(copy, a.current, 8 * a.values);
+        a.held.Hold(restart - 1);
+        a.current = copy;
+      }
     }
     for (uint32_t g = start; g <= frame; ++g) {
       Status s = DecodeInto(g, restart);
@@ -263,6 +394,8 @@ struct Decoder::Impl {
         return Status(s.code(), "frame " + std::to_string(g) + ": " + s.message());
       }
       current = held.Find(g);
+      for (DecodedAttributeState& a : coded)
+        if (a.enabled) a.current = a.held.Find(g);
       current_frame = state_frame = g;
     }
     return Status::Ok();
@@ -274,35 +407,154 @@ struct Decoder::Impl {
     Result<FrameChunk> f = LoadFrame(g);
     if (!f.ok()) return f.status();
     const FrameChunk& c = f.value();
-    if (c.streams.size() != size_t(StreamsPerFrame(coding)))
+    if (c.streams.size() != (lossless ? 0 : size_t(StreamsPerFrame(coding))))
       return Status(StatusCode::kCorruptData, "wrong number of streams");
-    if (!StreamsCanHold(c))
+    if (!lossless && !StreamsCanHold(c))
       return Status(StatusCode::kCorruptData, "frame too short for its vertex count");
     const bool keyframe = header.IsKeyframe(g);
     if (c.reference + 1 != g && (Fresh(g) || c.reference < restart || g - c.reference > held.window()))
       return Status(StatusCode::kCorruptData, "reference frame " + std::to_string(c.reference) + " out of reach");
-    const int32_t* previous = keyframe ? nullptr : held.Find(c.reference);
-    if (!keyframe && !previous)
-      return Status(StatusCode::kCorruptData, "reference frame " + std::to_string(c.reference) + " not held");
-    int32_t* values = held.Slot(g);
-    const uint8_t* data[kStreamsPerRangeCodedFrame];
-    size_t sizes[kStreamsPerRangeCodedFrame];
-    for (int k = 0; k < StreamsPerFrame(coding); ++k) {
-      data[k] = c.streams[k].data;
-      sizes[k] = c.streams[k].size;
-    }
     ++frames_decoded;
-    Status s =
-        codec->Decode(data, sizes, previous ? previous : values, keyframe, Fresh(g), values, coding);
-    if (s.ok()) held.Hold(g);
-    return s;
+    if (!lossless) {
+      const int32_t* previous = keyframe ? nullptr : held.Find(c.reference);
+      if (!keyframe && !previous)
+        return Status(StatusCode::kCorruptData, "reference frame " + std::to_string(c.reference) + " not held");
+      int32_t* values = held.Slot(g);
+      const uint8_t* data[kStreamsPerRangeCodedFrame];
+      size_t sizes[kStreamsPerRangeCodedFrame];
+      for (int k = 0; k < StreamsPerFrame(coding); ++k) {
+        data[k] = c.streams[k].data;
+        sizes[k] = c.streams[k].size;
+      }
+      Status s =
+          codec->Decode(data, sizes, previous ? previous : values, keyframe, Fresh(g), values, coding);
+      if (!s.ok()) return s;
+      held.Hold(g);
+    }
+    if (!with_attributes) return Status::Ok();
+    Result<AttributeSection> section = ParseAttributeSection(c.attributes, g);
+    if (!section.ok()) return section.status();
+    if (section.value().coded.size() != coded.size())
+      return Status(StatusCode::kCorruptData, "frame holds the wrong number of attributes");
+    for (size_t i = 0; i < coded.size(); ++i) {
+      DecodedAttributeState& a = coded[i];
+      if (!a.enabled) continue;
+      const CodedAttribute& stored = section.value().coded[i];
+      const int64_t* previous = keyframe ? nullptr : a.held.Find(c.reference);
+      if (!keyframe && !previous)
+        return Status(StatusCode::kCorruptData, "reference frame " + std::to_string(c.reference) + " not held");
+      if (Fresh(g)) a.codec->Reset();
+      int64_t* values = a.held.Slot(g);
+      if (stored.storage == AttributeStorage::kSameAsReference) {
+        if (!previous) return Status(StatusCode::kCorruptData, "a keyframe's attribute refers to an earlier frame");
+        std::memcpy(values, previous, 8 * a.values);
+      } else {
+        Status s = a.codec->Decode(stored.streams.data(), stored.streams.size(), previous,
+                                   ValuePredictor(stored.predictor), values);
+        if (!s.ok()) return Status(s.code(), (lossless && i == 0 ? std::string("points") : "array '" + a.info.spec.name + "'") + ": " + s.message());
+      }
+      a.held.Hold(g);
+    }
+    return Status::Ok();
+  }
+
+  bool HoldsFrame(uint32_t frame) const {
+    if (!lossless && !held.Find(frame)) return false;
+    for (const DecodedAttributeState& a : coded)
+      if (a.enabled && !a.held.Find(frame)) return false;
+    return lossless ? !coded.empty() : true;
   }
 
   template <typename T>
   Status Decode(uint32_t frame, T* xyz) {
     Status s = Seek(frame);
-    if (s.ok()) quantizer.Dequantize(current, connectivity.order.input_vertex, xyz);
+    if (!s.ok()) return s;
+    if (!lossless) {
+      quantizer.Dequantize(current, connectivity.order.input_vertex, xyz);
+      return s;
+    }
+    const DecodedAttributeState& positions = coded[0];
+    const bool same_type = (positions.info.spec.type == ValueType::kFloat32) == std::is_same<T, float>::value;
+    if (same_type) {
+      positions.mapping.FromCodes(positions.current, *positions.order, 3, xyz);
+      return s;
+    }
+    // The other float type: through the stored one.
+    const size_t n = 3ull * header.num_vertices;
+    if (positions.info.spec.type == ValueType::kFloat32) {
+      std::vector<float> stored(n);
+      positions.mapping.FromCodes(positions.current, *positions.order, 3, stored.data());
+      for (size_t i = 0; i < n; ++i) xyz[i] = T(stored[i]);
+    } else {
+      std::vector<double> stored(n);
+      positions.mapping.FromCodes(positions.current, *positions.order, 3, stored.data());
+      for (size_t i = 0; i < n; ++i) xyz[i] = T(stored[i]);
+    }
     return s;
+  }
+
+  size_t FirstAttribute() const { return lossless ? 1 : 0; }
+
+  Status DecodeAttribute(uint32_t frame, size_t attribute, void* values) {
+    if (attribute >= attribute_infos.size())
+      return Status(StatusCode::kOutOfRange, "attribute " + std::to_string(attribute) + " of " +
+                                                 std::to_string(attribute_infos.size()));
+    DecodedAttributeState& a = coded[FirstAttribute() + attribute];
+    if (!a.enabled)
+      return Status(StatusCode::kInvalidArgument, "array '" + a.info.spec.name + "' is not enabled");
+    Status s = Seek(frame);
+    if (!s.ok()) return s;
+    a.mapping.FromCodes(a.current, *a.order, a.info.spec.components, values);
+    return s;
+  }
+
+  Result<std::vector<LooseArray>> DecodeLooseArrays(uint32_t frame) {
+    if (frame >= frames.size())
+      return Status(StatusCode::kOutOfRange, "frame " + std::to_string(frame) + " of " +
+                                                 std::to_string(frames.size()));
+    if (!with_attributes) {
+      // Format 2.0's VTK arrays, in the frame's application bytes.
+      if (!legacy_frame_zero_loaded) {
+        Result<FrameChunk> zero = LoadFrame(0);
+        if (!zero.ok()) return zero.status();
+        Result<std::vector<LooseArray>> arrays = ParseLegacyArrays(zero.value().extra, nullptr);
+        if (!arrays.ok()) return arrays.status();
+        legacy_frame_zero = arrays.take();
+        legacy_frame_zero_loaded = true;
+      }
+      if (frame == 0) return legacy_frame_zero;
+      Result<FrameChunk> f = LoadFrame(frame);
+      if (!f.ok()) return f.status();
+      return ParseLegacyArrays(f.value().extra, &legacy_frame_zero);
+    }
+    Result<FrameChunk> f = LoadFrame(frame);
+    if (!f.ok()) return f.status();
+    Result<AttributeSection> section = ParseAttributeSection(f.value().attributes, frame);
+    if (!section.ok()) return section.status();
+    std::vector<LooseArray> out;
+    for (LooseEntry& e : section.value().loose) {
+      if (e.stored_here) {
+        out.push_back(std::move(e.array));
+        continue;
+      }
+      // Stored in an earlier frame: it must be there, stored, and the same array.
+      Result<FrameChunk> earlier = LoadFrame(e.frame);
+      if (!earlier.ok()) return earlier.status();
+      Result<AttributeSection> there = ParseAttributeSection(earlier.value().attributes, e.frame);
+      if (!there.ok()) return there.status();
+      bool found = false;
+      for (LooseEntry& t : there.value().loose) {
+        if (t.stored_here && t.array.name == e.array.name && t.array.association == e.array.association) {
+          out.push_back(std::move(t.array));
+          found = true;
+          break;
+        }
+      }
+      if (!found)
+        return Status(StatusCode::kCorruptData, "frame " + std::to_string(frame) + ": array '" + e.array.name +
+                                                    "' refers to frame " + std::to_string(e.frame) + ", which lacks it");
+    }
+    return out;
   }
 };
 
@@ -376,5 +628,61 @@ Result<std::vector<uint8_t>> Decoder::FrameExtra(uint32_t frame) {
 }
 
 uint64_t Decoder::frames_decoded() const { return impl_->frames_decoded; }
+
+const Cells& Decoder::cells() const { return impl_->cells; }
+const std::vector<AttributeInfo>& Decoder::attributes() const { return impl_->attribute_infos; }
+
+void Decoder::SetAttributeEnabled(size_t attribute, bool enabled) {
+  Impl& d = *impl_;
+  if (attribute >= d.attribute_infos.size()) return;
+  DecodedAttributeState& a = d.coded[d.FirstAttribute() + attribute];
+  if (a.enabled == enabled) return;
+  a.enabled = enabled;
+  a.current = nullptr;
+  if (enabled) d.ForgetFrames();  // it has no values for the frames held
+}
+
+Status Decoder::DecodeAttribute(uint32_t frame, size_t attribute, void* values) {
+  return Guarded([&] { return impl_->DecodeAttribute(frame, attribute, values); });
+}
+
+Result<std::vector<LooseArray>> Decoder::DecodeLooseArrays(uint32_t frame) {
+  Result<std::vector<LooseArray>> out = Status(StatusCode::kCorruptData, "file claims more data than memory can hold");
+  Status s = Guarded([&] {
+    out = impl_->DecodeLooseArrays(frame);
+    return out.status();
+  });
+  if (!s.ok()) return s;
+  return out;
+}
+
+Result<std::vector<uint64_t>> Decoder::MeasureAttributeBytes() {
+  Impl& d = *impl_;
+  std::vector<uint64_t> bytes(d.attribute_infos.size() + 1, 0);
+  if (!d.with_attributes) {
+    for (uint32_t f = 0; f < d.frames.size(); ++f) {
+      Result<FrameChunk> c = d.LoadFrame(f);
+      if (!c.ok()) return c.status();
+      bytes.back() += c.value().extra.size;
+    }
+    return bytes;
+  }
+  for (uint32_t f = 0; f < d.frames.size(); ++f) {
+    Result<FrameChunk> c = d.LoadFrame(f);
+    if (!c.ok()) return c.status();
+    Result<AttributeSection> section = ParseAttributeSection(c.value().attributes, f);
+    if (!section.ok()) return section.status();
+    uint64_t coded_bytes = 0;
+    for (size_t i = 0; i < section.value().coded.size(); ++i) {
+      uint64_t n = 2;
+      for (const ByteSpan& span : section.value().coded[i].streams) n += 4 + span.size;
+      coded_bytes += n;
+      if (i >= d.FirstAttribute() && i - d.FirstAttribute() < d.attribute_infos.size())
+        bytes[i - d.FirstAttribute()] += n;
+    }
+    bytes.back() += c.value().attributes.size - coded_bytes;
+  }
+  return bytes;
+}
 
 }  // namespace dynapack

@@ -1,15 +1,24 @@
 #include <cmath>
+#include <cstdio>
+#include <map>
 #include <new>
+#include <set>
+#include <type_traits>
 #include <string>
 #include <unordered_map>
 
+#include "array_chunks.h"
+#include "attribute_codec.h"
 #include "bytes.h"
+#include "cell_order.h"
+#include "cell_structure.h"
 #include "connectivity_codec.h"
 #include "container.h"
 #include "format.h"
 #include "frame_codec.h"
 #include "frame_ring.h"
 #include "quantizer.h"
+#include "value_mapping.h"
 
 namespace dynapack {
 namespace {
@@ -47,6 +56,52 @@ uint64_t SampledDistance(const int32_t* a, const int32_t* b, size_t vertices, ui
   return d;
 }
 
+Fingerprint Mix(Fingerprint f, Fingerprint g) {
+  return {(f.a ^ g.a) * 0x9e3779b97f4a7c15ull + 1, (f.b + g.b) * 0xff51afd7ed558ccdull};
+}
+Fingerprint FingerprintOf64(const int64_t* q, size_t n) {
+  return FingerprintOf(reinterpret_cast<const int32_t*>(q), 2 * n);
+}
+
+std::string Number(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.9g", v);
+  return text;
+}
+
+// The step that keeps every value of `spec` within its tolerance, or 0
+// where the array is better kept lossless: integers, non-finite values, a
+// tolerance of 0, or one finer than the type's own precision over the range.
+Result<double> StepFor(AttributeSpec* spec) {
+  Tolerance& t = spec->tolerance;
+  if (!IsFloatType(spec->type) || spec->has_non_finite) t = Tolerance{};
+  if (t.mode == Tolerance::Mode::kRelative) {
+    if (!spec->range)
+      return Status(StatusCode::kInvalidArgument,
+                    "array '" + spec->name + "': a relative tolerance needs the array's range");
+    const double extent = (*spec->range)[1] - (*spec->range)[0];
+    t = Tolerance{Tolerance::Mode::kAbsolute, t.value * extent};
+    if (!std::isfinite(t.value)) t = Tolerance{};
+  }
+  if (t.mode != Tolerance::Mode::kAbsolute || !(t.value > 0)) {
+    t = Tolerance{};
+    return 0.0;
+  }
+  if (spec->range) {
+    // The spacing of the type's values at the range's largest magnitude:
+    // a tolerance within a few of them gains nothing over lossless.
+    const double largest = std::max(std::fabs((*spec->range)[0]), std::fabs((*spec->range)[1]));
+    const double epsilon = spec->type == ValueType::kFloat32 ? 1.1920929e-7 : 2.220446049250313e-16;
+    if (t.value < 4 * epsilon * largest) {
+      t = Tolerance{};
+      return 0.0;
+    }
+  }
+  // A little under 2 x tolerance: the slack absorbs the rounding of the
+  // decoded value to its type.
+  return 2 * t.value * (1 - 1.0 / 1024);
+}
+
 size_t StreamBytes(const std::vector<std::vector<uint8_t>>& streams) {
   size_t n = 0;
   for (const auto& s : streams) n += s.size();
@@ -54,6 +109,17 @@ size_t StreamBytes(const std::vector<std::vector<uint8_t>>& streams) {
 }
 
 }  // namespace
+
+// One coded attribute (or the positions, when lossless): its integers in
+// coding order, held for the frames a reference may reach.
+struct CodedAttributeState {
+  AttributeInfo info;
+  ValueMapping mapping;
+  const std::vector<uint32_t>* order = nullptr;  // coding index -> point or cell
+  std::unique_ptr<AttributeCodec> codec;
+  BasicFrameRing<int64_t> held;
+  size_t values = 0;  // per frame
+};
 
 struct Encoder::Impl {
   Sink* sink = nullptr;
@@ -83,6 +149,32 @@ struct Encoder::Impl {
   uint64_t bytes_written = 0;
   bool header_written = false, finished = false;
   Status failure;  // sticky: after an error the encoder refuses more work
+  // Opened with a PolyMesh: cells and attributes.
+  bool with_attributes = false;
+  std::vector<uint8_t> cells_payload, attribute_table;
+  uint64_t num_cells = 0;
+  CellOrder cell_order;
+  std::vector<AttributeSpec> specs;  // as coded
+  std::vector<CodedAttributeState> coded;  // positions first when lossless, then specs
+  // Loose arrays by association and name: the frame that stored them last.
+  std::map<std::pair<int, std::string>, std::pair<uint32_t, LooseArray>> loose_stored;
+  std::vector<int64_t*> attribute_slots;  // this frame's, per coded attribute
+  std::vector<double> converted_positions;
+  std::vector<float> converted_floats;
+
+  void AddCoded(const AttributeInfo& info, const std::vector<uint32_t>* order,
+                const std::vector<VertexRecord>* records) {
+    CodedAttributeState a;
+    a.info = info;
+    a.mapping.type = info.spec.type;
+    a.mapping.step = info.step;
+    a.mapping.tolerance = info.max_error;
+    a.order = order;
+    a.codec.reset(new AttributeCodec(records, info.spec.components));
+    a.values = size_t(info.spec.components) * order->size();
+    a.held = BasicFrameRing<int64_t>(options.reference_window, a.values);
+    coded.push_back(std::move(a));
+  }
 
   Status Emit(const std::vector<uint8_t>& bytes) {
     Status s = sink->Write(bytes.data(), bytes.size());
@@ -97,8 +189,10 @@ struct Encoder::Impl {
     h.predictor = options.predictor;
     h.point_type = options.point_type;
     h.bits = options.step > 0 ? 0 : uint8_t(options.bits);
-    h.step = quantizer->step;
-    h.origin = quantizer->origin;
+    if (quantizer) {
+      h.step = quantizer->step;
+      h.origin = quantizer->origin;
+    }
     h.keyframe_interval = options.keyframe_interval;
     h.num_components = connectivity.num_components;
     if (options.reference_window > 1) {
@@ -106,9 +200,21 @@ struct Encoder::Impl {
       h.reference_window = options.reference_window;
     }
     if (connectivity.input_order_maps) h.required_features |= format::kFeatureInputOrderMaps;
+    if (with_attributes) h.required_features |= format::kFeatureCells;
+    if (with_attributes || options.lossless) h.required_features |= format::kFeatureAttributes;
+    if (options.lossless) {
+      h.required_features |= format::kFeatureLosslessPositions;
+      h.bits = 0;
+      h.step = 1;  // unused
+      h.origin = {0, 0, 0};
+    }
     std::vector<uint8_t> bytes = Preamble();
     AppendChunk(format::kTagHeader, h.Serialize(), &bytes);
     AppendChunk(format::kTagConnectivity, connectivity_payload, &bytes);
+    if (with_attributes) AppendChunk(format::kTagCells, cells_payload, &bytes);
+    if (with_attributes || options.lossless)
+      AppendChunk(format::kTagAttributes, attribute_table.empty() ? SerializeAttributeTable({}) : attribute_table,
+                  &bytes);
     for (const auto& [tag, payload] : extra_chunks) AppendChunk(tag, payload, &bytes);
     extra_chunks.clear();
     header_written = true;
@@ -148,8 +254,109 @@ struct Encoder::Impl {
     return previous;
   }
 
+  // Positions as the lossless path codes them: in the type of the first
+  // frame, which later frames must match exactly.
   template <typename T>
-  Status Push(const T* xyz, double time, const std::vector<uint8_t>& extra) {
+  Status LosslessPositions(const T* xyz, uint32_t frame, const void** values) {
+    CodedAttributeState& positions = coded[0];
+    const ValueType pushed = std::is_same<T, float>::value ? ValueType::kFloat32 : ValueType::kFloat64;
+    if (frame == 0) {
+      positions.mapping.type = positions.info.spec.type = pushed;
+      options.point_type = std::is_same<T, float>::value ? PointType::kFloat32 : PointType::kFloat64;
+    }
+    *values = xyz;
+    if (positions.mapping.type == pushed) return Status::Ok();
+    const size_t n = 3ull * num_vertices;
+    if (positions.mapping.type == ValueType::kFloat64) {
+      converted_positions.assign(xyz, xyz + n);
+      *values = converted_positions.data();
+      return Status::Ok();
+    }
+    converted_floats.resize(n);
+    for (size_t i = 0; i < n; ++i) {
+      converted_floats[i] = float(xyz[i]);
+      if (!(double(converted_floats[i]) == double(xyz[i])) && !std::isnan(double(xyz[i])))
+        return Status(StatusCode::kInvalidArgument,
+                      "frame " + std::to_string(frame) + ": point " + std::to_string(i / 3) +
+                          " is not a float32 value, as the first frame's points were");
+    }
+    *values = converted_floats.data();
+    return Status::Ok();
+  }
+
+  // Attribute section of a coded frame predicted from `reference`.
+  void CodeAttributes(bool keyframe, bool fresh, uint32_t reference,
+                      std::vector<CodedAttribute>* section,
+                      std::vector<std::vector<std::vector<uint8_t>>>* streams) {
+    for (size_t i = 0; i < coded.size(); ++i) {
+      CodedAttributeState& a = coded[i];
+      const int64_t* values = attribute_slots[i];
+      const int64_t* before = keyframe ? nullptr : a.held.Find(reference);
+      if (fresh) a.codec->Reset();
+      CodedAttribute c;
+      std::vector<std::vector<uint8_t>> s;
+      if (before && std::equal(values, values + a.values, before)) {
+        c.storage = AttributeStorage::kSameAsReference;
+      } else {
+        const ValuePredictor p = a.codec->Choose(values, before);
+        c.predictor = uint8_t(p);
+        s = a.codec->Encode(values, before, p);
+      }
+      section->push_back(c);
+      streams->push_back(std::move(s));
+    }
+  }
+
+  std::vector<LooseEntry> LooseEntries(uint32_t frame, const std::vector<LooseArray>& arrays) {
+    std::vector<LooseEntry> entries;
+    for (const LooseArray& a : arrays) {
+      LooseEntry e;
+      e.array = a;
+      e.frame = frame;
+      auto& stored = loose_stored[{int(a.association), a.name}];
+      if (frame > 0 && stored.second == a && stored.first < frame) {
+        e.stored_here = false;
+        e.frame = stored.first;
+        e.array.values.clear();
+        e.array.strings.clear();
+      } else {
+        stored = {frame, a};
+      }
+      entries.push_back(std::move(e));
+    }
+    return entries;
+  }
+
+  Status CheckAttributes(uint32_t frame, const FrameAttributes* attributes) {
+    const std::string at = "frame " + std::to_string(frame) + ": ";
+    const size_t declared = specs.size();
+    const size_t given = attributes ? attributes->values.size() : 0;
+    if (given != declared)
+      return Status(StatusCode::kInvalidArgument, at + std::to_string(given) + " attribute arrays given, " +
+                                                      std::to_string(declared) + " declared");
+    for (size_t i = 0; i < declared; ++i) {
+      const ArrayValues& v = attributes->values[i];
+      const uint64_t expected = specs[i].association == Association::kPoint ? num_vertices : num_cells;
+      if (v.tuples != expected)
+        return Status(StatusCode::kInvalidArgument,
+                      at + "array '" + specs[i].name + "' has " + std::to_string(v.tuples) + " tuples, not " +
+                          std::to_string(expected));
+      if (!v.data && expected) return Status(StatusCode::kInvalidArgument, at + "array '" + specs[i].name + "' has no values");
+    }
+    if (attributes)
+      for (const LooseArray& a : attributes->loose) {
+        const uint64_t values = a.tuples * a.components;
+        const bool fits = a.type == ValueType::kString ? a.strings.size() == values
+                                                       : a.values.size() == values * ValueTypeSize(a.type);
+        if (a.components == 0 || a.components > format::kMaxComponents || !fits || a.type > ValueType::kString)
+          return Status(StatusCode::kInvalidArgument, at + "loose array '" + a.name + "' does not hold tuples x components values");
+      }
+    return Status::Ok();
+  }
+
+  template <typename T>
+  Status Push(const T* xyz, double time, const std::vector<uint8_t>& extra,
+              const FrameAttributes* attributes) {
     if (!failure.ok()) return failure;
     if (finished) return Status(StatusCode::kInvalidArgument, "encoder already finished");
     const uint32_t frame = uint32_t(index.size());
@@ -157,23 +364,47 @@ struct Encoder::Impl {
       return Status(StatusCode::kInvalidArgument, "frame " + std::to_string(frame) + ": time is not finite");
     if (frame > 0 && !(time > index.back().time))
       return Status(StatusCode::kInvalidArgument,
-                    "frame " + std::to_string(frame) + ": time " + std::to_string(time) +
-                        " does not increase (previous " + std::to_string(index.back().time) + ")");
+                    "frame " + std::to_string(frame) + ": time " + Number(time) +
+                        " does not increase (previous " + Number(index.back().time) + ")");
     if (frame >= format::kMaxFrames) return Status(StatusCode::kInvalidArgument, "too many frames");
     if (!xyz && num_vertices) return Status(StatusCode::kInvalidArgument, "no coordinates");
-    if (!quantizer) {
+    if (attributes && !with_attributes)
+      return Status(StatusCode::kInvalidArgument, "attributes need an encoder opened with a PolyMesh");
+    Status s;
+    if (with_attributes && !(s = CheckAttributes(frame, attributes)).ok()) return s;
+    const bool lossless = options.lossless;
+    if (!lossless && !quantizer) {
       Result<Quantizer> q = Quantizer::Choose(options, xyz, num_vertices);
       if (!q.ok()) return q.status();
       quantizer = q.value();
     }
-    // The slot held a frame older than any reference: a refused frame
+    // The slots held frames older than any reference: a refused frame
     // leaves the stream valid.
-    int32_t* current = held.Slot(frame);
-    Status s = quantizer->Quantize(xyz, connectivity.order.input_vertex, frame, current);
-    if (!s.ok()) return s;
+    int32_t* current = lossless ? nullptr : held.Slot(frame);
+    if (!lossless && !(s = quantizer->Quantize(xyz, connectivity.order.input_vertex, frame, current)).ok())
+      return s;
+    attribute_slots.resize(coded.size());
+    for (size_t i = 0; i < coded.size(); ++i) {
+      CodedAttributeState& a = coded[i];
+      attribute_slots[i] = a.held.Slot(frame);
+      const void* values = nullptr;
+      const bool is_positions = lossless && i == 0;
+      if (is_positions) {
+        if (!(s = LosslessPositions(xyz, frame, &values)).ok()) return s;
+      } else {
+        values = attributes->values[i - (lossless ? 1 : 0)].data;
+      }
+      s = a.mapping.ToCodes(values, *a.order, a.info.spec.components, attribute_slots[i]);
+      if (!s.ok())
+        return Status(s.code(), "frame " + std::to_string(frame) + ", " +
+                                    (is_positions ? std::string("points") : "array '" + a.info.spec.name + "'") +
+                                    ": " + s.message());
+    }
     if (!header_written && !(s = WriteHeader()).ok()) return failure = s;
     const bool keyframe = FileHeader::IsKeyframe(frame, options.keyframe_interval);
-    const Fingerprint fingerprint = FingerprintOf(current, 3ull * num_vertices);
+    Fingerprint fingerprint = lossless ? Fingerprint{1, 2} : FingerprintOf(current, 3ull * num_vertices);
+    for (size_t i = 0; i < coded.size(); ++i)
+      fingerprint = Mix(fingerprint, FingerprintOf64(attribute_slots[i], coded[i].values));
     // References reach back to the run's fresh start, within the window.
     const bool fresh = keyframe || previous_was_copy;
     const uint32_t oldest_reference =
@@ -194,6 +425,8 @@ struct Encoder::Impl {
       if (decodes <= 2 && !in_reach) copy_of = source.frame;
     }
     std::vector<std::vector<uint8_t>> streams;
+    std::vector<CodedAttribute> section;
+    std::vector<std::vector<std::vector<uint8_t>>> section_streams;
     uint8_t flags = keyframe ? format::kFrameFlagKeyframe : 0;
     uint32_t reference = frame - 1;
     if (copy_of != format::kNotACopy) {
@@ -202,17 +435,27 @@ struct Encoder::Impl {
       for (int k = 0; k < 4; ++k) streams[0][k] = uint8_t(copy_of >> (8 * k));
       flags |= format::kFrameFlagCopy;
     } else {
-      reference = Code(current, frame, fresh, keyframe, oldest_reference, &streams);
+      if (!lossless) reference = Code(current, frame, fresh, keyframe, oldest_reference, &streams);
       if (reference + 1 != frame && !keyframe) flags |= format::kFrameFlagReference;
+      CodeAttributes(keyframe, fresh, reference, &section, &section_streams);
       if (fresh) restart = frame;
       coded_frames.emplace(fingerprint, CodedFrame{frame, restart});
     }
+    std::vector<uint8_t> attribute_bytes;
+    const bool has_section = with_attributes || lossless;
+    if (has_section)
+      SerializeAttributeSection(section, section_streams,
+                                LooseEntries(frame, attributes ? attributes->loose : std::vector<LooseArray>{}),
+                                &attribute_bytes);
     std::vector<uint8_t> chunk;
     AppendChunk(format::kTagFrame,
-                FrameChunk::Serialize(frame, time, flags, reference, extra, streams), &chunk);
+                FrameChunk::Serialize(frame, time, flags, reference, extra, streams,
+                                      has_section ? &attribute_bytes : nullptr),
+                &chunk);
     const uint64_t offset = bytes_written;
     if (!(s = Emit(chunk)).ok() || !(s = sink->Flush()).ok()) return failure = s;
-    held.Hold(frame);
+    if (!lossless) held.Hold(frame);
+    for (CodedAttributeState& a : coded) a.held.Hold(frame);
     previous_was_copy = copy_of != format::kNotACopy;
     previous_fingerprint = fingerprint;
     player_state = previous_was_copy ? copy_of : frame;
@@ -257,13 +500,81 @@ Result<std::unique_ptr<Encoder>> Encoder::Open(Sink* sink, const Mesh& mesh,
   d.connectivity = c.take();
   d.connectivity.triangles.clear();  // the encoder needs the order only
   d.codec.reset(new FrameCodec(&d.connectivity.order.records, options.predictor));
-  d.held = FrameRing(d.options.reference_window, 3ull * mesh.num_vertices);
+  if (!options.lossless) d.held = FrameRing(d.options.reference_window, 3ull * mesh.num_vertices);
+  if (options.lossless) {
+    AttributeInfo positions;
+    positions.spec.name = "points";
+    positions.spec.components = 3;
+    positions.spec.type = options.point_type == PointType::kFloat64 ? ValueType::kFloat64 : ValueType::kFloat32;
+    d.AddCoded(positions, &d.connectivity.order.input_vertex, &d.connectivity.order.records);
+  }
   return encoder;
+}
+
+Result<std::unique_ptr<Encoder>> Encoder::Open(Sink* sink, const PolyMesh& poly,
+                                               const std::vector<AttributeSpec>& attributes,
+                                               const EncoderOptions& options) {
+  Result<CellTriangles> cells = Status(StatusCode::kInvalidArgument, "cells too large for memory");
+  try {
+    cells = TriangulateCells(poly.cells, poly.num_points);
+  } catch (const std::bad_alloc&) {
+  }
+  if (!cells.ok()) return cells.status();
+  std::vector<AttributeSpec> specs = attributes;
+  std::set<std::pair<int, std::string>> names;
+  bool any_cell = false;
+  for (AttributeSpec& spec : specs) {
+    const std::string what = "array '" + spec.name + "': ";
+    if (spec.association != Association::kPoint && spec.association != Association::kCell)
+      return Status(StatusCode::kInvalidArgument, what + "only point and cell arrays are coded (field data goes as loose arrays)");
+    if (spec.type >= ValueType::kString)
+      return Status(StatusCode::kInvalidArgument, what + "only numeric arrays are coded (strings go as loose arrays)");
+    if (spec.components < 1 || spec.components > format::kMaxComponents)
+      return Status(StatusCode::kInvalidArgument, what + "components must be 1.." + std::to_string(format::kMaxComponents));
+    if (!names.insert({int(spec.association), spec.name}).second)
+      return Status(StatusCode::kInvalidArgument, what + "declared twice");
+    if (!(spec.tolerance.value >= 0) || !std::isfinite(spec.tolerance.value))
+      return Status(StatusCode::kInvalidArgument, what + "tolerance must be finite and not negative");
+    any_cell = any_cell || spec.association == Association::kCell;
+  }
+  Mesh mesh;
+  mesh.num_vertices = poly.num_points;
+  mesh.triangles = cells.value().triangles;
+  Result<std::unique_ptr<Encoder>> opened = Open(sink, mesh, options);
+  if (!opened.ok()) return opened;
+  Impl& d = *opened.value()->impl_;
+  d.with_attributes = true;
+  d.num_cells = poly.cells.num_cells();
+  d.cells_payload = SerializeCells(poly.cells);
+  if (d.cells_payload.size() > format::kMaxChunkPayload)
+    return Status(StatusCode::kInvalidArgument, "too many cells for one file");
+  if (any_cell) {
+    Result<CellOrder> order = BuildCellOrder(d.connectivity, cells.value().triangle_cell, d.num_cells);
+    if (!order.ok()) return order.status();
+    d.cell_order = order.take();
+  }
+  std::vector<AttributeInfo> table;
+  for (AttributeSpec& spec : specs) {
+    AttributeInfo info;
+    Result<double> step = StepFor(&spec);
+    if (!step.ok()) return step.status();
+    info.spec = spec;
+    info.step = step.value();
+    info.max_error = info.step > 0 ? spec.tolerance.value : 0;
+    const bool point = spec.association == Association::kPoint;
+    d.AddCoded(info, point ? &d.connectivity.order.input_vertex : &d.cell_order.input_cell,
+               point ? &d.connectivity.order.records : &d.cell_order.records);
+    table.push_back(info);
+  }
+  d.specs = specs;
+  d.attribute_table = SerializeAttributeTable(table);
+  return opened;
 }
 
 Status Encoder::AddChunk(uint32_t tag, const std::vector<uint8_t>& payload) {
   for (uint32_t own : {format::kTagHeader, format::kTagConnectivity, format::kTagFrame,
-                       format::kTagIndex, format::kTagTrailer})
+                       format::kTagIndex, format::kTagTrailer, format::kTagAttributes,
+                       format::kTagCells, format::kTagLegacyCells})
     if (tag == own)
       return Status(StatusCode::kInvalidArgument, "chunk tag '" + TagName(tag) + "' is the codec's own");
   if (impl_->header_written)
@@ -275,11 +586,18 @@ Status Encoder::AddChunk(uint32_t tag, const std::vector<uint8_t>& payload) {
 }
 
 Status Encoder::PushFrame(const float* xyz, double time, const std::vector<uint8_t>& extra) {
-  return impl_->Push(xyz, time, extra);
+  return impl_->Push(xyz, time, extra, nullptr);
 }
 Status Encoder::PushFrame(const double* xyz, double time, const std::vector<uint8_t>& extra) {
-  return impl_->Push(xyz, time, extra);
+  return impl_->Push(xyz, time, extra, nullptr);
 }
+Status Encoder::PushFrame(const float* xyz, double time, const FrameAttributes& attributes) {
+  return impl_->Push(xyz, time, {}, &attributes);
+}
+Status Encoder::PushFrame(const double* xyz, double time, const FrameAttributes& attributes) {
+  return impl_->Push(xyz, time, {}, &attributes);
+}
+const std::vector<AttributeSpec>& Encoder::attributes() const { return impl_->specs; }
 
 Status Encoder::Finish() {
   Impl& d = *impl_;

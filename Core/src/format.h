@@ -13,7 +13,7 @@ namespace dynapack::format {
 // mangling of the file.
 constexpr uint8_t kMagic[8] = {0x89, 'D', 'P', 'K', '\r', '\n', 0x1a, '\n'};
 constexpr uint16_t kVersionMajor = 2;  // what this writer writes
-constexpr uint16_t kVersionMinor = 0;  // readers accept any minor
+constexpr uint16_t kVersionMinor = 1;  // readers accept any minor
 // Files of major 1 are read too: their frames are on the 1.0 range coder
 // (Core/src/frame_codec_v1.cc).
 constexpr uint16_t kVersionMajorRangeCodedFrames = 1;
@@ -29,6 +29,11 @@ constexpr uint32_t kTagConnectivity = ChunkTag("CONN");
 constexpr uint32_t kTagFrame = ChunkTag("FRAM");
 constexpr uint32_t kTagIndex = ChunkTag("INDX");
 constexpr uint32_t kTagTrailer = ChunkTag("TAIL");
+// 2.1: the coded attributes (kFeatureAttributes) and the cells (kFeatureCells).
+constexpr uint32_t kTagAttributes = ChunkTag("ATTR");
+constexpr uint32_t kTagCells = ChunkTag("CELS");
+// What format 2.0's VTK writer stored its cells in: still read.
+constexpr uint32_t kTagLegacyCells = ChunkTag("CELL");
 
 // Trailer payload: offset of the INDX chunk (u64) and this end marker.
 constexpr uint8_t kTrailerMarker[8] = {'D', 'P', 'K', 'I', 'N', 'D', 'E', 'X'};
@@ -42,7 +47,15 @@ constexpr size_t kTrailerChunkBytes = kChunkOverheadBytes + kTrailerPayloadBytes
 constexpr uint32_t kFeatureReferences = 1;
 // CONN codes vertex numbers and rotations in the input's triangle order.
 constexpr uint32_t kFeatureInputOrderMaps = 2;
-constexpr uint32_t kKnownRequiredFeatures = kFeatureReferences | kFeatureInputOrderMaps;
+// 2.1: an ATTR chunk, and every FRAM ends with an attribute section.
+constexpr uint32_t kFeatureAttributes = 4;
+// 2.1: positions bit-exact, coded as attribute 0 of each attribute section.
+constexpr uint32_t kFeatureLosslessPositions = 8;
+// 2.1: a CELS chunk gives the cells back from the triangles.
+constexpr uint32_t kFeatureCells = 16;
+constexpr uint32_t kKnownRequiredFeatures = kFeatureReferences | kFeatureInputOrderMaps |
+                                            kFeatureAttributes | kFeatureLosslessPositions |
+                                            kFeatureCells;
 // The most frames back a reference may reach: encoder and decoder hold this
 // many frames plus the one being coded.
 constexpr uint32_t kMaxReferenceWindow = dynapack::kMaxReferenceWindow;
@@ -65,6 +78,7 @@ constexpr uint32_t kMaxVertices = 1u << 28;
 constexpr uint32_t kMaxTriangles = 1u << 28;
 constexpr uint32_t kMaxFrames = 1u << 28;
 constexpr int kMaxBits = 30;
+constexpr uint32_t kMaxComponents = 4096;
 // |quantized coordinate| stays below this (FORMAT.md); 1.0's exact residuals
 // relied on it, 2.0's residuals modulo 2^32 need no bound.
 constexpr int64_t kMaxQuantized = int64_t(1) << 30;

@@ -5,40 +5,11 @@
 #include "format.h"
 #include "predictors.h"
 #include "residual_coder_v1.h"
+#include "residual_contexts.h"
 
 namespace dynapack {
 namespace {
-
-// The context formula of frame_codec.h, tabulated over the ClassAndSign
-// bytes (32 values) it reads: a model's index within its axis is
-// own_and_hint[own][a] + neighbours[a][b].
-struct ContextTables {
-  uint8_t own_and_hint[32][32];  // own class bucket, direction hint
-  uint8_t neighbours[32][32];    // neighbour class bucket
-};
-
-constexpr ContextTables MakeContextTables() {
-  ContextTables t{};
-  for (int x = 0; x < 32; ++x) {
-    for (int y = 0; y < 32; ++y) {
-      // x = own, y = a: which way a moved this frame, else the vertex last frame.
-      const int hint = (y & 15) ? y : x;
-      const int direction = (hint & 15) == 0 ? 0 : 1 + (hint >> 4);
-      const int own = std::min(x & 15, FrameCodec::kClassBuckets - 1);
-      t.own_and_hint[x][y] = uint8_t(own * FrameCodec::kNeighbourBuckets * FrameCodec::kSignStates +
-                                     direction);
-      // x = a, y = b.
-      const int bucket = std::min(std::max(x & 15, y & 15), FrameCodec::kNeighbourBuckets - 1);
-      t.neighbours[x][y] = uint8_t(bucket * FrameCodec::kSignStates);
-    }
-  }
-  return t;
-}
-constexpr ContextTables kContextTables = MakeContextTables();
-
-constexpr int kAxisContexts =
-    FrameCodec::kClassBuckets * FrameCodec::kNeighbourBuckets * FrameCodec::kSignStates;
-
+constexpr int kAxisContexts = kComponentContexts;
 }  // namespace
 
 FrameCodec::FrameCodec(const std::vector<VertexRecord>* records, Predictor predictor)
@@ -101,7 +72,7 @@ bool FrameCodec::Run(Coder* coder, int32_t* cur, const int32_t* prev) {
       const uint32_t a = uint32_t(previous_class[3 * v.a + k]);
       const uint32_t b = uint32_t(previous_class[3 * v.b + k]);
       const uint32_t context = v.context_group + k * kAxisContexts +
-                               kContextTables.own_and_hint[own][a] + kContextTables.neighbours[a][b];
+                               ContextWithin(own, a, b);
       ResidualLowModel& low = low_models[context];
       ResidualHighModel& high = high_models[context];
       uint8_t class_and_sign;

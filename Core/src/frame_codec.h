@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "rans_coder.h"
+#include "residual_contexts.h"
 #include "residual_coder.h"
 #include "traversal.h"
 
@@ -50,10 +51,8 @@ class FrameCodec {
   Status Decode(const uint8_t* const* streams, const size_t* sizes, const int32_t* prev,
                 bool keyframe, bool fresh, int32_t* cur, FrameCoding coding = FrameCoding::kRans);
 
-  static constexpr int kClassBuckets = 6;     // previous frame's class, capped
-  static constexpr int kNeighbourBuckets = 5;  // neighbours' class, capped
-  static constexpr int kSignStates = 3;        // which way: still, +, -
-  static constexpr int kContexts = 2 * 3 * kClassBuckets * kNeighbourBuckets * kSignStates;
+  // Full neighbourhood or not, per axis (residual_contexts.h).
+  static constexpr int kContexts = 2 * 3 * kComponentContexts;
 
  private:
   // Per vertex, its neighbours as the loop reads them. A lone neighbour

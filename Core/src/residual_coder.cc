@@ -3,7 +3,7 @@
 namespace dynapack {
 
 int64_t DecodeLargeResidual(RansDecoder& rc, ResidualHighModel& high, uint8_t* class_and_sign,
-                            bool* corrupt) {
+                            bool* corrupt, uint64_t max_magnitude) {
   int cls = kFirstHighClass + rc.DecodeSymbol(high);
   uint64_t m;
   uint32_t negative;
@@ -26,13 +26,13 @@ int64_t DecodeLargeResidual(RansDecoder& rc, ResidualHighModel& high, uint8_t* c
     negative = rc.EndStep(1);
     // Refusing what no valid frame holds (n = 64 would even wrap m) keeps
     // the decoder's sums in range.
-    if (n == 64 || m > kMaxResidual) {
+    if (n == 64 || m > max_magnitude) {
       *corrupt = true;
       m = 0;
     }
   }
   *class_and_sign = ClassAndSign(cls, negative);
-  return negative ? -int64_t(m) : int64_t(m);
+  return int64_t(negative ? uint64_t(0) - m : m);  // m = 2^63 too
 }
 
 }  // namespace dynapack

@@ -140,6 +140,8 @@ constexpr int kLowLarger = 7;
 constexpr int kFirstHighClass = 4;
 // Above any residual of a valid frame (|q| < 2^30, predictions within 2^40).
 constexpr uint64_t kMaxResidual = uint64_t(1) << 42;
+// Attributes' residuals are any signed 64-bit value (modulo 2^64).
+constexpr uint64_t kMaxAttributeResidual = uint64_t(1) << 63;
 
 // What the frame coder's contexts remember of a residual: its class and
 // whether it was negative, in one byte.
@@ -197,19 +199,20 @@ constexpr int8_t kLowResiduals[8][2] = {{0, 0},  {1, 1},   {-1, -1}, {2, 2},
 
 // The rare path: |r| >= 5, after the low symbol's step.
 int64_t DecodeLargeResidual(RansDecoder& rc, ResidualHighModel& high, uint8_t* class_and_sign,
-                            bool* corrupt);
+                            bool* corrupt, uint64_t max_magnitude);
 
 // Decodes a residual and sets *class_and_sign; sets *corrupt on an
 // impossible class or escape.
 inline int64_t DecodeResidual(RansDecoder& rc, ResidualLowModel& low, ResidualHighModel& high,
-                              uint8_t* class_and_sign, bool* corrupt) {
+                              uint8_t* class_and_sign, bool* corrupt,
+                              uint64_t max_magnitude = kMaxResidual) {
   const int s = rc.DecodeSymbol(low);
   if (__builtin_expect(s == kLowLarger, 0)) {
     rc.EndStep(0);
     // On a copy: a decoder whose address escapes to a call could not live
     // in registers.
     RansDecoder slow = rc;
-    const int64_t r = DecodeLargeResidual(slow, high, class_and_sign, corrupt);
+    const int64_t r = DecodeLargeResidual(slow, high, class_and_sign, corrupt, max_magnitude);
     rc = slow;
     return r;
   }

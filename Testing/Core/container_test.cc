@@ -182,15 +182,15 @@ TEST(Container, UnknownChunksAreSkippedAndKept) {
   MemorySink sink;
   Result<std::unique_ptr<Encoder>> e = Encoder::Open(&sink, m.mesh, {});
   ASSERT_TRUE(e.ok());
-  ASSERT_TRUE(e.value()->AddChunk(ChunkTag("CELL"), {1, 2, 3}).ok());
+  ASSERT_TRUE(e.value()->AddChunk(ChunkTag("APPX"), {1, 2, 3}).ok());
   EXPECT_FALSE(e.value()->AddChunk(ChunkTag("FRAM"), {}).ok());
   ASSERT_TRUE(e.value()->PushFrame(m.positions.data(), 0, {9, 8}).ok());
   EXPECT_FALSE(e.value()->AddChunk(ChunkTag("LATE"), {}).ok());
   ASSERT_TRUE(e.value()->Finish().ok());
   Result<std::unique_ptr<Decoder>> d = Decoder::OpenBuffer(sink.TakeBytes());
   ASSERT_TRUE(d.ok());
-  ASSERT_NE(d.value()->Chunk(ChunkTag("CELL")), nullptr);
-  EXPECT_EQ(*d.value()->Chunk(ChunkTag("CELL")), (std::vector<uint8_t>{1, 2, 3}));
+  ASSERT_NE(d.value()->Chunk(ChunkTag("APPX")), nullptr);
+  EXPECT_EQ(*d.value()->Chunk(ChunkTag("APPX")), (std::vector<uint8_t>{1, 2, 3}));
   EXPECT_EQ(d.value()->Chunk(ChunkTag("NONE")), nullptr);
   Result<std::vector<uint8_t>> extra = d.value()->FrameExtra(0);
   ASSERT_TRUE(extra.ok());

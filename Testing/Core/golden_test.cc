@@ -94,6 +94,21 @@ TEST_P(Version10, FilesStillDecode) {
   ExpectSameFrames(old, EncodeCase(GetParam(), m), m);
 }
 
+// Files that version 2.0 wrote (before attributes, cells and lossless
+// positions) decode to the integers today's encoder gives the same frames.
+class Version20 : public ::testing::TestWithParam<GoldenCase> {};
+
+TEST_P(Version20, FilesStillDecode) {
+  const testing::TestMesh m = testing::ManyComponents();
+  const std::vector<uint8_t> old = ReadFile(GoldenPath(std::string("v2.0/") + GetParam().file));
+  ASSERT_FALSE(old.empty()) << "missing v2.0/" << GetParam().file;
+  Result<std::unique_ptr<Decoder>> d = Decoder::OpenBuffer(old);
+  ASSERT_TRUE(d.ok()) << d.status().message();
+  EXPECT_EQ(d.value()->info().version_major, 2);
+  EXPECT_EQ(d.value()->info().version_minor, 0);
+  ExpectSameFrames(old, EncodeCase(GetParam(), m), m);
+}
+
 std::string CaseName(const ::testing::TestParamInfo<GoldenCase>& info) {
   std::string name = info.param.file;
   name = name.substr(7, name.size() - 11);  // golden-X.dpk -> X
@@ -114,6 +129,11 @@ INSTANTIATE_TEST_SUITE_P(Format, Golden,
                                            GoldenCase{"golden-elp-w4.dpk", Predictor::kElp, 0, 4}),
                          CaseName);
 INSTANTIATE_TEST_SUITE_P(Format, Version10, ::testing::ValuesIn(kVersion10Cases), CaseName);
+INSTANTIATE_TEST_SUITE_P(Format, Version20,
+                         ::testing::Values(kVersion10Cases[0], kVersion10Cases[1], kVersion10Cases[2],
+                                           kVersion10Cases[3],
+                                           GoldenCase{"golden-elp-w4.dpk", Predictor::kElp, 0, 4}),
+                         CaseName);
 
 }  // namespace
 }  // namespace dynapack

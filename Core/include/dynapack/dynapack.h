@@ -110,6 +110,9 @@ struct EncoderOptions {
   // space predictor uses no earlier frame, so its files get window 1.
   uint32_t reference_window = 1;
   PointType point_type = PointType::kFloat32;
+  // Positions bit-exact (float32 or float64 as pushed, NaN and infinities
+  // too): the quantization options are then unused.
+  bool lossless = false;
 };
 
 // The connectivity, given once. Triangles index vertices 0..num_vertices-1.
@@ -130,6 +133,114 @@ constexpr uint32_t ChunkTag(const char (&s)[5]) {
   return uint32_t(uint8_t(s[0])) | uint32_t(uint8_t(s[1])) << 8 |
          uint32_t(uint8_t(s[2])) << 16 | uint32_t(uint8_t(s[3])) << 24;
 }
+
+// ---------------------------------------------------------------------------
+// Cells and attributes (fields over time)
+
+// One kind of cell as vtkCellArray holds it: offsets (cells + 1 of them,
+// from 0) into the point ids of all its cells.
+struct CellArray {
+  std::vector<uint64_t> offsets;
+  std::vector<uint32_t> connectivity;
+  uint64_t num_cells() const { return offsets.empty() ? 0 : offsets.size() - 1; }
+};
+
+// A polygonal data set's cells. Cells are numbered verts, then lines, then
+// polys, then strips (VTK's order), which is the order cell attributes
+// follow. The codec fans polygons and splits strips into its triangles and
+// gives every cell back exactly.
+struct Cells {
+  CellArray verts, lines, polys, strips;
+  uint64_t num_cells() const {
+    return verts.num_cells() + lines.num_cells() + polys.num_cells() + strips.num_cells();
+  }
+};
+
+// The points and cells of an animation, given once.
+struct PolyMesh {
+  uint32_t num_points = 0;
+  Cells cells;
+};
+
+enum class Association : uint8_t { kPoint = 0, kCell = 1, kField = 2 };
+const char* AssociationName(Association association);
+
+enum class ValueType : uint8_t {
+  kInt8 = 0, kUInt8, kInt16, kUInt16, kInt32, kUInt32, kInt64, kUInt64,
+  kFloat32, kFloat64,
+  kString,  // loose arrays only
+};
+const char* ValueTypeName(ValueType type);
+size_t ValueTypeSize(ValueType type);  // 0 for kString
+inline bool IsFloatType(ValueType t) { return t == ValueType::kFloat32 || t == ValueType::kFloat64; }
+
+// How exactly an array is kept. Integer arrays are always lossless.
+struct Tolerance {
+  enum class Mode : uint8_t {
+    kLossless = 0,  // bit-exact, NaN payloads, infinities, -0 and denormals included
+    kAbsolute = 1,  // every value within `value`
+    kRelative = 2,  // within value x (max - min of the array over all components and frames)
+  };
+  Mode mode = Mode::kLossless;
+  double value = 0;
+};
+// Parses "lossless", "ABS" or "rel:REL".
+std::optional<Tolerance> ParseTolerance(const std::string& text);
+std::string ToleranceText(const Tolerance& tolerance);
+
+// A point or cell array coded in every frame, declared when the encoder
+// opens.
+struct AttributeSpec {
+  std::string name;
+  Association association = Association::kPoint;  // kPoint or kCell
+  ValueType type = ValueType::kFloat32;
+  uint32_t components = 1;
+  int32_t role = -1;      // the application's attribute role (VTK: scalars, vectors, normals...), kept
+  uint32_t app_type = 0;  // the application's own type code (VTK: its data type), kept
+  Tolerance tolerance;
+  // Min and max over all components and frames (a first pass over the
+  // frames). Needed for kRelative; for a float tolerance it also lets the
+  // encoder see that the type's precision is coarser than the tolerance and
+  // keep the array lossless instead.
+  std::optional<std::array<double, 2>> range;
+  // The array has NaN or infinite values somewhere (a first pass saw them):
+  // it is then kept lossless, which stores them exactly.
+  bool has_non_finite = false;
+};
+
+// One frame's values of a declared attribute: tuples x components values of
+// its type, in the machine's byte order. tuples must be the point count
+// (kPoint) or cell count (kCell).
+struct ArrayValues {
+  const void* data = nullptr;
+  uint64_t tuples = 0;
+};
+
+// Any other array of a frame, stored exactly as given: field data, string
+// arrays, arrays that a frame has beyond the declared ones. An array equal
+// to the same-named one of an earlier frame is stored as a reference.
+struct LooseArray {
+  std::string name;
+  Association association = Association::kField;
+  ValueType type = ValueType::kFloat64;
+  uint32_t components = 1;
+  int32_t role = -1;
+  uint32_t app_type = 0;
+  uint64_t tuples = 0;
+  std::vector<uint8_t> values;        // numeric: tuples x components values, little-endian
+  std::vector<std::string> strings;   // kString: tuples x components strings
+  bool operator==(const LooseArray& o) const {
+    return name == o.name && association == o.association && type == o.type &&
+           components == o.components && role == o.role && app_type == o.app_type &&
+           tuples == o.tuples && values == o.values && strings == o.strings;
+  }
+};
+
+// What a frame carries besides its positions.
+struct FrameAttributes {
+  std::vector<ArrayValues> values;  // one per declared attribute, in order
+  std::vector<LooseArray> loose;
+};
 
 // ---------------------------------------------------------------------------
 // Output sinks
@@ -187,6 +298,10 @@ class Encoder {
   // encoder.
   static Result<std::unique_ptr<Encoder>> Open(Sink* sink, const Mesh& mesh,
                                                const EncoderOptions& options);
+  // Points, cells of every kind and the attributes each frame will carry.
+  static Result<std::unique_ptr<Encoder>> Open(Sink* sink, const PolyMesh& mesh,
+                                               const std::vector<AttributeSpec>& attributes,
+                                               const EncoderOptions& options);
   ~Encoder();
 
   // An extra typed chunk placed before the frames (e.g. cell structure or
@@ -200,6 +315,9 @@ class Encoder {
                    const std::vector<uint8_t>& extra = {});
   Status PushFrame(const double* xyz, double time,
                    const std::vector<uint8_t>& extra = {});
+  // A frame with its attributes (Open with a PolyMesh).
+  Status PushFrame(const float* xyz, double time, const FrameAttributes& attributes);
+  Status PushFrame(const double* xyz, double time, const FrameAttributes& attributes);
 
   // Writes the frame index and trailer, then commits the sink.
   Status Finish();
@@ -207,6 +325,9 @@ class Encoder {
   uint32_t frames_written() const;
   double step() const;  // 0 until known (before the first frame with bits)
   uint64_t bytes_written() const;
+  // The attributes as the encoder codes them: tolerance turned absolute,
+  // and kept lossless where the type's precision or non-finite values ask.
+  const std::vector<AttributeSpec>& attributes() const;
 
  private:
   Encoder();
@@ -234,8 +355,17 @@ struct FileInfo {
   uint64_t file_bytes = 0;
   uint64_t connectivity_bytes = 0;
   bool complete = false;  // false: no index, recovered up to the last frame
+  bool lossless = false;  // positions bit-exact (max_error 0)
+  uint64_t num_cells = 0;
   // bits per coordinate = 8 x file bytes / (3 x vertices x frames)
   double BitsPerCoordinate() const;
+};
+
+// A coded attribute as a file holds it.
+struct AttributeInfo {
+  AttributeSpec spec;  // the tolerance as coded: kLossless or kAbsolute
+  double step = 0;     // quantization step; 0 when lossless
+  double max_error = 0;  // bound on every value: step / 2, or 0
 };
 
 class Decoder {
@@ -250,6 +380,20 @@ class Decoder {
   const std::vector<double>& times() const;
   // Extra chunks the writer added (AddChunk); nullptr when absent.
   const std::vector<uint8_t>* Chunk(uint32_t tag) const;
+  // Every cell as the writer gave it (a file of triangles: polys).
+  const Cells& cells() const;
+  const std::vector<AttributeInfo>& attributes() const;
+  // An attribute not enabled is not decoded (all are, at first).
+  void SetAttributeEnabled(size_t attribute, bool enabled);
+  // Frame `frame`'s values of an enabled attribute, in its type: tuples x
+  // components, the input's point or cell order.
+  Status DecodeAttribute(uint32_t frame, size_t attribute, void* values);
+  // The frame's loose arrays (and, in files of format 2.0, the arrays its
+  // VTK writer stored).
+  Result<std::vector<LooseArray>> DecodeLooseArrays(uint32_t frame);
+  // Bytes each attribute takes over all frames (reads every frame chunk);
+  // one more entry at the end: the loose arrays'.
+  Result<std::vector<uint64_t>> MeasureAttributeBytes();
 
   // Decodes frame `frame` into 3 x num_vertices values, original vertex
   // order. Any order of calls works; in-order reads decode each frame once,

@@ -1,0 +1,266 @@
+#include "array_chunks.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "bytes.h"
+#include "format.h"
+
+namespace dynapack {
+namespace {
+
+Status Corrupt(const std::string& why) { return Status(StatusCode::kCorruptData, why); }
+
+void PutString(ByteWriter* w, const std::string& s) {
+  w->VarU64(s.size());
+  w->Bytes(s.data(), s.size());
+}
+bool GetString(ByteReader* r, std::string* s) {
+  uint64_t n;
+  const uint8_t* p;
+  if (!r->VarU64(&n) || n > r->remaining() || !r->Span(size_t(n), &p)) return false;
+  s->assign(reinterpret_cast<const char*>(p), size_t(n));
+  return true;
+}
+
+// The description every array shares: name, association, type,
+// components, role, application type.
+template <typename A>
+void PutDescription(ByteWriter* w, const A& a) {
+  PutString(w, a.name);
+  w->U8(uint8_t(a.association));
+  w->U8(uint8_t(a.type));
+  w->VarU64(a.components);
+  w->VarU64(uint64_t(int64_t(a.role) + 1));
+  w->VarU64(a.app_type);
+}
+template <typename A>
+bool GetDescription(ByteReader* r, A* a, bool coded) {
+  uint8_t association, type;
+  uint64_t components, role, app_type;
+  if (!GetString(r, &a->name) || !r->U8(&association) || !r->U8(&type) || !r->VarU64(&components) ||
+      !r->VarU64(&role) || !r->VarU64(&app_type))
+    return false;
+  const uint8_t last_type = coded ? uint8_t(ValueType::kFloat64) : uint8_t(ValueType::kString);
+  if (association > uint8_t(Association::kField) || type > last_type || components == 0 ||
+      components > format::kMaxComponents || role > uint64_t(INT32_MAX) || app_type > UINT32_MAX)
+    return false;
+  if (coded && association == uint8_t(Association::kField)) return false;
+  a->association = Association(association);
+  a->type = ValueType(type);
+  a->components = uint32_t(components);
+  a->role = int32_t(int64_t(role) - 1);
+  a->app_type = uint32_t(app_type);
+  return true;
+}
+
+bool HostIsLittleEndian() {
+  const uint16_t one = 1;
+  uint8_t first;
+  std::memcpy(&first, &one, 1);
+  return first == 1;
+}
+
+}  // namespace
+
+void SwapToLittleEndian(ValueType type, std::vector<uint8_t>* values) {
+  const size_t size = ValueTypeSize(type);
+  if (size <= 1 || HostIsLittleEndian()) return;
+  for (size_t i = 0; i + size <= values->size(); i += size)
+    std::reverse(values->begin() + i, values->begin() + i + size);
+}
+
+std::vector<uint8_t> SerializeAttributeTable(const std::vector<AttributeInfo>& attributes) {
+  std::vector<uint8_t> out;
+  ByteWriter w(&out);
+  w.VarU64(attributes.size());
+  for (const AttributeInfo& a : attributes) {
+    PutDescription(&w, a.spec);
+    w.U8(uint8_t(a.spec.tolerance.mode));
+    w.F64(a.spec.tolerance.value);
+    w.F64(a.step);
+    w.F64(a.max_error);
+  }
+  return out;
+}
+
+Result<std::vector<AttributeInfo>> ParseAttributeTable(const uint8_t* data, size_t size) {
+  ByteReader r(data, size);
+  uint64_t count;
+  // An attribute takes 30 bytes at least.
+  if (!r.VarU64(&count) || count > r.remaining() / 30) return Corrupt("attribute table damaged");
+  std::vector<AttributeInfo> out(count);
+  for (AttributeInfo& a : out) {
+    uint8_t mode;
+    if (!GetDescription(&r, &a.spec, true) || !r.U8(&mode) || !r.F64(&a.spec.tolerance.value) ||
+        !r.F64(&a.step) || !r.F64(&a.max_error))
+      return Corrupt("attribute table damaged");
+    if (mode > uint8_t(Tolerance::Mode::kAbsolute) || !std::isfinite(a.step) || a.step < 0 ||
+        !std::isfinite(a.max_error) || (a.step > 0) != (mode == uint8_t(Tolerance::Mode::kAbsolute)) ||
+        (a.step > 0 && !IsFloatType(a.spec.type)))
+      return Corrupt("attribute '" + a.spec.name + "' has an impossible tolerance");
+    a.spec.tolerance.mode = Tolerance::Mode(mode);
+  }
+  if (r.remaining() != 0) return Corrupt("attribute table damaged");
+  return out;
+}
+
+void SerializeAttributeSection(const std::vector<CodedAttribute>& coded,
+                               const std::vector<std::vector<std::vector<uint8_t>>>& streams,
+                               const std::vector<LooseEntry>& loose, std::vector<uint8_t>* out) {
+  ByteWriter w(out);
+  w.VarU64(coded.size());
+  for (size_t i = 0; i < coded.size(); ++i) {
+    w.U8(uint8_t(coded[i].storage));
+    if (coded[i].storage != AttributeStorage::kCoded) continue;
+    w.U8(coded[i].predictor);
+    w.VarU64(streams[i].size());
+    for (const auto& s : streams[i]) {
+      w.U32(uint32_t(s.size()));
+      w.Bytes(s.data(), s.size());
+    }
+  }
+  w.VarU64(loose.size());
+  for (const LooseEntry& e : loose) {
+    const LooseArray& a = e.array;
+    PutDescription(&w, a);
+    w.VarU64(a.tuples);
+    w.U8(e.stored_here ? 0 : 1);
+    if (!e.stored_here) {
+      w.VarU64(e.frame);
+    } else if (a.type == ValueType::kString) {
+      for (const std::string& s : a.strings) PutString(&w, s);
+    } else {
+      std::vector<uint8_t> values = a.values;
+      SwapToLittleEndian(a.type, &values);
+      w.Bytes(values.data(), values.size());
+    }
+  }
+}
+
+Result<AttributeSection> ParseAttributeSection(const ByteSpan& span, uint32_t frame) {
+  ByteReader r(span.data, span.size);
+  AttributeSection out;
+  uint64_t count;
+  if (!r.VarU64(&count) || count > r.remaining()) return Corrupt("attribute section damaged");
+  out.coded.resize(count);
+  for (CodedAttribute& c : out.coded) {
+    uint8_t storage;
+    if (!r.U8(&storage) || storage > uint8_t(AttributeStorage::kSameAsReference))
+      return Corrupt("attribute section damaged");
+    c.storage = AttributeStorage(storage);
+    if (c.storage != AttributeStorage::kCoded) continue;
+    uint64_t streams;
+    // A stream takes 4 + 8 bytes at least.
+    if (!r.U8(&c.predictor) || !r.VarU64(&streams) || streams > r.remaining() / 12)
+      return Corrupt("attribute section damaged");
+    c.streams.resize(streams);
+    for (ByteSpan& s : c.streams) {
+      uint32_t size;
+      if (!r.U32(&size) || !r.Span(size, &s.data)) return Corrupt("attribute stream truncated");
+      s.size = size;
+    }
+  }
+  uint64_t loose;
+  if (!r.VarU64(&loose) || loose > r.remaining()) return Corrupt("loose arrays damaged");
+  out.loose.resize(loose);
+  for (LooseEntry& e : out.loose) {
+    LooseArray& a = e.array;
+    uint8_t reference;
+    if (!GetDescription(&r, &a, false) || !r.VarU64(&a.tuples) || !r.U8(&reference) || reference > 1)
+      return Corrupt("loose array damaged");
+    e.stored_here = reference == 0;
+    if (!e.stored_here) {
+      uint64_t at;
+      if (!r.VarU64(&at) || at >= frame) return Corrupt("loose array '" + a.name + "' refers to a later frame");
+      e.frame = uint32_t(at);
+      continue;
+    }
+    e.frame = frame;
+    if (a.components && a.tuples > r.remaining() / a.components)  // a value takes a byte at least
+      return Corrupt("loose array '" + a.name + "' truncated");
+    const uint64_t values = a.tuples * a.components;
+    if (a.type == ValueType::kString) {
+      a.strings.resize(values);
+      for (std::string& s : a.strings)
+        if (!GetString(&r, &s)) return Corrupt("loose array '" + a.name + "' truncated");
+    } else {
+      const uint64_t bytes = values * ValueTypeSize(a.type);
+      const uint8_t* p;
+      if (bytes > r.remaining() || !r.Span(size_t(bytes), &p))
+        return Corrupt("loose array '" + a.name + "' truncated");
+      a.values.assign(p, p + bytes);
+      SwapToLittleEndian(a.type, &a.values);  // its own inverse
+    }
+  }
+  if (r.remaining() != 0) return Corrupt("attribute section damaged");
+  return out;
+}
+
+namespace {
+
+// VTK's data type codes, as format 2.0's VTK writer stored them (LP64).
+bool LegacyType(uint64_t code, ValueType* type) {
+  switch (code) {
+    case 2: case 15: *type = ValueType::kInt8; return true;          // char, signed char
+    case 3: *type = ValueType::kUInt8; return true;
+    case 4: *type = ValueType::kInt16; return true;
+    case 5: *type = ValueType::kUInt16; return true;
+    case 6: *type = ValueType::kInt32; return true;
+    case 7: *type = ValueType::kUInt32; return true;
+    case 8: case 12: case 16: *type = ValueType::kInt64; return true;  // long, id type, long long
+    case 9: case 17: *type = ValueType::kUInt64; return true;
+    case 10: *type = ValueType::kFloat32; return true;
+    case 11: *type = ValueType::kFloat64; return true;
+    default: return false;
+  }
+}
+constexpr uint8_t kLegacyArraysVersion = 1;
+
+}  // namespace
+
+Result<std::vector<LooseArray>> ParseLegacyArrays(const ByteSpan& bytes,
+                                                  const std::vector<LooseArray>* frame_zero) {
+  std::vector<LooseArray> out;
+  if (bytes.size == 0) return out;
+  ByteReader r(bytes.data, bytes.size);
+  uint8_t version;
+  uint64_t count;
+  if (!r.U8(&version) || version != kLegacyArraysVersion || !r.VarU64(&count) || count > r.remaining() / 6)
+    return Corrupt("unsupported or damaged array data");
+  for (uint64_t i = 0; i < count; ++i) {
+    LooseArray a;
+    uint8_t association, storage, role;
+    uint64_t code, components;
+    if (!r.U8(&association) || !r.U8(&storage) || !GetString(&r, &a.name) || !r.U8(&role) ||
+        !r.VarU64(&code) || !r.VarU64(&components) || !r.VarU64(&a.tuples) ||
+        association > uint8_t(Association::kField) || storage > 1 || components == 0 ||
+        components > format::kMaxComponents)
+      return Corrupt("damaged array header in frame data");
+    a.association = Association(association);
+    a.role = int32_t(role) - 1;
+    a.app_type = uint32_t(code);
+    a.components = uint32_t(components);
+    if (storage == 1) {
+      const LooseArray* first = nullptr;
+      if (frame_zero)
+        for (const LooseArray& z : *frame_zero)
+          if (z.name == a.name && z.association == a.association) first = &z;
+      if (!first) return Corrupt("frame data refers to array '" + a.name + "' missing from the first frame");
+      out.push_back(*first);
+      continue;
+    }
+    if (!LegacyType(code, &a.type)) return Corrupt("array '" + a.name + "' has an unknown type");
+    const uint64_t size = ValueTypeSize(a.type);
+    if (a.tuples > r.remaining() / components / size) return Corrupt("array '" + a.name + "' is truncated");
+    const uint8_t* p = nullptr;
+    if (!r.Span(size_t(a.tuples * components * size), &p)) return Corrupt("array '" + a.name + "' is truncated");
+    a.values.assign(p, p + a.tuples * components * size);
+    SwapToLittleEndian(a.type, &a.values);
+    out.push_back(std::move(a));
+  }
+  return out;
+}
+
+}  // namespace dynapack

@@ -1,0 +1,64 @@
+// The bytes of the attributes: the ATTR chunk (what each coded attribute
+// is), each frame's attribute section (the coded attributes' streams, then
+// the loose arrays), and the arrays that format 2.0's VTK writer kept in
+// each frame's application bytes, which this reader still gives back.
+// docs/FORMAT.md specifies all of them.
+#ifndef DYNAPACK_ARRAY_CHUNKS_H_
+#define DYNAPACK_ARRAY_CHUNKS_H_
+
+#include <dynapack/dynapack.h>
+
+#include <cstdint>
+#include <vector>
+
+#include "container.h"
+
+namespace dynapack {
+
+// The ATTR chunk: the coded attributes, with their steps.
+std::vector<uint8_t> SerializeAttributeTable(const std::vector<AttributeInfo>& attributes);
+Result<std::vector<AttributeInfo>> ParseAttributeTable(const uint8_t* data, size_t size);
+
+// How an attribute is stored in a frame.
+enum class AttributeStorage : uint8_t {
+  kCoded = 0,          // a predictor and the streams
+  kSameAsReference = 1,  // equal to the reference frame's values: nothing stored
+};
+
+struct CodedAttribute {
+  AttributeStorage storage = AttributeStorage::kCoded;
+  uint8_t predictor = 0;
+  std::vector<ByteSpan> streams;
+};
+
+// A loose array in a frame: stored here, or the same as in an earlier frame.
+struct LooseEntry {
+  LooseArray array;              // the description, and the values when stored here
+  bool stored_here = true;
+  uint32_t frame = 0;            // where the values are, when not here
+};
+
+// The section after a frame's position streams: coded attributes, then
+// loose arrays.
+void SerializeAttributeSection(const std::vector<CodedAttribute>& coded,
+                               const std::vector<std::vector<std::vector<uint8_t>>>& streams,
+                               const std::vector<LooseEntry>& loose, std::vector<uint8_t>* out);
+struct AttributeSection {
+  std::vector<CodedAttribute> coded;  // spans into the payload parsed
+  std::vector<LooseEntry> loose;
+};
+Result<AttributeSection> ParseAttributeSection(const ByteSpan& section, uint32_t frame);
+
+// Format 2.0's VTK arrays (a frame's application bytes): arrays of VTK type
+// codes in the machine's order, where "same as the first frame" points at
+// frame 0's. Each comes back as a loose array; `frame_zero` resolves the
+// references (null while parsing frame 0 itself).
+Result<std::vector<LooseArray>> ParseLegacyArrays(const ByteSpan& bytes,
+                                                  const std::vector<LooseArray>* frame_zero);
+
+// A loose array's values in the machine's order, from/to little-endian.
+void SwapToLittleEndian(ValueType type, std::vector<uint8_t>* values);
+
+}  // namespace dynapack
+
+#endif  // DYNAPACK_ARRAY_CHUNKS_H_

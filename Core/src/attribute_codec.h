@@ -1,0 +1,81 @@
+// One frame of an N-component attribute: the frame codec's scheme (a walk
+// order in which each element has earlier neighbours a, b, o; space-time
+// predictors; residuals in context-modelled rANS streams) on 64-bit
+// integers, so that it carries point arrays, cell arrays and bit-exact
+// positions alike. The integers come from value_mapping.h.
+//
+// The encoder picks each frame's predictor by the residuals it would leave
+// on a sample of the elements, so a field that is smooth in space, in time
+// or in both is coded by the rule that fits it, with no tuned constants.
+#ifndef DYNAPACK_ATTRIBUTE_CODEC_H_
+#define DYNAPACK_ATTRIBUTE_CODEC_H_
+
+#include <dynapack/dynapack.h>
+
+#include <vector>
+
+#include "container.h"
+#include "rans_coder.h"
+#include "residual_coder.h"
+#include "traversal.h"
+
+namespace dynapack {
+
+// The prediction of element i, component k, from its neighbours a, b, o
+// (their values v this frame and v' in the reference frame; v' = 0 at a
+// keyframe), all arithmetic modulo 2^64:
+enum class ValuePredictor : uint8_t {
+  kSpace = 0,  // a + b - o; (a + b) >> 1 with a and b; a; the previous element
+  kTime = 1,   // v'(i)
+  kElp = 2,    // v'(i) + the change of a + b - o (or of the mean of a and b, or of a)
+  kMean = 3,   // v'(i) + the mean change of a and b (or the change of a)
+};
+constexpr int kNumValuePredictors = 4;
+const char* ValuePredictorName(ValuePredictor p);
+
+class AttributeCodec {
+ public:
+  // records: per coding index, its neighbours (coding indices).
+  AttributeCodec(const std::vector<VertexRecord>* records, uint32_t components);
+  // Fresh models and class memory: at a keyframe or a fresh start.
+  void Reset();
+
+  uint32_t components() const { return components_; }
+  size_t num_elements() const { return loop_.size(); }
+  // Streams of a frame: one per component (two for one component, elements
+  // alternating, so that a scalar decodes on two chains at once).
+  int num_streams() const { return int(coders_.size()); }
+
+  // The predictor that leaves the smallest residuals on a sample. prev is
+  // null at a keyframe.
+  ValuePredictor Choose(const int64_t* cur, const int64_t* prev) const;
+
+  // cur and prev (null at a keyframe): components x elements in coding order.
+  std::vector<std::vector<uint8_t>> Encode(const int64_t* cur, const int64_t* prev,
+                                           ValuePredictor predictor);
+  Status Decode(const ByteSpan* streams, size_t num_streams, const int64_t* prev,
+                ValuePredictor predictor, int64_t* cur);
+
+ private:
+  struct LoopElement {
+    uint32_t a, b, o;     // coding indices; the sentinel for missing ones
+    Neighbourhood level;
+  };
+  template <bool kEncode, ValuePredictor kPredictor, typename Coder>
+  bool Run(Coder* coders, int64_t* cur, const int64_t* prev);
+  template <bool kEncode, typename Coder>
+  bool Dispatch(ValuePredictor p, Coder* coders, int64_t* cur, const int64_t* prev);
+
+  uint32_t components_;
+  std::vector<LoopElement> loop_;
+  std::vector<ResidualLowModel> low_models_;
+  std::vector<ResidualHighModel> high_models_;
+  enum class ClassMemory : uint8_t {};
+  std::vector<ClassMemory> previous_class_;  // per element and component, then the sentinel's
+  std::vector<int64_t> zeros_;               // the reference at a keyframe
+  std::vector<RansEncoder> coders_;          // kept for their buffers
+};
+
+}  // namespace dynapack
+
+#endif  // DYNAPACK_ATTRIBUTE_CODEC_H_

@@ -1,0 +1,130 @@
+#include "value_mapping.h"
+
+#include <cmath>
+#include <cstring>
+#include <sstream>
+#include <string>
+
+#include "rounding.h"
+
+namespace dynapack {
+namespace {
+
+template <typename T>
+T Load(const void* values, size_t index) {
+  T v;
+  std::memcpy(&v, static_cast<const uint8_t*>(values) + index * sizeof(T), sizeof(T));
+  return v;
+}
+template <typename T>
+void Store(void* values, size_t index, T v) {
+  std::memcpy(static_cast<uint8_t*>(values) + index * sizeof(T), &v, sizeof(T));
+}
+
+// Integers (and exact floats through their bits) element by element.
+template <typename T, typename F>
+void MapExact(const void* values, const std::vector<uint32_t>& order, uint32_t components,
+              int64_t* codes, F code_of) {
+  for (size_t i = 0; i < order.size(); ++i)
+    for (uint32_t k = 0; k < components; ++k)
+      codes[i * components + k] = code_of(Load<T>(values, size_t(order[i]) * components + k));
+}
+template <typename T, typename F>
+void UnmapExact(const int64_t* codes, const std::vector<uint32_t>& order, uint32_t components,
+                void* values, F value_of) {
+  for (size_t i = 0; i < order.size(); ++i)
+    for (uint32_t k = 0; k < components; ++k)
+      Store<T>(values, size_t(order[i]) * components + k, value_of(codes[i * components + k]));
+}
+
+std::string Number(double v) {
+  std::ostringstream out;
+  out.precision(9);
+  out << v;
+  return out.str();
+}
+
+}  // namespace
+
+double ValueMapping::Dequantized(int64_t q) const {
+  const double v = double(q) * step;
+  return type == ValueType::kFloat32 ? double(float(v)) : v;
+}
+
+Status ValueMapping::ToCodes(const void* values, const std::vector<uint32_t>& order,
+                             uint32_t components, int64_t* codes) const {
+  if (step > 0) {
+    // |q| below 2^62 keeps every prediction's arithmetic exact enough and
+    // the residuals within 64 bits.
+    const double limit = 4.0e18;
+    const double inverse = 1.0 / step;
+    for (size_t i = 0; i < order.size(); ++i) {
+      for (uint32_t k = 0; k < components; ++k) {
+        const size_t element = size_t(order[i]) * components + k;
+        const double v = type == ValueType::kFloat32 ? double(Load<float>(values, element))
+                                                     : Load<double>(values, element);
+        const double scaled = v * inverse + 0.5;
+        if (!(scaled > -limit && scaled < limit)) {
+          return Status(StatusCode::kInvalidArgument,
+                        "value " + Number(v) + " of tuple " + std::to_string(order[i]) +
+                            (std::isfinite(v) ? " is too large for the tolerance"
+                                              : " is not finite (keep the array lossless)"));
+        }
+        int64_t q = FloorToInt64(scaled);
+        // The decoded value is rounded to the array's type: where that
+        // rounding leaves the bound, a neighbouring integer may not.
+        if (!(std::fabs(Dequantized(q) - v) <= tolerance)) {
+          if (std::fabs(Dequantized(q - 1) - v) <= tolerance) --q;
+          else if (std::fabs(Dequantized(q + 1) - v) <= tolerance) ++q;
+          else
+            return Status(StatusCode::kInvalidArgument,
+                          "value " + Number(v) + " of tuple " + std::to_string(order[i]) +
+                              " cannot be kept within " + Number(tolerance) + " in " +
+                              ValueTypeName(type) + " (keep the array lossless)");
+        }
+        codes[i * components + k] = q;
+      }
+    }
+    return Status::Ok();
+  }
+  switch (type) {
+    case ValueType::kInt8: MapExact<int8_t>(values, order, components, codes, [](int8_t v) { return int64_t(v); }); break;
+    case ValueType::kUInt8: MapExact<uint8_t>(values, order, components, codes, [](uint8_t v) { return int64_t(v); }); break;
+    case ValueType::kInt16: MapExact<int16_t>(values, order, components, codes, [](int16_t v) { return int64_t(v); }); break;
+    case ValueType::kUInt16: MapExact<uint16_t>(values, order, components, codes, [](uint16_t v) { return int64_t(v); }); break;
+    case ValueType::kInt32: MapExact<int32_t>(values, order, components, codes, [](int32_t v) { return int64_t(v); }); break;
+    case ValueType::kUInt32: MapExact<uint32_t>(values, order, components, codes, [](uint32_t v) { return int64_t(v); }); break;
+    case ValueType::kInt64: MapExact<int64_t>(values, order, components, codes, [](int64_t v) { return v; }); break;
+    case ValueType::kUInt64: MapExact<uint64_t>(values, order, components, codes, [](uint64_t v) { return int64_t(v); }); break;
+    case ValueType::kFloat32: MapExact<uint32_t>(values, order, components, codes, OrderedFromFloat32Bits); break;
+    case ValueType::kFloat64: MapExact<uint64_t>(values, order, components, codes, OrderedFromFloat64Bits); break;
+    case ValueType::kString: return Status(StatusCode::kInvalidArgument, "string arrays are not coded");
+  }
+  return Status::Ok();
+}
+
+void ValueMapping::FromCodes(const int64_t* codes, const std::vector<uint32_t>& order,
+                             uint32_t components, void* values) const {
+  if (step > 0) {
+    if (type == ValueType::kFloat32)
+      UnmapExact<float>(codes, order, components, values, [&](int64_t q) { return float(double(q) * step); });
+    else
+      UnmapExact<double>(codes, order, components, values, [&](int64_t q) { return double(q) * step; });
+    return;
+  }
+  switch (type) {
+    case ValueType::kInt8: UnmapExact<int8_t>(codes, order, components, values, [](int64_t c) { return int8_t(c); }); break;
+    case ValueType::kUInt8: UnmapExact<uint8_t>(codes, order, components, values, [](int64_t c) { return uint8_t(c); }); break;
+    case ValueType::kInt16: UnmapExact<int16_t>(codes, order, components, values, [](int64_t c) { return int16_t(c); }); break;
+    case ValueType::kUInt16: UnmapExact<uint16_t>(codes, order, components, values, [](int64_t c) { return uint16_t(c); }); break;
+    case ValueType::kInt32: UnmapExact<int32_t>(codes, order, components, values, [](int64_t c) { return int32_t(c); }); break;
+    case ValueType::kUInt32: UnmapExact<uint32_t>(codes, order, components, values, [](int64_t c) { return uint32_t(c); }); break;
+    case ValueType::kInt64: UnmapExact<int64_t>(codes, order, components, values, [](int64_t c) { return c; }); break;
+    case ValueType::kUInt64: UnmapExact<uint64_t>(codes, order, components, values, [](int64_t c) { return uint64_t(c); }); break;
+    case ValueType::kFloat32: UnmapExact<uint32_t>(codes, order, components, values, Float32BitsFromOrdered); break;
+    case ValueType::kFloat64: UnmapExact<uint64_t>(codes, order, components, values, Float64BitsFromOrdered); break;
+    case ValueType::kString: break;
+  }
+}
+
+}  // namespace dynapack

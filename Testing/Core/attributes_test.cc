@@ -1,0 +1,404 @@
+// Point and cell attributes, cells of every kind, loose arrays and lossless
+// positions through the encoder and the decoder.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <random>
+
+#include "cell_structure.h"
+#include "value_mapping.h"
+
+namespace dynapack {
+namespace {
+
+// An nx x ny grid of quads with a line and two vertex cells, and a heat
+// field diffused explicitly on it from a moving source: smooth in space and
+// time, as solver output is.
+struct Field {
+  PolyMesh mesh;
+  std::vector<std::vector<double>> points;       // per frame
+  std::vector<std::vector<float>> temperature;   // per point
+  std::vector<std::vector<double>> velocity;     // 3 per point
+  std::vector<std::vector<int32_t>> material;    // per cell
+  std::vector<std::vector<double>> stress;       // per cell
+};
+
+Field MakeField(int nx, int ny, int frames) {
+  Field f;
+  f.mesh.num_points = uint32_t(nx * ny);
+  auto id = [&](int i, int j) { return uint32_t(j * nx + i); };
+  CellArray& quads = f.mesh.cells.polys;
+  quads.offsets.push_back(0);
+  for (int j = 0; j + 1 < ny; ++j)
+    for (int i = 0; i + 1 < nx; ++i) {
+      quads.connectivity.insert(quads.connectivity.end(), {id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)});
+      quads.offsets.push_back(quads.connectivity.size());
+    }
+  f.mesh.cells.lines.connectivity = {0, 1, 2, 3};
+  f.mesh.cells.lines.offsets = {0, 4};
+  f.mesh.cells.verts.connectivity = {5, 7};
+  f.mesh.cells.verts.offsets = {0, 1, 2};
+  const size_t n = f.mesh.num_points, cells = f.mesh.cells.num_cells();
+  std::vector<double> t(n, 0), next(n);
+  for (int frame = 0; frame < frames; ++frame) {
+    for (int step = 0; step < 4; ++step) {
+      const int si = 2 + (frame * (nx - 4)) / std::max(1, frames), sj = ny / 2;
+      for (int j = 0; j < ny; ++j)
+        for (int i = 0; i < nx; ++i) {
+          auto at = [&](int a, int b) { return t[id(std::clamp(a, 0, nx - 1), std::clamp(b, 0, ny - 1))]; };
+          const double lap = at(i - 1, j) + at(i + 1, j) + at(i, j - 1) + at(i, j + 1) - 4 * at(i, j);
+          next[id(i, j)] = at(i, j) + 0.2 * lap + (i == si && j == sj ? 5.0 : 0.0);
+        }
+      t.swap(next);
+    }
+    std::vector<double> p(3 * n), v(3 * n);
+    std::vector<float> temp(n);
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        const size_t k = id(i, j);
+        p[3 * k] = i * 0.1;
+        p[3 * k + 1] = j * 0.1;
+        p[3 * k + 2] = 0.01 * t[k];
+        v[3 * k] = 0.1 * std::sin(0.3 * i + 0.2 * frame);
+        v[3 * k + 1] = 0.1 * std::cos(0.2 * j - 0.1 * frame);
+        v[3 * k + 2] = 0.001 * t[k];
+        temp[k] = float(300 + t[k]);
+      }
+    std::vector<int32_t> mat(cells);
+    std::vector<double> stress(cells);
+    for (size_t c = 0; c < cells; ++c) {
+      mat[c] = int32_t(c % 7 == 0 ? 2 : 1);
+      stress[c] = 1e5 * std::sin(0.01 * double(c) + 0.05 * frame);
+    }
+    f.points.push_back(p);
+    f.temperature.push_back(temp);
+    f.velocity.push_back(v);
+    f.material.push_back(mat);
+    f.stress.push_back(stress);
+  }
+  return f;
+}
+
+std::vector<AttributeSpec> FieldSpecs() {
+  AttributeSpec temperature{"temperature", Association::kPoint, ValueType::kFloat32, 1};
+  temperature.role = 0;
+  AttributeSpec velocity{"velocity", Association::kPoint, ValueType::kFloat64, 3};
+  velocity.role = 1;
+  AttributeSpec material{"material", Association::kCell, ValueType::kInt32, 1};
+  AttributeSpec stress{"stress", Association::kCell, ValueType::kFloat64, 1};
+  return {temperature, velocity, material, stress};
+}
+
+FrameAttributes AttributesOf(const Field& f, int frame) {
+  FrameAttributes a;
+  const uint64_t n = f.mesh.num_points, cells = f.mesh.cells.num_cells();
+  a.values = {{f.temperature[frame].data(), n}, {f.velocity[frame].data(), n},
+              {f.material[frame].data(), cells}, {f.stress[frame].data(), cells}};
+  LooseArray title;
+  title.name = "Title";
+  title.type = ValueType::kString;
+  title.tuples = 1;
+  title.strings = {"heat run"};
+  LooseArray time;
+  time.name = "TimeValue";
+  time.type = ValueType::kFloat64;
+  time.tuples = 1;
+  const double t = 0.25 * frame;
+  time.values.resize(8);
+  std::memcpy(time.values.data(), &t, 8);
+  a.loose = {title, time};
+  return a;
+}
+
+std::vector<uint8_t> EncodeField(const Field& f, const std::vector<AttributeSpec>& specs,
+                                 const EncoderOptions& options, int skip_loose = 0) {
+  MemorySink sink;
+  auto encoder = Encoder::Open(&sink, f.mesh, specs, options);
+  EXPECT_TRUE(encoder.ok()) << encoder.status().message();
+  if (!encoder.ok()) return {};
+  for (size_t frame = 0; frame < f.points.size(); ++frame) {
+    FrameAttributes a = AttributesOf(f, int(frame));
+    if (skip_loose) a.loose.clear();
+    Status s = encoder.value()->PushFrame(f.points[frame].data(), 0.25 * double(frame), a);
+    EXPECT_TRUE(s.ok()) << s.message();
+  }
+  EXPECT_TRUE(encoder.value()->Finish().ok());
+  return sink.TakeBytes();
+}
+
+bool SameCells(const CellArray& a, const CellArray& b) {
+  return a.connectivity == b.connectivity && a.num_cells() == b.num_cells() &&
+         (a.num_cells() == 0 || a.offsets == b.offsets);
+}
+
+TEST(Attributes, LosslessRoundTripIsBitExact) {
+  const Field f = MakeField(23, 17, 9);
+  EncoderOptions options;
+  options.keyframe_interval = 4;
+  const std::vector<uint8_t> bytes = EncodeField(f, FieldSpecs(), options);
+  auto d = Decoder::OpenBuffer(bytes);
+  ASSERT_TRUE(d.ok()) << d.status().message();
+  Decoder& decoder = *d.value();
+  EXPECT_EQ(decoder.info().version_minor, 1);
+  ASSERT_EQ(decoder.attributes().size(), 4u);
+  EXPECT_EQ(decoder.attributes()[1].spec.components, 3u);
+  EXPECT_EQ(decoder.attributes()[1].spec.role, 1);
+  EXPECT_EQ(decoder.attributes()[2].spec.association, Association::kCell);
+  EXPECT_TRUE(SameCells(decoder.cells().polys, f.mesh.cells.polys));
+  EXPECT_TRUE(SameCells(decoder.cells().lines, f.mesh.cells.lines));
+  EXPECT_TRUE(SameCells(decoder.cells().verts, f.mesh.cells.verts));
+  // Any order of frames.
+  for (uint32_t frame : {0u, 5u, 1u, 8u, 2u, 7u, 3u, 4u, 6u}) {
+    std::vector<float> temp(f.mesh.num_points);
+    std::vector<double> velocity(3 * f.mesh.num_points), stress(f.mesh.cells.num_cells());
+    std::vector<int32_t> material(f.mesh.cells.num_cells());
+    ASSERT_TRUE(decoder.DecodeAttribute(frame, 0, temp.data()).ok());
+    ASSERT_TRUE(decoder.DecodeAttribute(frame, 1, velocity.data()).ok());
+    ASSERT_TRUE(decoder.DecodeAttribute(frame, 2, material.data()).ok());
+    ASSERT_TRUE(decoder.DecodeAttribute(frame, 3, stress.data()).ok());
+    EXPECT_EQ(0, std::memcmp(temp.data(), f.temperature[frame].data(), 4 * temp.size())) << frame;
+    EXPECT_EQ(0, std::memcmp(velocity.data(), f.velocity[frame].data(), 8 * velocity.size())) << frame;
+    EXPECT_EQ(material, f.material[frame]) << frame;
+    EXPECT_EQ(0, std::memcmp(stress.data(), f.stress[frame].data(), 8 * stress.size())) << frame;
+    Result<std::vector<LooseArray>> loose = decoder.DecodeLooseArrays(frame);
+    ASSERT_TRUE(loose.ok()) << loose.status().message();
+    ASSERT_EQ(loose.value().size(), 2u);
+    EXPECT_EQ(loose.value()[0].strings, std::vector<std::string>{"heat run"});
+    EXPECT_EQ(loose.value()[1], AttributesOf(f, int(frame)).loose[1]);
+  }
+}
+
+// Every special float and every integer type's extremes come back exactly.
+TEST(Attributes, SpecialValuesAndIntegerTypes) {
+  PolyMesh mesh;
+  mesh.num_points = 6;
+  mesh.cells.polys.connectivity = {0, 1, 2, 2, 1, 3, 3, 4, 5};
+  mesh.cells.polys.offsets = {0, 3, 6, 9};
+  uint32_t nan_payload = 0x7fc01234u, negative_nan = 0xffa00001u;
+  float qnan, nnan;
+  std::memcpy(&qnan, &nan_payload, 4);
+  std::memcpy(&nnan, &negative_nan, 4);
+  const float specials32[6] = {qnan, std::numeric_limits<float>::infinity(), -0.0f,
+                               std::numeric_limits<float>::denorm_min(), nnan, -std::numeric_limits<float>::infinity()};
+  const double specials64[6] = {std::numeric_limits<double>::quiet_NaN(), -0.0, 4.9e-324, -1e308,
+                                std::numeric_limits<double>::infinity(), 1.0};
+  const int8_t i8[6] = {-128, 127, 0, -1, 1, 5};
+  const uint16_t u16[6] = {65535, 0, 1, 2, 40000, 7};
+  const int64_t i64[6] = {std::numeric_limits<int64_t>::min(), std::numeric_limits<int64_t>::max(), 0, -1, 1, 3};
+  const uint64_t u64[6] = {~0ull, 0, 1ull << 63, 12345, 1, 2};
+  std::vector<AttributeSpec> specs = {{"f32", Association::kPoint, ValueType::kFloat32, 1},
+                                      {"f64", Association::kPoint, ValueType::kFloat64, 1},
+                                      {"i8", Association::kPoint, ValueType::kInt8, 1},
+                                      {"u16", Association::kPoint, ValueType::kUInt16, 1},
+                                      {"i64", Association::kPoint, ValueType::kInt64, 1},
+                                      {"u64", Association::kPoint, ValueType::kUInt64, 1}};
+  specs[0].tolerance = {Tolerance::Mode::kAbsolute, 0.1};
+  specs[0].has_non_finite = true;  // what a first pass reports: kept lossless
+  MemorySink sink;
+  EncoderOptions options;
+  options.lossless = true;
+  auto encoder = Encoder::Open(&sink, mesh, specs, options);
+  ASSERT_TRUE(encoder.ok()) << encoder.status().message();
+  EXPECT_EQ(encoder.value()->attributes()[0].tolerance.mode, Tolerance::Mode::kLossless);
+  std::vector<float> points(18);
+  for (int i = 0; i < 18; ++i) points[i] = float(i) * 0.37f;
+  points[4] = qnan;
+  points[7] = -0.0f;
+  points[9] = std::numeric_limits<float>::denorm_min();
+  for (int frame = 0; frame < 3; ++frame) {
+    FrameAttributes a;
+    a.values = {{specials32, 6}, {specials64, 6}, {i8, 6}, {u16, 6}, {i64, 6}, {u64, 6}};
+    points[0] += 1.0f;
+    ASSERT_TRUE(encoder.value()->PushFrame(points.data(), frame, a).ok());
+  }
+  ASSERT_TRUE(encoder.value()->Finish().ok());
+  auto d = Decoder::OpenBuffer(sink.bytes());
+  ASSERT_TRUE(d.ok()) << d.status().message();
+  EXPECT_TRUE(d.value()->info().lossless);
+  for (uint32_t frame = 0; frame < 3; ++frame) {
+    std::vector<float> xyz(18);
+    ASSERT_TRUE(d.value()->DecodeFrame(frame, xyz.data()).ok());
+    std::vector<float> expected = points;
+    expected[0] = float(0.0f + float(frame + 1));
+    EXPECT_EQ(0, std::memcmp(xyz.data() + 1, expected.data() + 1, 17 * 4));
+    uint8_t out[6 * 8];
+    ASSERT_TRUE(d.value()->DecodeAttribute(frame, 0, out).ok());
+    EXPECT_EQ(0, std::memcmp(out, specials32, sizeof specials32));
+    ASSERT_TRUE(d.value()->DecodeAttribute(frame, 1, out).ok());
+    EXPECT_EQ(0, std::memcmp(out, specials64, sizeof specials64));
+    ASSERT_TRUE(d.value()->DecodeAttribute(frame, 2, out).ok());
+    EXPECT_EQ(0, std::memcmp(out, i8, sizeof i8));
+    ASSERT_TRUE(d.value()->DecodeAttribute(frame, 3, out).ok());
+    EXPECT_EQ(0, std::memcmp(out, u16, sizeof u16));
+    ASSERT_TRUE(d.value()->DecodeAttribute(frame, 4, out).ok());
+    EXPECT_EQ(0, std::memcmp(out, i64, sizeof i64));
+    ASSERT_TRUE(d.value()->DecodeAttribute(frame, 5, out).ok());
+    EXPECT_EQ(0, std::memcmp(out, u64, sizeof u64));
+  }
+}
+
+TEST(Attributes, LosslessFloat64PositionsAreBitExact) {
+  const Field f = MakeField(11, 9, 5);
+  EncoderOptions options;
+  options.lossless = true;
+  std::vector<std::vector<double>> frames = f.points;
+  frames[2][5] = std::numeric_limits<double>::quiet_NaN();
+  frames[3][6] = -std::numeric_limits<double>::infinity();
+  MemorySink sink;
+  auto encoder = Encoder::Open(&sink, f.mesh, {}, options);
+  ASSERT_TRUE(encoder.ok());
+  for (size_t i = 0; i < frames.size(); ++i)
+    ASSERT_TRUE(encoder.value()->PushFrame(frames[i].data(), double(i), FrameAttributes{}).ok());
+  ASSERT_TRUE(encoder.value()->Finish().ok());
+  auto d = Decoder::OpenBuffer(sink.bytes());
+  ASSERT_TRUE(d.ok()) << d.status().message();
+  EXPECT_EQ(d.value()->info().point_type, PointType::kFloat64);
+  EXPECT_EQ(d.value()->info().max_error, 0);
+  for (uint32_t i = 0; i < frames.size(); ++i) {
+    std::vector<double> xyz(frames[i].size());
+    ASSERT_TRUE(d.value()->DecodeFrame(i, xyz.data()).ok());
+    EXPECT_EQ(0, std::memcmp(xyz.data(), frames[i].data(), 8 * xyz.size())) << i;
+  }
+}
+
+// Each tolerance holds value by value, absolute and relative.
+TEST(Attributes, TolerancesHoldElementByElement) {
+  const Field f = MakeField(31, 19, 6);
+  for (const char* text : {"0.01", "rel:1e-3", "rel:1e-5"}) {
+    std::vector<AttributeSpec> specs = FieldSpecs();
+    double lo = 1e300, hi = -1e300;
+    for (const auto& frame : f.temperature)
+      for (float v : frame) lo = std::min(lo, double(v)), hi = std::max(hi, double(v));
+    specs[0].tolerance = *ParseTolerance(text);
+    specs[0].range = std::array<double, 2>{lo, hi};
+    double slo = 1e300, shi = -1e300;
+    for (const auto& frame : f.stress)
+      for (double v : frame) slo = std::min(slo, v), shi = std::max(shi, v);
+    specs[3].tolerance = *ParseTolerance(text);
+    specs[3].range = std::array<double, 2>{slo, shi};
+    const std::vector<uint8_t> bytes = EncodeField(f, specs, EncoderOptions());
+    auto d = Decoder::OpenBuffer(bytes);
+    ASSERT_TRUE(d.ok()) << d.status().message();
+    const double bound0 = d.value()->attributes()[0].max_error, bound3 = d.value()->attributes()[3].max_error;
+    const bool relative = std::string(text).rfind("rel:", 0) == 0;
+    const double asked = relative ? std::stod(std::string(text).substr(4)) : std::stod(text);
+    EXPECT_LE(bound0, relative ? asked * (hi - lo) * (1 + 1e-12) : asked) << text;
+    for (uint32_t frame = 0; frame < f.points.size(); ++frame) {
+      std::vector<float> temp(f.mesh.num_points);
+      std::vector<double> stress(f.mesh.cells.num_cells());
+      ASSERT_TRUE(d.value()->DecodeAttribute(frame, 0, temp.data()).ok());
+      ASSERT_TRUE(d.value()->DecodeAttribute(frame, 3, stress.data()).ok());
+      for (size_t i = 0; i < temp.size(); ++i)
+        ASSERT_LE(std::fabs(double(temp[i]) - f.temperature[frame][i]), bound0) << text << " " << i;
+      for (size_t i = 0; i < stress.size(); ++i)
+        ASSERT_LE(std::fabs(stress[i] - f.stress[frame][i]), bound3) << text << " " << i;
+    }
+  }
+}
+
+TEST(Attributes, ConstantArraysCostNextToNothing) {
+  Field f = MakeField(40, 40, 12);
+  std::vector<AttributeSpec> specs = FieldSpecs();
+  const std::vector<uint8_t> moving = EncodeField(f, specs, EncoderOptions(), 1);
+  for (auto& frame : f.stress) frame = f.stress[0];
+  for (auto& frame : f.temperature) frame = f.temperature[0];
+  const std::vector<uint8_t> still = EncodeField(f, specs, EncoderOptions(), 1);
+  auto d = Decoder::OpenBuffer(still);
+  ASSERT_TRUE(d.ok());
+  Result<std::vector<uint64_t>> bytes = d.value()->MeasureAttributeBytes();
+  ASSERT_TRUE(bytes.ok());
+  // Frame 0 pays; each later frame a couple of bytes.
+  auto dm = Decoder::OpenBuffer(moving);
+  Result<std::vector<uint64_t>> moving_bytes = dm.value()->MeasureAttributeBytes();
+  EXPECT_LT(bytes.value()[0], moving_bytes.value()[0] / 5);
+  EXPECT_LT(bytes.value()[3], moving_bytes.value()[3] / 5);
+  EXPECT_LT(still.size(), moving.size());
+}
+
+TEST(Attributes, DisabledArraysAreNotDecodedAndCanComeBack) {
+  const Field f = MakeField(15, 12, 6);
+  const std::vector<uint8_t> bytes = EncodeField(f, FieldSpecs(), EncoderOptions());
+  auto d = Decoder::OpenBuffer(bytes);
+  ASSERT_TRUE(d.ok());
+  Decoder& decoder = *d.value();
+  decoder.SetAttributeEnabled(1, false);
+  std::vector<double> velocity(3 * f.mesh.num_points);
+  std::vector<float> temp(f.mesh.num_points);
+  EXPECT_FALSE(decoder.DecodeAttribute(2, 1, velocity.data()).ok());
+  ASSERT_TRUE(decoder.DecodeAttribute(3, 0, temp.data()).ok());
+  decoder.SetAttributeEnabled(1, true);
+  ASSERT_TRUE(decoder.DecodeAttribute(3, 1, velocity.data()).ok());
+  EXPECT_EQ(0, std::memcmp(velocity.data(), f.velocity[3].data(), 8 * velocity.size()));
+  ASSERT_TRUE(decoder.DecodeAttribute(4, 0, temp.data()).ok());
+  EXPECT_EQ(0, std::memcmp(temp.data(), f.temperature[4].data(), 4 * temp.size()));
+}
+
+TEST(Attributes, BadInputsAreRefusedWithAMessage) {
+  const Field f = MakeField(6, 5, 2);
+  MemorySink sink;
+  std::vector<AttributeSpec> specs = FieldSpecs();
+  specs.push_back(specs[0]);
+  auto twice = Encoder::Open(&sink, f.mesh, specs, EncoderOptions());
+  ASSERT_FALSE(twice.ok());
+  EXPECT_NE(twice.status().message().find("temperature"), std::string::npos);
+  specs = FieldSpecs();
+  specs[0].tolerance = {Tolerance::Mode::kRelative, 1e-3};
+  auto no_range = Encoder::Open(&sink, f.mesh, specs, EncoderOptions());
+  ASSERT_FALSE(no_range.ok());
+  EXPECT_NE(no_range.status().message().find("range"), std::string::npos);
+  auto encoder = Encoder::Open(&sink, f.mesh, FieldSpecs(), EncoderOptions());
+  ASSERT_TRUE(encoder.ok());
+  FrameAttributes a = AttributesOf(f, 0);
+  a.values[2].tuples -= 1;
+  Status s = encoder.value()->PushFrame(f.points[0].data(), 0, a);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("material"), std::string::npos) << s.message();
+  PolyMesh bad = f.mesh;
+  bad.cells.polys.connectivity[3] = 999;
+  auto refused = Encoder::Open(&sink, bad, {}, EncoderOptions());
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.status().message().find("999"), std::string::npos);
+  EXPECT_FALSE(ParseTolerance("rel:").has_value());
+  EXPECT_FALSE(ParseTolerance("abc").has_value());
+  EXPECT_FALSE(ParseTolerance("-1").has_value());
+}
+
+TEST(Attributes, OrderPreservingMapIsABijection) {
+  std::mt19937 rng(7);
+  for (int i = 0; i < 100000; ++i) {
+    const uint32_t a = rng(), b = rng();
+    EXPECT_EQ(Float32BitsFromOrdered(OrderedFromFloat32Bits(a)), a);
+    float fa, fb;
+    std::memcpy(&fa, &a, 4);
+    std::memcpy(&fb, &b, 4);
+    if (!std::isnan(fa) && !std::isnan(fb) && fa < fb)
+      ASSERT_LT(OrderedFromFloat32Bits(a), OrderedFromFloat32Bits(b));
+    const uint64_t w = uint64_t(a) << 32 | b;
+    EXPECT_EQ(Float64BitsFromOrdered(OrderedFromFloat64Bits(w)), w);
+  }
+}
+
+TEST(Attributes, StripsAndSmallPolygonsComeBack) {
+  PolyMesh mesh;
+  mesh.num_points = 8;
+  mesh.cells.polys.connectivity = {0, 1, 2, 3, 4, 5, 6, 1, 2};
+  mesh.cells.polys.offsets = {0, 5, 7, 9};  // a pentagon, then two 2-point "polygons"
+  mesh.cells.strips.connectivity = {2, 3, 6, 7, 5};
+  mesh.cells.strips.offsets = {0, 5};
+  std::vector<double> xyz(24);
+  for (int i = 0; i < 24; ++i) xyz[i] = std::sin(i);
+  MemorySink sink;
+  auto encoder = Encoder::Open(&sink, mesh, {}, EncoderOptions());
+  ASSERT_TRUE(encoder.ok());
+  ASSERT_TRUE(encoder.value()->PushFrame(xyz.data(), 0, FrameAttributes{}).ok());
+  ASSERT_TRUE(encoder.value()->Finish().ok());
+  auto d = Decoder::OpenBuffer(sink.bytes());
+  ASSERT_TRUE(d.ok()) << d.status().message();
+  EXPECT_TRUE(SameCells(d.value()->cells().polys, mesh.cells.polys));
+  EXPECT_TRUE(SameCells(d.value()->cells().strips, mesh.cells.strips));
+}
+
+}  // namespace
+}  // namespace dynapack
