@@ -1,8 +1,12 @@
 #include "vtkDynapackReader.h"
 
+#include "vtkBitArray.h"
+#include "vtkCallbackCommand.h"
 #include "vtkCellArray.h"
+#include "vtkCellData.h"
+#include "vtkCommand.h"
+#include "vtkDataArraySelection.h"
 #include "vtkDoubleArray.h"
-#include "vtkDynapackLayout.h"
 #include "vtkFieldData.h"
 #include "vtkFloatArray.h"
 #include "vtkIdTypeArray.h"
@@ -10,16 +14,21 @@
 #include "vtkInformationVector.h"
 #include "vtkNew.h"
 #include "vtkObjectFactory.h"
+#include "vtkPointData.h"
 #include "vtkPoints.h"
 #include "vtkPolyData.h"
 #include "vtkSmartPointer.h"
 #include "vtkStreamingDemandDrivenPipeline.h"
+#include "vtkStringArray.h"
+#include "vtkTypeUInt64Array.h"
 
 #include <vtksys/SystemTools.hxx>
 
 #include <dynapack/dynapack.h>
 
 #include <algorithm>
+#include <cstring>
+#include <fstream>
 #include <iterator>
 #include <map>
 #include <memory>
@@ -27,6 +36,115 @@
 #include <vector>
 
 vtkStandardNewMacro(vtkDynapackReader);
+
+namespace
+{
+// The VTK type an attribute's values come back in: the writer's own type
+// when this VTK has it with the same size, else the codec type's usual one.
+vtkSmartPointer<vtkAbstractArray> NewArray(dynapack::ValueType type, uint32_t appType)
+{
+  using dynapack::ValueType;
+  if (type == ValueType::kString)
+  {
+    return vtkSmartPointer<vtkStringArray>::New();
+  }
+  if (appType == VTK_BIT && type == ValueType::kUInt8)
+  {
+    return vtkSmartPointer<vtkBitArray>::New();
+  }
+  vtkSmartPointer<vtkDataArray> array =
+    vtk::TakeSmartPointer(vtkDataArray::CreateDataArray(static_cast<int>(appType)));
+  if (array && array->HasStandardMemoryLayout() && appType != VTK_BIT &&
+    size_t(array->GetDataTypeSize()) == dynapack::ValueTypeSize(type))
+  {
+    return array;
+  }
+  static const int usual[] = { VTK_SIGNED_CHAR, VTK_UNSIGNED_CHAR, VTK_SHORT, VTK_UNSIGNED_SHORT,
+    VTK_INT, VTK_UNSIGNED_INT, VTK_LONG_LONG, VTK_UNSIGNED_LONG_LONG, VTK_FLOAT, VTK_DOUBLE };
+  return vtk::TakeSmartPointer(vtkDataArray::CreateDataArray(usual[size_t(type)]));
+}
+
+// Fills `array` (made by NewArray) with `values` one byte a value for bits,
+// else in the array's own layout.
+void SetValues(vtkAbstractArray* array, const void* values, dynapack::ValueType type)
+{
+  if (vtkBitArray* bits = vtkBitArray::SafeDownCast(array))
+  {
+    const uint8_t* bytes = static_cast<const uint8_t*>(values);
+    for (vtkIdType i = 0; i < bits->GetNumberOfValues(); ++i)
+    {
+      bits->SetValue(i, bytes[i]);
+    }
+    return;
+  }
+  std::memcpy(array->GetVoidPointer(0), values,
+    size_t(array->GetNumberOfValues()) * dynapack::ValueTypeSize(type));
+}
+
+vtkSmartPointer<vtkAbstractArray> ArrayOf(const dynapack::LooseArray& loose)
+{
+  vtkSmartPointer<vtkAbstractArray> array = NewArray(loose.type, loose.app_type);
+  array->SetName(loose.name.c_str());
+  array->SetNumberOfComponents(int(loose.components));
+  array->SetNumberOfTuples(vtkIdType(loose.tuples));
+  if (vtkStringArray* strings = vtkStringArray::SafeDownCast(array))
+  {
+    for (size_t i = 0; i < loose.strings.size(); ++i)
+    {
+      strings->SetValue(vtkIdType(i), loose.strings[i]);
+    }
+  }
+  else
+  {
+    SetValues(array, loose.values.data(), loose.type);
+  }
+  return array;
+}
+
+void AddArray(vtkPolyData* output, dynapack::Association association, int role,
+  vtkAbstractArray* array)
+{
+  if (association == dynapack::Association::kField)
+  {
+    output->GetFieldData()->AddArray(array);
+    return;
+  }
+  vtkDataSetAttributes* attributes = association == dynapack::Association::kPoint
+    ? static_cast<vtkDataSetAttributes*>(output->GetPointData())
+    : static_cast<vtkDataSetAttributes*>(output->GetCellData());
+  if (role >= 0 && role < vtkDataSetAttributes::NUM_ATTRIBUTES && vtkDataArray::SafeDownCast(array))
+  {
+    attributes->SetAttribute(array, role);
+  }
+  else
+  {
+    attributes->AddArray(array);
+  }
+}
+
+vtkDataArraySelection* SelectionFor(dynapack::Association association,
+  vtkDataArraySelection* points, vtkDataArraySelection* cells)
+{
+  return association == dynapack::Association::kPoint ? points
+    : association == dynapack::Association::kCell     ? cells
+                                                      : nullptr;
+}
+
+void SetCells(const dynapack::CellArray& cells, vtkCellArray* out)
+{
+  if (cells.num_cells() == 0)
+  {
+    out->Initialize();
+    return;
+  }
+  vtkNew<vtkIdTypeArray> offsets, ids;
+  offsets->SetNumberOfValues(vtkIdType(cells.offsets.size()));
+  ids->SetNumberOfValues(vtkIdType(cells.connectivity.size()));
+  std::copy(cells.offsets.begin(), cells.offsets.end(), offsets->GetPointer(0));
+  std::copy(cells.connectivity.begin(), cells.connectivity.end(), ids->GetPointer(0));
+  out->SetData(offsets, ids);
+}
+} // namespace
 
 struct vtkDynapackReader::vtkInternals
 {
@@ -36,13 +154,22 @@ struct vtkDynapackReader::vtkInternals
 
   // Built once per open and shared by every step's output.
   vtkNew<vtkCellArray> Verts, Lines, Polys, Strips;
-  vtkDynapackLayout::ArrayDecoder Arrays;
   vtkNew<vtkDoubleArray> StepArray, MaxErrorArray;
+  vtkNew<vtkDataArraySelection> PointSelection, CellSelection;
 
-  // Decoded frames by index (see Points) and the last frame the decoder
+  // One decoded step: its points, the coded arrays that are enabled (null
+  // for the others) and its loose arrays.
+  struct Frame
+  {
+    vtkSmartPointer<vtkPoints> Points;
+    std::vector<vtkSmartPointer<vtkAbstractArray>> Arrays;
+    std::vector<dynapack::LooseArray> Loose;
+  };
+  // Decoded frames by index (see Get) and the last frame the decoder
   // produced, from which it continues without a keyframe.
-  std::map<uint32_t, vtkSmartPointer<vtkPoints>> Frames;
+  std::map<uint32_t, Frame> Frames;
   long LastDecoded = -1;
+  std::vector<bool> Enabled;  // per coded attribute, as the cached frames were decoded
 
   void Close()
   {
@@ -52,21 +179,72 @@ struct vtkDynapackReader::vtkInternals
     this->LastDecoded = -1;
   }
 
-  // The points of `frame`: cached, or decoded from the nearest place the
-  // decoder can start from (the frame after the last one decoded, or the
-  // keyframe before `frame`). Every frame decoded on the way is cached, so
-  // stepping back through them later costs nothing.
-  dynapack::Status Points(uint32_t frame, size_t cacheBytes, vtkSmartPointer<vtkPoints>* points)
+  bool IsSelected(dynapack::Association association, const std::string& name)
+  {
+    vtkDataArraySelection* selection =
+      SelectionFor(association, this->PointSelection, this->CellSelection);
+    // Arrays only later steps have are not listed: they are read.
+    return !selection || !selection->ArrayExists(name.c_str()) ||
+      selection->ArrayIsEnabled(name.c_str());
+  }
+
+  // Brings the decoder's enabled attributes in line with the selections; a
+  // change drops the frames cached with the old ones.
+  void ApplySelection()
+  {
+    const std::vector<dynapack::AttributeInfo>& attributes = this->Decoder->attributes();
+    std::vector<bool> enabled(attributes.size());
+    for (size_t i = 0; i < attributes.size(); ++i)
+    {
+      enabled[i] = this->IsSelected(attributes[i].spec.association, attributes[i].spec.name);
+    }
+    if (enabled == this->Enabled)
+    {
+      return;
+    }
+    for (size_t i = 0; i < attributes.size(); ++i)
+    {
+      this->Decoder->SetAttributeEnabled(i, enabled[i]);
+    }
+    this->Enabled = enabled;
+    this->Frames.clear();
+    this->LastDecoded = -1;
+  }
+
+  size_t FrameBytes() const
   {
     const dynapack::FileInfo& info = this->Decoder->info();
-    const size_t frameBytes = size_t(info.num_vertices) * 3 *
+    size_t bytes = size_t(info.num_vertices) * 3 *
       (info.point_type == dynapack::PointType::kFloat64 ? sizeof(double) : sizeof(float));
-    const size_t maxFrames = std::max<size_t>(1, cacheBytes / std::max<size_t>(frameBytes, 1));
+    const std::vector<dynapack::AttributeInfo>& attributes = this->Decoder->attributes();
+    for (size_t i = 0; i < attributes.size(); ++i)
+    {
+      if (this->Enabled[i])
+      {
+        const dynapack::AttributeSpec& spec = attributes[i].spec;
+        const size_t tuples = spec.association == dynapack::Association::kPoint
+          ? size_t(info.num_vertices)
+          : size_t(info.num_cells);
+        bytes += tuples * spec.components * dynapack::ValueTypeSize(spec.type);
+      }
+    }
+    return bytes;
+  }
+
+  // The frame: cached, or decoded from the nearest place the decoder can
+  // start from (the frame after the last one decoded, or the keyframe
+  // before `frame`). Every frame decoded on the way is cached, so stepping
+  // back through them later costs nothing.
+  dynapack::Status Get(uint32_t frame, size_t cacheBytes, const Frame** out)
+  {
+    this->ApplySelection();
+    const dynapack::FileInfo& info = this->Decoder->info();
+    const size_t maxFrames = std::max<size_t>(1, cacheBytes / std::max<size_t>(this->FrameBytes(), 1));
     this->Evict(frame, maxFrames);  // the cache size may have been lowered
     auto cached = this->Frames.find(frame);
     if (cached != this->Frames.end())
     {
-      *points = cached->second;
+      *out = &cached->second;
       return dynapack::Status::Ok();
     }
     const uint32_t interval = info.keyframe_interval;
@@ -77,38 +255,86 @@ struct vtkDynapackReader::vtkInternals
     }
     for (uint32_t f = from; f <= frame; ++f)
     {
-      vtkNew<vtkPoints> decoded;
-      const dynapack::Status status = this->Decode(f, decoded);
+      Frame decoded;
+      const dynapack::Status status = this->Decode(f, &decoded);
       if (!status.ok())
       {
         this->LastDecoded = -1;
         return status;
       }
       this->LastDecoded = f;
-      // A frame decoded again only to reach `frame` keeps its first object.
-      this->Frames.emplace(f, decoded.Get());
+      // A frame decoded again only to reach `frame` keeps its first objects.
+      this->Frames.emplace(f, std::move(decoded));
       this->Evict(frame, maxFrames);
     }
-    *points = this->Frames[frame];
+    *out = &this->Frames[frame];
     return dynapack::Status::Ok();
   }
 
-  dynapack::Status Decode(uint32_t frame, vtkPoints* points)
+  dynapack::Status Decode(uint32_t frame, Frame* out)
   {
     const dynapack::FileInfo& info = this->Decoder->info();
+    vtkNew<vtkPoints> points;
+    dynapack::Status status;
     if (info.point_type == dynapack::PointType::kFloat64)
     {
       vtkNew<vtkDoubleArray> xyz;
       xyz->SetNumberOfComponents(3);
       xyz->SetNumberOfTuples(info.num_vertices);
       points->SetData(xyz);
-      return this->Decoder->DecodeFrame(frame, xyz->GetPointer(0));
+      status = this->Decoder->DecodeFrame(frame, xyz->GetPointer(0));
     }
-    vtkNew<vtkFloatArray> xyz;
-    xyz->SetNumberOfComponents(3);
-    xyz->SetNumberOfTuples(info.num_vertices);
-    points->SetData(xyz);
-    return this->Decoder->DecodeFrame(frame, xyz->GetPointer(0));
+    else
+    {
+      vtkNew<vtkFloatArray> xyz;
+      xyz->SetNumberOfComponents(3);
+      xyz->SetNumberOfTuples(info.num_vertices);
+      points->SetData(xyz);
+      status = this->Decoder->DecodeFrame(frame, xyz->GetPointer(0));
+    }
+    if (!status.ok())
+    {
+      return status;
+    }
+    out->Points = points;
+    const std::vector<dynapack::AttributeInfo>& attributes = this->Decoder->attributes();
+    out->Arrays.assign(attributes.size(), nullptr);
+    std::vector<uint8_t> bits;
+    for (size_t i = 0; i < attributes.size(); ++i)
+    {
+      if (!this->Enabled[i])
+      {
+        continue;
+      }
+      const dynapack::AttributeSpec& spec = attributes[i].spec;
+      vtkSmartPointer<vtkAbstractArray> array = NewArray(spec.type, spec.app_type);
+      array->SetName(spec.name.c_str());
+      array->SetNumberOfComponents(int(spec.components));
+      array->SetNumberOfTuples(vtkIdType(
+        spec.association == dynapack::Association::kPoint ? info.num_vertices : info.num_cells));
+      if (vtkBitArray::SafeDownCast(array))
+      {
+        bits.resize(size_t(array->GetNumberOfValues()));
+        status = this->Decoder->DecodeAttribute(frame, i, bits.data());
+        SetValues(array, bits.data(), spec.type);
+      }
+      else
+      {
+        status = this->Decoder->DecodeAttribute(frame, i, array->GetVoidPointer(0));
+      }
+      if (!status.ok())
+      {
+        return status;
+      }
+      out->Arrays[i] = array;
+    }
+    auto loose = this->Decoder->DecodeLooseArrays(frame);
+    if (!loose.ok())
+    {
+      return loose.status();
+    }
+    out->Loose = loose.take();
+    return dynapack::Status::Ok();
   }
 
   // Drops the frames farthest from `keep` until at most maxFrames remain.
@@ -141,6 +367,47 @@ struct vtkDynapackReader::vtkInternals
     return static_cast<uint32_t>(
       (time - *previous <= *next - time ? previous : next) - times.begin());
   }
+
+  // Lists the file's point and cell arrays in the selections, keeping the
+  // status of arrays already listed.
+  void ListArrays()
+  {
+    auto reset = [](vtkDataArraySelection* selection) {
+      std::map<std::string, int> previous;
+      for (int i = 0; i < selection->GetNumberOfArrays(); ++i)
+      {
+        previous[selection->GetArrayName(i)] = selection->GetArraySetting(i);
+      }
+      selection->RemoveAllArrays();
+      return previous;
+    };
+    const std::map<std::string, int> points = reset(this->PointSelection);
+    const std::map<std::string, int> cells = reset(this->CellSelection);
+    auto add = [&](dynapack::Association association, const std::string& name) {
+      vtkDataArraySelection* selection =
+        SelectionFor(association, this->PointSelection, this->CellSelection);
+      if (!selection || selection->ArrayExists(name.c_str()))
+      {
+        return;
+      }
+      const std::map<std::string, int>& previous =
+        association == dynapack::Association::kPoint ? points : cells;
+      auto it = previous.find(name);
+      selection->AddArray(name.c_str(), it == previous.end() || it->second != 0);
+    };
+    for (const dynapack::AttributeInfo& a : this->Decoder->attributes())
+    {
+      add(a.spec.association, a.spec.name);
+    }
+    auto first = this->Decoder->DecodeLooseArrays(0);
+    if (first.ok())
+    {
+      for (const dynapack::LooseArray& a : first.value())
+      {
+        add(a.association, a.name);
+      }
+    }
+  }
 };
 
 namespace
@@ -168,8 +435,16 @@ vtkDynapackReader::vtkDynapackReader()
   : Internals(new vtkInternals)
 {
   this->SetNumberOfInputPorts(0);
-  this->Internals->StepArray->SetName(vtkDynapackLayout::QuantizationStepArrayName());
-  this->Internals->MaxErrorArray->SetName(vtkDynapackLayout::MaxErrorArrayName());
+  this->Internals->StepArray->SetName("DynapackQuantizationStep");
+  this->Internals->MaxErrorArray->SetName("DynapackMaxError");
+  // A changed selection re-executes the reader.
+  vtkNew<vtkCallbackCommand> modified;
+  modified->SetClientData(this);
+  modified->SetCallback([](vtkObject*, unsigned long, void* self, void*) {
+    static_cast<vtkDynapackReader*>(self)->Modified();
+  });
+  this->Internals->PointSelection->AddObserver(vtkCommand::ModifiedEvent, modified);
+  this->Internals->CellSelection->AddObserver(vtkCommand::ModifiedEvent, modified);
 }
 
 vtkDynapackReader::~vtkDynapackReader()
@@ -184,7 +459,16 @@ int vtkDynapackReader::CanReadFile(const char* fileName)
   {
     return 0;
   }
-  return dynapack::Decoder::OpenFile(fileName).ok() ? 1 : 0;
+  // The preamble: the magic, then the major version (1 and 2 are read).
+  std::ifstream in(fileName, std::ios::binary);
+  unsigned char preamble[10] = {};
+  if (!in.read(reinterpret_cast<char*>(preamble), sizeof preamble))
+  {
+    return 0;
+  }
+  static const unsigned char magic[8] = { 0x89, 'D', 'P', 'K', '\r', '\n', 0x1a, '\n' };
+  const int major = preamble[8] | preamble[9] << 8;
+  return std::memcmp(preamble, magic, 8) == 0 && (major == 1 || major == 2) ? 1 : 0;
 }
 
 bool vtkDynapackReader::OpenIfNeeded()
@@ -218,42 +502,12 @@ bool vtkDynapackReader::OpenIfNeeded()
     return false;
   }
 
-  // Cells: the original ones when the writer stored them, else the triangles.
-  std::string error;
-  const std::vector<uint8_t>* cellChunk = decoder->Chunk(vtkDynapackLayout::CellChunkTag);
-  if (cellChunk)
-  {
-    if (!vtkDynapackLayout::RestoreCells(*cellChunk, decoder->triangles(), info.num_vertices,
-          internals.Verts, internals.Lines, internals.Polys, internals.Strips, &error))
-    {
-      vtkErrorMacro("Cannot read " << this->FileName << ": " << error);
-      return false;
-    }
-  }
-  else
-  {
-    const std::vector<uint32_t>& triangles = decoder->triangles();
-    vtkNew<vtkIdTypeArray> offsets, ids;
-    offsets->SetNumberOfValues(vtkIdType(triangles.size() / 3 + 1));
-    ids->SetNumberOfValues(vtkIdType(triangles.size()));
-    for (size_t i = 0; i <= triangles.size() / 3; ++i)
-    {
-      offsets->SetValue(vtkIdType(i), vtkIdType(3 * i));
-    }
-    std::copy(triangles.begin(), triangles.end(), ids->GetPointer(0));
-    internals.Polys->SetData(offsets, ids);
-    internals.Verts->Initialize();
-    internals.Lines->Initialize();
-    internals.Strips->Initialize();
-  }
-
-  auto firstArrays = decoder->FrameExtra(0);
-  if (!firstArrays.ok() || !internals.Arrays.SetFirstFrame(firstArrays.value(), &error))
-  {
-    vtkErrorMacro("Cannot read the arrays of "
-      << this->FileName << ": " << (firstArrays.ok() ? error : firstArrays.status().message()));
-    return false;
-  }
+  // Cells as the writer gave them, shared by every step.
+  const dynapack::Cells& cells = decoder->cells();
+  SetCells(cells.verts, internals.Verts);
+  SetCells(cells.lines, internals.Lines);
+  SetCells(cells.polys, internals.Polys);
+  SetCells(cells.strips, internals.Strips);
   internals.StepArray->SetNumberOfValues(1);
   internals.StepArray->SetValue(0, info.step);
   internals.MaxErrorArray->SetNumberOfValues(1);
@@ -262,6 +516,8 @@ bool vtkDynapackReader::OpenIfNeeded()
   internals.MaxErrorArray->Modified();
 
   internals.Decoder = std::move(decoder);
+  internals.Enabled.assign(internals.Decoder->attributes().size(), true);
+  internals.ListArrays();
   internals.OpenFileName = this->FileName;
   internals.OpenFileStamp = stamp;
   ++this->NumberOfOpens;
@@ -308,9 +564,9 @@ int vtkDynapackReader::RequestData(
     frame = internals.NearestFrame(
       outInfo->Get(vtkStreamingDemandDrivenPipeline::UPDATE_TIME_STEP()));
   }
-  vtkSmartPointer<vtkPoints> points;
-  const dynapack::Status status = internals.Points(
-    frame, size_t(this->DecodedFrameCacheSize) << 20, &points);
+  const vtkInternals::Frame* decoded = nullptr;
+  const dynapack::Status status =
+    internals.Get(frame, size_t(this->DecodedFrameCacheSize) << 20, &decoded);
   if (!status.ok())
   {
     vtkErrorMacro(
@@ -318,25 +574,24 @@ int vtkDynapackReader::RequestData(
     return 0;
   }
 
-  output->SetPoints(points);
+  output->SetPoints(decoded->Points);
   output->SetVerts(internals.Verts);
   output->SetLines(internals.Lines);
   output->SetPolys(internals.Polys);
   output->SetStrips(internals.Strips);
-
-  if (frame == 0)
+  const std::vector<dynapack::AttributeInfo>& attributes = internals.Decoder->attributes();
+  for (size_t i = 0; i < attributes.size(); ++i)
   {
-    internals.Arrays.AddFirstFrame(output);
-  }
-  else
-  {
-    auto extra = internals.Decoder->FrameExtra(frame);
-    std::string error;
-    if (!extra.ok() || !internals.Arrays.Decode(extra.value(), output, &error))
+    if (decoded->Arrays[i])
     {
-      vtkErrorMacro("Cannot read the arrays of frame "
-        << frame << ": " << (extra.ok() ? error : extra.status().message()));
-      return 0;
+      AddArray(output, attributes[i].spec.association, attributes[i].spec.role, decoded->Arrays[i]);
+    }
+  }
+  for (const dynapack::LooseArray& loose : decoded->Loose)
+  {
+    if (internals.IsSelected(loose.association, loose.name))
+    {
+      AddArray(output, loose.association, loose.role, ArrayOf(loose));
     }
   }
   output->GetFieldData()->AddArray(internals.StepArray);
@@ -345,6 +600,47 @@ int vtkDynapackReader::RequestData(
   output->GetInformation()->Set(
     vtkDataObject::DATA_TIME_STEP(), internals.Decoder->times()[frame]);
   return 1;
+}
+
+vtkDataArraySelection* vtkDynapackReader::GetPointDataArraySelection()
+{
+  return this->Internals->PointSelection;
+}
+vtkDataArraySelection* vtkDynapackReader::GetCellDataArraySelection()
+{
+  return this->Internals->CellSelection;
+}
+int vtkDynapackReader::GetNumberOfPointArrays()
+{
+  return this->Internals->PointSelection->GetNumberOfArrays();
+}
+const char* vtkDynapackReader::GetPointArrayName(int index)
+{
+  return this->Internals->PointSelection->GetArrayName(index);
+}
+int vtkDynapackReader::GetPointArrayStatus(const char* name)
+{
+  return this->Internals->PointSelection->ArrayIsEnabled(name);
+}
+void vtkDynapackReader::SetPointArrayStatus(const char* name, int status)
+{
+  this->Internals->PointSelection->SetArraySetting(name, status);
+}
+int vtkDynapackReader::GetNumberOfCellArrays()
+{
+  return this->Internals->CellSelection->GetNumberOfArrays();
+}
+const char* vtkDynapackReader::GetCellArrayName(int index)
+{
+  return this->Internals->CellSelection->GetArrayName(index);
+}
+int vtkDynapackReader::GetCellArrayStatus(const char* name)
+{
+  return this->Internals->CellSelection->ArrayIsEnabled(name);
+}
+void vtkDynapackReader::SetCellArrayStatus(const char* name, int status)
+{
+  this->Internals->CellSelection->SetArraySetting(name, status);
 }
 
 int vtkDynapackReader::GetNumberOfTimeSteps()

@@ -6,8 +6,10 @@
  * frames). An update at time t loads the stored step nearest to t and stamps
  * DATA_TIME_STEP with it. The output has the points in their original order
  * and float/double type, the original cells, the stored point, cell and field
- * data arrays, and two field data arrays giving the quantization step and the
- * bound on every coordinate's error.
+ * data arrays (names, types, components and attribute roles as written), and
+ * two field data arrays giving the quantization step and the bound on every
+ * coordinate's error. Point and cell arrays can be deselected
+ * (PointArrayStatus, CellArrayStatus): a deselected array is not decoded.
  *
  * Scrubbing is cheap: the cells are decoded once and shared by every step's
  * output (same vtkCellArray objects, MTime unchanged), playing forward decodes
@@ -21,6 +23,8 @@
 
 #include "DynapackIOReaderModule.h"  // for export macro
 #include "vtkPolyDataAlgorithm.h"
+
+class vtkDataArraySelection;
 
 class DYNAPACKIOREADER_EXPORT vtkDynapackReader : public vtkPolyDataAlgorithm
 {
@@ -42,8 +46,24 @@ public:
   vtkGetMacro(DecodedFrameCacheSize, int);
   ///@}
 
-  /// 1 when the file starts like a Dynapack stream and opens, 0 otherwise.
+  /// 1 when the file starts like a Dynapack stream of a version this reader
+  /// knows (magic and major version only: cheap; what is wrong with a
+  /// damaged file is reported when it is read), 0 otherwise.
   int CanReadFile(VTK_FILEPATH const char* fileName);
+
+  ///@{
+  /// Which point and cell arrays are read (all, by default).
+  int GetNumberOfPointArrays();
+  const char* GetPointArrayName(int index);
+  int GetPointArrayStatus(const char* name);
+  void SetPointArrayStatus(const char* name, int status);
+  int GetNumberOfCellArrays();
+  const char* GetCellArrayName(int index);
+  int GetCellArrayStatus(const char* name);
+  void SetCellArrayStatus(const char* name, int status);
+  vtkDataArraySelection* GetPointDataArraySelection();
+  vtkDataArraySelection* GetCellDataArraySelection();
+  ///@}
 
   ///@{
   /// Facts about the open file, valid after UpdateInformation().

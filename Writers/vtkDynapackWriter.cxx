@@ -1,11 +1,21 @@
 #include "vtkDynapackWriter.h"
 
+#include "vtkAppendFilter.h"
 #include "vtkAppendPolyData.h"
+#include "vtkBitArray.h"
+#include "vtkCellArray.h"
+#include "vtkCellData.h"
 #include "vtkCommand.h"
 #include "vtkCommunicator.h"
+#include "vtkCompositeDataIterator.h"
+#include "vtkCompositeDataSet.h"
 #include "vtkDataArray.h"
-#include "vtkDynapackLayout.h"
+#include "vtkDataSetSurfaceFilter.h"
 #include "vtkErrorCode.h"
+#include "vtkFieldData.h"
+#include "vtkIntArray.h"
+#include "vtkPointData.h"
+#include "vtkStringArray.h"
 #include "vtkInformation.h"
 #include "vtkInformationVector.h"
 #include "vtkMultiProcessController.h"
@@ -14,16 +24,197 @@
 #include "vtkPoints.h"
 #include "vtkPolyData.h"
 #include "vtkStreamingDemandDrivenPipeline.h"
+#include "vtkUnstructuredGrid.h"
 
 #include <dynapack/dynapack.h>
 
+#include <array>
+#include <cmath>
+#include <cstring>
+#include <map>
 #include <memory>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <string>
 #include <vector>
 
 vtkStandardNewMacro(vtkDynapackWriter);
+
+namespace
+{
+// The field data arrays the reader adds to its output: a report of the
+// quantization, not user data.
+bool IsReaderReport(const std::string& name)
+{
+  return name == "DynapackQuantizationStep" || name == "DynapackMaxError";
+}
+
+std::string NameOf(vtkAbstractArray* array)
+{
+  return array->GetName() ? array->GetName() : "";
+}
+
+// The codec's type of a VTK data type (bit arrays go as one byte a value).
+bool ValueTypeOf(int vtkType, dynapack::ValueType* type)
+{
+  using dynapack::ValueType;
+  switch (vtkType)
+  {
+    case VTK_BIT: *type = ValueType::kUInt8; return true;
+    case VTK_CHAR: case VTK_SIGNED_CHAR: *type = ValueType::kInt8; return true;
+    case VTK_UNSIGNED_CHAR: *type = ValueType::kUInt8; return true;
+    case VTK_SHORT: *type = ValueType::kInt16; return true;
+    case VTK_UNSIGNED_SHORT: *type = ValueType::kUInt16; return true;
+    case VTK_INT: *type = ValueType::kInt32; return true;
+    case VTK_UNSIGNED_INT: *type = ValueType::kUInt32; return true;
+    case VTK_LONG: *type = sizeof(long) == 8 ? ValueType::kInt64 : ValueType::kInt32; return true;
+    case VTK_UNSIGNED_LONG:
+      *type = sizeof(long) == 8 ? ValueType::kUInt64 : ValueType::kUInt32;
+      return true;
+    case VTK_LONG_LONG: case VTK_ID_TYPE: *type = ValueType::kInt64; return true;
+    case VTK_UNSIGNED_LONG_LONG: *type = ValueType::kUInt64; return true;
+    case VTK_FLOAT: *type = ValueType::kFloat32; return true;
+    case VTK_DOUBLE: *type = ValueType::kFloat64; return true;
+    default: return false;
+  }
+}
+
+// A numeric array's values in the codec's layout: its own memory, or (bit
+// arrays) one byte a value in `scratch`.
+const void* ValuesOf(vtkDataArray* array, std::vector<uint8_t>* scratch)
+{
+  if (vtkBitArray* bits = vtkBitArray::SafeDownCast(array))
+  {
+    scratch->resize(size_t(bits->GetNumberOfValues()));
+    for (vtkIdType i = 0; i < bits->GetNumberOfValues(); ++i)
+    {
+      (*scratch)[size_t(i)] = uint8_t(bits->GetValue(i));
+    }
+    return scratch->data();
+  }
+  return array->GetVoidPointer(0);
+}
+
+dynapack::CellArray CoreCells(vtkCellArray* cells)
+{
+  dynapack::CellArray out;
+  if (!cells || cells->GetNumberOfCells() == 0)
+  {
+    return out;
+  }
+  vtkDataArray* offsets = cells->GetOffsetsArray();
+  vtkDataArray* ids = cells->GetConnectivityArray();
+  out.offsets.resize(size_t(offsets->GetNumberOfValues()));
+  out.connectivity.resize(size_t(ids->GetNumberOfValues()));
+  for (vtkIdType i = 0; i < offsets->GetNumberOfValues(); ++i)
+  {
+    out.offsets[size_t(i)] = uint64_t(offsets->GetComponent(i, 0));
+  }
+  for (vtkIdType i = 0; i < ids->GetNumberOfValues(); ++i)
+  {
+    out.connectivity[size_t(i)] = uint32_t(ids->GetComponent(i, 0));
+  }
+  return out;
+}
+
+dynapack::Cells CoreCellsOf(vtkPolyData* input)
+{
+  dynapack::Cells cells;
+  cells.verts = CoreCells(input->GetVerts());
+  cells.lines = CoreCells(input->GetLines());
+  cells.polys = CoreCells(input->GetPolys());
+  cells.strips = CoreCells(input->GetStrips());
+  return cells;
+}
+
+bool SameCells(const dynapack::CellArray& a, const dynapack::CellArray& b)
+{
+  return a.offsets == b.offsets && a.connectivity == b.connectivity;
+}
+
+// An array stored as it is.
+dynapack::LooseArray LooseOf(vtkAbstractArray* array, dynapack::Association association, int role)
+{
+  dynapack::LooseArray loose;
+  loose.name = NameOf(array);
+  loose.association = association;
+  loose.components = uint32_t(std::max(1, array->GetNumberOfComponents()));
+  loose.tuples = uint64_t(array->GetNumberOfTuples());
+  loose.role = role;
+  loose.app_type = uint32_t(array->GetDataType());
+  if (vtkStringArray* strings = vtkStringArray::SafeDownCast(array))
+  {
+    loose.type = dynapack::ValueType::kString;
+    for (vtkIdType i = 0; i < strings->GetNumberOfValues(); ++i)
+    {
+      loose.strings.push_back(strings->GetValue(i));
+    }
+    loose.tuples = loose.strings.size() / loose.components;
+    return loose;
+  }
+  vtkDataArray* data = vtkDataArray::SafeDownCast(array);
+  ValueTypeOf(data->GetDataType(), &loose.type);
+  std::vector<uint8_t> scratch;
+  const uint8_t* values = static_cast<const uint8_t*>(ValuesOf(data, &scratch));
+  loose.values.assign(values,
+    values + size_t(data->GetNumberOfValues()) * dynapack::ValueTypeSize(loose.type));
+  return loose;
+}
+
+bool Storable(vtkAbstractArray* array)
+{
+  if (vtkStringArray::SafeDownCast(array))
+  {
+    return true;
+  }
+  vtkDataArray* data = vtkDataArray::SafeDownCast(array);
+  dynapack::ValueType type;
+  return data && ValueTypeOf(data->GetDataType(), &type) &&
+    (data->HasStandardMemoryLayout() || vtkBitArray::SafeDownCast(data));
+}
+
+// Parses "NAME=ABS;NAME2=rel:REL;*=rel:REL"; false with `error` naming the
+// entry that is malformed.
+bool ParseTolerances(const std::string& text, std::map<std::string, dynapack::Tolerance>* named,
+  std::optional<dynapack::Tolerance>* fallback, std::string* error)
+{
+  named->clear();
+  fallback->reset();
+  std::stringstream entries(text);
+  std::string entry;
+  while (std::getline(entries, entry, ';'))
+  {
+    const size_t begin = entry.find_first_not_of(" \t");
+    if (begin == std::string::npos)
+    {
+      continue;
+    }
+    entry = entry.substr(begin, entry.find_last_not_of(" \t") + 1 - begin);
+    const size_t equals = entry.rfind('=');
+    const std::optional<dynapack::Tolerance> tolerance = equals == std::string::npos
+      ? std::nullopt
+      : dynapack::ParseTolerance(entry.substr(equals + 1));
+    if (equals == 0 || !tolerance)
+    {
+      *error = "malformed ArrayTolerances entry '" + entry +
+        "' (expected NAME=ABS, NAME=rel:REL or NAME=lossless)";
+      return false;
+    }
+    const std::string name = entry.substr(0, equals);
+    if (name == "*")
+    {
+      *fallback = *tolerance;
+    }
+    else
+    {
+      (*named)[name] = *tolerance;
+    }
+  }
+  return true;
+}
+} // namespace
+
 
 struct vtkDynapackWriter::vtkInternals
 {
@@ -33,9 +224,18 @@ struct vtkDynapackWriter::vtkInternals
   // The file being written, between the first and last step.
   std::unique_ptr<dynapack::FileSink> Sink;
   std::unique_ptr<dynapack::Encoder> Encoder;
-  vtkDynapackLayout::Connectivity FirstConnectivity;
-  vtkDynapackLayout::ArrayEncoder Arrays;
-  bool FirstIsDouble = false;
+  dynapack::PolyMesh FirstMesh;
+  std::vector<dynapack::AttributeSpec> Specs;  // the coded arrays, from the first step
+  // First pass (only when a tolerance needs a range): per association and
+  // name, min and max over all steps, and whether a value was not finite.
+  bool Scanning = false;
+  bool AfterScan = false;  // the writing pass that follows a scan
+  std::map<std::pair<int, std::string>, std::array<double, 2>> Ranges;
+  std::set<std::pair<int, std::string>> NonFinite;
+  // ArrayTolerances parsed: per name, and "*".
+  std::map<std::string, dynapack::Tolerance> Tolerances;
+  std::optional<dynapack::Tolerance> DefaultTolerance;
+  std::vector<std::vector<uint8_t>> Scratch;  // bit arrays as bytes, this step
   bool Failed = false;
   vtkSmartPointer<vtkPolyData> Whole;  // the step being written (process 0)
   std::set<std::string> WarnedArrays;
@@ -55,7 +255,10 @@ vtkDynapackWriter::~vtkDynapackWriter()
 
 int vtkDynapackWriter::FillInputPortInformation(int, vtkInformation* info)
 {
-  info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkPolyData");
+  // Polydata as it is; any other data set or composite data is surfaced.
+  info->Remove(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE());
+  info->Append(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkDataSet");
+  info->Append(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkCompositeDataSet");
   return 1;
 }
 
@@ -114,23 +317,37 @@ int vtkDynapackWriter::RequestData(
 {
   vtkInternals& internals = *this->Internals;
   vtkInformation* inInfo = inputVector[0]->GetInformationObject(0);
-  vtkPolyData* input = vtkPolyData::GetData(inInfo);
+  vtkDataObject* data = inInfo->Get(vtkDataObject::DATA_OBJECT());
+  vtkSmartPointer<vtkPolyData> input = data ? this->AsPolyData(data) : nullptr;
   if (!input)
   {
-    vtkErrorMacro("No vtkPolyData input.");
+    vtkErrorMacro("The input is no data set: nothing to write.");
     this->SetErrorCode(vtkErrorCode::UnknownError);
     return 0;
   }
   const bool firstStep = this->CurrentTimeIndex == 0;
-  if (firstStep)
+  if (firstStep && !internals.Scanning && !internals.AfterScan)
   {
     this->SetErrorCode(vtkErrorCode::NoError);
     this->FileSize = 0;
     internals.Failed = false;
+    this->InvokeEvent(vtkCommand::StartEvent, nullptr);
+    std::string error;
+    if (!ParseTolerances(
+          this->ArrayTolerances, &internals.Tolerances, &internals.DefaultTolerance, &error))
+    {
+      vtkErrorMacro("Cannot write " << (this->FileName ? this->FileName : "") << ": " << error);
+      internals.Failed = true;
+    }
+    // A tolerance needs the arrays' ranges: one pass over the steps first.
+    internals.Scanning =
+      !internals.Failed && (internals.DefaultTolerance || !internals.Tolerances.empty());
+    internals.Ranges.clear();
+    internals.NonFinite.clear();
   }
 
   // The step's time: what the input says it holds, else the requested one.
-  vtkInformation* dataInfo = input->GetInformation();
+  vtkInformation* dataInfo = data->GetInformation();
   if (dataInfo->Has(vtkDataObject::DATA_TIME_STEP()))
   {
     internals.CurrentTime = dataInfo->Get(vtkDataObject::DATA_TIME_STEP());
@@ -144,14 +361,17 @@ int vtkDynapackWriter::RequestData(
     internals.CurrentTime = 0;  // a lone frame without time
   }
 
-  if (firstStep)
-  {
-    this->InvokeEvent(vtkCommand::StartEvent, nullptr);
-  }
   internals.Whole = this->GatherPieces(input);
-  if (internals.Whole)
+  if (internals.Whole && !internals.Failed)
   {
-    this->WriteData();
+    if (internals.Scanning)
+    {
+      this->ScanRanges(internals.Whole);
+    }
+    else
+    {
+      this->WriteData();
+    }
   }
   internals.Whole = nullptr;
 
@@ -169,9 +389,17 @@ int vtkDynapackWriter::RequestData(
     ? this->NumberOfTimeSteps
     : 1;
   ++this->CurrentTimeIndex;
+  const int passes = internals.Scanning || internals.AfterScan ? 2 : 1;
+  const int done = (internals.Scanning ? 0 : passes - 1) * stepsToWrite + this->CurrentTimeIndex;
+  if (!internals.Failed && this->CurrentTimeIndex >= stepsToWrite && internals.Scanning)
+  {
+    internals.Scanning = false;  // ranges known: now the pass that writes
+    internals.AfterScan = true;
+    this->CurrentTimeIndex = 0;
+  }
   if (!internals.Failed && this->CurrentTimeIndex < stepsToWrite)
   {
-    this->UpdateProgress(double(this->CurrentTimeIndex) / stepsToWrite);
+    this->UpdateProgress(double(done) / (passes * stepsToWrite));
     request->Set(vtkStreamingDemandDrivenPipeline::CONTINUE_EXECUTING(), 1);
     return 1;
   }
@@ -179,6 +407,7 @@ int vtkDynapackWriter::RequestData(
   // Last step written, or a failure: finish (or drop) the file.
   request->Remove(vtkStreamingDemandDrivenPipeline::CONTINUE_EXECUTING());
   this->CurrentTimeIndex = 0;
+  internals.Scanning = internals.AfterScan = false;
   if (!internals.Failed && internals.Encoder)  // only process 0 has one
   {
     const dynapack::Status finished = internals.Encoder->Finish();
@@ -194,9 +423,65 @@ int vtkDynapackWriter::RequestData(
     }
   }
   this->Abandon();  // releases the encoder; removes the temporary file on failure
+  internals.Ranges.clear();
   this->UpdateProgress(1.0);
   this->InvokeEvent(vtkCommand::EndEvent, nullptr);
+  if (internals.Failed && this->GetErrorCode() == vtkErrorCode::NoError)
+  {
+    this->SetErrorCode(vtkErrorCode::UnknownError);
+  }
   return internals.Failed ? 0 : 1;
+}
+
+vtkSmartPointer<vtkPolyData> vtkDynapackWriter::AsPolyData(vtkDataObject* input)
+{
+  if (vtkPolyData* polyData = vtkPolyData::SafeDownCast(input))
+  {
+    return polyData;
+  }
+  vtkSmartPointer<vtkDataSet> dataSet = vtkDataSet::SafeDownCast(input);
+  if (vtkCompositeDataSet* composite = vtkCompositeDataSet::SafeDownCast(input))
+  {
+    // Every leaf, in order, its index kept as a cell array.
+    vtkNew<vtkAppendFilter> append;
+    append->MergePointsOff();
+    auto iter = vtk::TakeSmartPointer(composite->NewIterator());
+    int block = 0;
+    for (iter->InitTraversal(); !iter->IsDoneWithTraversal(); iter->GoToNextItem(), ++block)
+    {
+      vtkDataSet* leaf = vtkDataSet::SafeDownCast(iter->GetCurrentDataObject());
+      if (!leaf || leaf->GetNumberOfPoints() == 0)
+      {
+        continue;
+      }
+      vtkSmartPointer<vtkDataSet> copy = vtk::TakeSmartPointer(leaf->NewInstance());
+      copy->ShallowCopy(leaf);
+      vtkNew<vtkIntArray> blockId;
+      blockId->SetName("BlockId");
+      blockId->SetNumberOfTuples(copy->GetNumberOfCells());
+      blockId->FillValue(block);
+      copy->GetCellData()->AddArray(blockId);
+      append->AddInputData(copy);
+    }
+    if (append->GetNumberOfInputConnections(0) == 0)
+    {
+      return vtkSmartPointer<vtkPolyData>::New();
+    }
+    append->Update();
+    dataSet = append->GetOutput();
+  }
+  if (!dataSet)
+  {
+    return nullptr;
+  }
+  if (vtkPolyData* polyData = vtkPolyData::SafeDownCast(dataSet))
+  {
+    return polyData;
+  }
+  vtkNew<vtkDataSetSurfaceFilter> surface;
+  surface->SetInputData(dataSet);
+  surface->Update();
+  return surface->GetOutput();
 }
 
 vtkSmartPointer<vtkPolyData> vtkDynapackWriter::GatherPieces(vtkPolyData* input)
@@ -235,6 +520,54 @@ vtkSmartPointer<vtkPolyData> vtkDynapackWriter::GatherPieces(vtkPolyData* input)
   return append->GetOutput();
 }
 
+void vtkDynapackWriter::ScanRanges(vtkPolyData* input)
+{
+  vtkInternals& internals = *this->Internals;
+  for (int association : { 0, 1 })
+  {
+    vtkFieldData* data = association == 0 ? static_cast<vtkFieldData*>(input->GetPointData())
+                                          : static_cast<vtkFieldData*>(input->GetCellData());
+    for (int i = 0; i < data->GetNumberOfArrays(); ++i)
+    {
+      vtkDataArray* array = data->GetArray(i);
+      if (!array || !(array->GetDataType() == VTK_FLOAT || array->GetDataType() == VTK_DOUBLE))
+      {
+        continue;
+      }
+      const auto key = std::make_pair(association, NameOf(array));
+      auto range = internals.Ranges.emplace(key, std::array<double, 2>{ VTK_DOUBLE_MAX, -VTK_DOUBLE_MAX });
+      std::array<double, 2>& r = range.first->second;
+      const vtkIdType n = array->GetNumberOfValues();
+      bool finite = true;
+      auto scan = [&](const auto* values) {
+        for (vtkIdType k = 0; k < n; ++k)
+        {
+          const double v = double(values[k]);
+          if (!std::isfinite(v))
+          {
+            finite = false;
+            continue;
+          }
+          r[0] = std::min(r[0], v);
+          r[1] = std::max(r[1], v);
+        }
+      };
+      if (array->GetDataType() == VTK_FLOAT)
+      {
+        scan(static_cast<const float*>(array->GetVoidPointer(0)));
+      }
+      else
+      {
+        scan(static_cast<const double*>(array->GetVoidPointer(0)));
+      }
+      if (!finite)
+      {
+        internals.NonFinite.insert(key);
+      }
+    }
+  }
+}
+
 void vtkDynapackWriter::WriteData()
 {
   vtkInternals& internals = *this->Internals;
@@ -264,16 +597,69 @@ bool vtkDynapackWriter::OpenFile(vtkPolyData* input)
     this->SetErrorCode(vtkErrorCode::NoFileNameError);
     return false;
   }
-
-  std::string error;
-  if (!vtkDynapackLayout::BuildConnectivity(input, &internals.FirstConnectivity, &error))
+  const vtkIdType numberOfPoints = input->GetNumberOfPoints();
+  if (numberOfPoints > vtkIdType(std::numeric_limits<uint32_t>::max()))
   {
-    vtkErrorMacro("Cannot write " << this->FileName << ": " << error);
+    vtkErrorMacro("Cannot write " << this->FileName << ": too many points for one Dynapack file: "
+                                  << numberOfPoints);
     return false;
   }
-  dynapack::Mesh mesh;
-  mesh.num_vertices = internals.FirstConnectivity.NumberOfPoints;
-  mesh.triangles = internals.FirstConnectivity.Triangles;
+  internals.FirstMesh.num_points = uint32_t(numberOfPoints);
+  internals.FirstMesh.cells = CoreCellsOf(input);
+
+  // The coded arrays: every numeric point and cell array of the first step,
+  // with the tolerance ArrayTolerances gives it.
+  internals.Specs.clear();
+  std::set<std::string> named;
+  for (int association : { 0, 1 })
+  {
+    vtkDataSetAttributes* data = association == 0
+      ? static_cast<vtkDataSetAttributes*>(input->GetPointData())
+      : static_cast<vtkDataSetAttributes*>(input->GetCellData());
+    for (int i = 0; i < data->GetNumberOfArrays(); ++i)
+    {
+      vtkDataArray* array = data->GetArray(i);
+      dynapack::ValueType type;
+      if (!array || !Storable(array) || !ValueTypeOf(array->GetDataType(), &type))
+      {
+        continue;  // strings and the like go as loose arrays
+      }
+      dynapack::AttributeSpec spec;
+      spec.name = NameOf(array);
+      spec.association = association == 0 ? dynapack::Association::kPoint : dynapack::Association::kCell;
+      spec.type = type;
+      spec.components = uint32_t(array->GetNumberOfComponents());
+      spec.role = data->IsArrayAnAttribute(i);
+      spec.app_type = uint32_t(array->GetDataType());
+      auto tolerance = internals.Tolerances.find(spec.name);
+      if (tolerance != internals.Tolerances.end())
+      {
+        spec.tolerance = tolerance->second;
+        named.insert(spec.name);
+      }
+      else if (internals.DefaultTolerance)
+      {
+        spec.tolerance = *internals.DefaultTolerance;
+      }
+      const auto key = std::make_pair(association, spec.name);
+      auto range = internals.Ranges.find(key);
+      if (range != internals.Ranges.end() && range->second[0] <= range->second[1])
+      {
+        spec.range = range->second;
+      }
+      spec.has_non_finite = internals.NonFinite.count(key) > 0;
+      internals.Specs.push_back(spec);
+    }
+  }
+  for (const auto& entry : internals.Tolerances)
+  {
+    if (!named.count(entry.first))
+    {
+      vtkErrorMacro("Cannot write " << this->FileName << ": ArrayTolerances names '" << entry.first
+                                    << "', which is no numeric point or cell array of the input.");
+      return false;
+    }
+  }
 
   dynapack::EncoderOptions options;
   options.predictor = static_cast<dynapack::Predictor>(this->Predictor);
@@ -281,14 +667,14 @@ bool vtkDynapackWriter::OpenFile(vtkPolyData* input)
   options.step = this->MaxError > 0 ? 2 * this->MaxError : 0;
   options.keyframe_interval = static_cast<uint32_t>(this->KeyframeInterval);
   options.reference_window = static_cast<uint32_t>(this->ReferenceWindow);
+  options.lossless = this->Lossless != 0;
   vtkPoints* points = input->GetPoints();
-  internals.FirstIsDouble = points && points->GetDataType() == VTK_DOUBLE;
-  options.point_type =
-    internals.FirstIsDouble ? dynapack::PointType::kFloat64 : dynapack::PointType::kFloat32;
+  const bool isDouble = points && points->GetDataType() == VTK_DOUBLE;
+  options.point_type = isDouble ? dynapack::PointType::kFloat64 : dynapack::PointType::kFloat32;
   if (points && points->GetDataType() != VTK_DOUBLE && points->GetDataType() != VTK_FLOAT)
   {
     vtkWarningMacro("Points of type " << points->GetData()->GetDataTypeAsString()
-                                      << " are stored as float.");
+                                      << " are stored as double.");
   }
 
   // Atomic: the file appears under its name only once complete.
@@ -300,7 +686,8 @@ bool vtkDynapackWriter::OpenFile(vtkPolyData* input)
     return false;
   }
   internals.Sink = sink.take();
-  auto encoder = dynapack::Encoder::Open(internals.Sink.get(), mesh, options);
+  auto encoder =
+    dynapack::Encoder::Open(internals.Sink.get(), internals.FirstMesh, internals.Specs, options);
   if (!encoder.ok())
   {
     vtkErrorMacro("Cannot write " << this->FileName << ": " << encoder.status().message());
@@ -308,15 +695,6 @@ bool vtkDynapackWriter::OpenFile(vtkPolyData* input)
     return false;
   }
   internals.Encoder = encoder.take();
-  const dynapack::Status added = internals.Encoder->AddChunk(
-    vtkDynapackLayout::CellChunkTag, internals.FirstConnectivity.CellChunk);
-  if (!added.ok())
-  {
-    vtkErrorMacro("Cannot write the cells to " << this->FileName << ": " << added.message());
-    this->Abandon();
-    return false;
-  }
-  internals.Arrays = vtkDynapackLayout::ArrayEncoder();
   internals.WarnedArrays.clear();
   return true;
 }
@@ -325,47 +703,80 @@ bool vtkDynapackWriter::AppendFrame(vtkPolyData* input, double time)
 {
   vtkInternals& internals = *this->Internals;
   const int step = this->CurrentTimeIndex;
-  std::string error;
+  auto fail = [&](const std::string& why) {
+    vtkErrorMacro("Cannot write time step " << step << " (time " << time << ") to "
+                                            << this->FileName << ": " << why);
+    this->Abandon();
+    return false;
+  };
 
   if (step > 0)
   {
-    vtkDynapackLayout::Connectivity connectivity;
-    if (!vtkDynapackLayout::BuildConnectivity(input, &connectivity, &error) ||
-      connectivity != internals.FirstConnectivity)
+    const dynapack::Cells cells = CoreCellsOf(input);
+    const dynapack::Cells& first = internals.FirstMesh.cells;
+    if (input->GetNumberOfPoints() != vtkIdType(internals.FirstMesh.num_points))
     {
-      std::ostringstream why;
-      if (!error.empty())
-      {
-        why << error;
-      }
-      else if (connectivity.NumberOfPoints != internals.FirstConnectivity.NumberOfPoints)
-      {
-        why << connectivity.NumberOfPoints << " points instead of "
-            << internals.FirstConnectivity.NumberOfPoints;
-      }
-      else
-      {
-        why << "the cells differ from the first step's";
-      }
-      vtkErrorMacro("Cannot write " << this->FileName << ": the connectivity of time step "
-                                    << step << " (time " << time << ") changed: " << why.str()
-                                    << ". Dynapack needs the same points and cells in every "
-                                       "step; nothing was written.");
-      this->Abandon();
-      return false;
+      return fail("its connectivity changed: " + std::to_string(input->GetNumberOfPoints()) +
+        " points instead of " + std::to_string(internals.FirstMesh.num_points) +
+        ". Dynapack needs the same points and cells in every step; nothing was written.");
+    }
+    if (!SameCells(cells.verts, first.verts) || !SameCells(cells.lines, first.lines) ||
+      !SameCells(cells.polys, first.polys) || !SameCells(cells.strips, first.strips))
+    {
+      return fail("its connectivity changed: the cells differ from the first step's. Dynapack "
+                  "needs the same points and cells in every step; nothing was written.");
     }
   }
 
-  std::vector<std::string> skipped;
-  const std::vector<uint8_t> extra = internals.Arrays.Encode(input, &skipped);
-  for (const std::string& name : skipped)
+  // The coded arrays in their declared order, then everything else as it is.
+  dynapack::FrameAttributes attributes;
+  internals.Scratch.assign(internals.Specs.size(), {});
+  std::set<std::pair<int, std::string>> coded;
+  for (size_t i = 0; i < internals.Specs.size(); ++i)
   {
-    if (internals.WarnedArrays.insert(name).second)
+    const dynapack::AttributeSpec& spec = internals.Specs[i];
+    const bool point = spec.association == dynapack::Association::kPoint;
+    vtkFieldData* data = point ? static_cast<vtkFieldData*>(input->GetPointData())
+                               : static_cast<vtkFieldData*>(input->GetCellData());
+    vtkDataArray* array = data->GetArray(spec.name.c_str());
+    if (!array || uint32_t(array->GetDataType()) != spec.app_type ||
+      uint32_t(array->GetNumberOfComponents()) != spec.components)
     {
-      vtkWarningMacro("Array '" << name
-                                << "' is not numeric (string, bit or variant) and is not stored.");
+      return fail(std::string(point ? "point" : "cell") + " array '" + spec.name +
+        (array ? "' changed its type or components" : "' of the first step is missing") +
+        "; every step must have the first step's arrays.");
     }
+    attributes.values.push_back({ ValuesOf(array, &internals.Scratch[i]),
+      uint64_t(array->GetNumberOfTuples()) });
+    coded.insert({ int(spec.association), spec.name });
   }
+  auto loose = [&](vtkFieldData* data, dynapack::Association association) {
+    vtkDataSetAttributes* withRoles = vtkDataSetAttributes::SafeDownCast(data);
+    for (int i = 0; data && i < data->GetNumberOfArrays(); ++i)
+    {
+      vtkAbstractArray* array = data->GetAbstractArray(i);
+      const std::string name = NameOf(array);
+      if (coded.count({ int(association), name }) ||
+        (association == dynapack::Association::kField && IsReaderReport(name)))
+      {
+        continue;
+      }
+      if (!Storable(array))
+      {
+        if (internals.WarnedArrays.insert(name).second)
+        {
+          vtkWarningMacro("Array '" << name << "' of type " << array->GetDataTypeAsString()
+                                    << " cannot be stored and is not written.");
+        }
+        continue;
+      }
+      attributes.loose.push_back(
+        LooseOf(array, association, withRoles ? withRoles->IsArrayAnAttribute(i) : -1));
+    }
+  };
+  loose(input->GetPointData(), dynapack::Association::kPoint);
+  loose(input->GetCellData(), dynapack::Association::kCell);
+  loose(input->GetFieldData(), dynapack::Association::kField);
 
   dynapack::Status pushed;
   vtkPoints* points = input->GetPoints();
@@ -373,17 +784,17 @@ bool vtkDynapackWriter::AppendFrame(vtkPolyData* input, double time)
   if (count == 0 || !points)
   {
     static const double none = 0;
-    pushed = internals.Encoder->PushFrame(&none, time, extra);
+    pushed = internals.Encoder->PushFrame(&none, time, attributes);
   }
   else if (points->GetDataType() == VTK_FLOAT)
   {
     pushed = internals.Encoder->PushFrame(
-      static_cast<const float*>(points->GetData()->GetVoidPointer(0)), time, extra);
+      static_cast<const float*>(points->GetData()->GetVoidPointer(0)), time, attributes);
   }
   else if (points->GetDataType() == VTK_DOUBLE)
   {
     pushed = internals.Encoder->PushFrame(
-      static_cast<const double*>(points->GetData()->GetVoidPointer(0)), time, extra);
+      static_cast<const double*>(points->GetData()->GetVoidPointer(0)), time, attributes);
   }
   else
   {
@@ -392,14 +803,11 @@ bool vtkDynapackWriter::AppendFrame(vtkPolyData* input, double time)
     {
       points->GetPoint(i, &internals.Coordinates[3 * size_t(i)]);
     }
-    pushed = internals.Encoder->PushFrame(internals.Coordinates.data(), time, extra);
+    pushed = internals.Encoder->PushFrame(internals.Coordinates.data(), time, attributes);
   }
   if (!pushed.ok())
   {
-    vtkErrorMacro("Cannot write time step " << step << " (time " << time << ") to "
-                                            << this->FileName << ": " << pushed.message());
-    this->Abandon();
-    return false;
+    return fail(pushed.message());
   }
   return true;
 }
@@ -419,6 +827,8 @@ void vtkDynapackWriter::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "Predictor: " << this->Predictor << "\n";
   os << indent << "QuantizationBits: " << this->QuantizationBits << "\n";
   os << indent << "MaxError: " << this->MaxError << "\n";
+  os << indent << "Lossless: " << this->Lossless << "\n";
+  os << indent << "ArrayTolerances: " << this->ArrayTolerances << "\n";
   os << indent << "KeyframeInterval: " << this->KeyframeInterval << "\n";
   os << indent << "ReferenceWindow: " << this->ReferenceWindow << "\n";
   os << indent << "WriteAllTimeSteps: " << this->WriteAllTimeSteps << "\n";

@@ -1,6 +1,6 @@
 /**
  * @class vtkDynapackWriter
- * @brief Writes every time step of a vtkPolyData into one Dynapack file.
+ * @brief Writes every time step of a data set into one Dynapack file.
  *
  * With WriteAllTimeSteps (the default) one Write() runs the upstream pipeline
  * once per input time step and streams each step into the file, holding no
@@ -9,9 +9,22 @@
  * The points are quantized: MaxError, when > 0, bounds the error on every
  * coordinate; otherwise QuantizationBits applies to the first frame's
  * bounding box (a streaming writer cannot see later frames) and the step then
- * stays fixed for the file. Everything else is kept exactly: the original
- * cells (polygons of any size, vertices, lines, strips), point, cell and
- * field data arrays of every step, the points' float or double type.
+ * stays fixed for the file. With Lossless they are kept bit-exact instead.
+ * The original cells (polygons of any size, vertices, lines, strips) are kept
+ * exactly. Point and cell data arrays are coded step by step like the
+ * positions: losslessly by default (bit-exact, NaN and infinities too), or
+ * within the tolerance ArrayTolerances gives them ("NAME=ABS",
+ * "NAME=rel:REL" relative to the array's range over all steps, "*" for every
+ * array not named; entries separated by ';'); integer arrays are always
+ * lossless. A relative tolerance makes the writer run over the steps once
+ * first for the ranges. Field data, string arrays and arrays that only later
+ * steps have are stored as they are.
+ *
+ * Input that is not a vtkPolyData (an unstructured grid, a multiblock such
+ * as an Exodus or OpenFOAM reader gives) is made into one: the blocks are
+ * appended, with their block index kept as the cell array "BlockId", and the
+ * outer surface is taken as vtkDataSetSurfaceFilter does, with the point and
+ * cell data of the surface carried over.
  *
  * Connectivity that changes between steps is refused with an error naming the
  * step; the file is written beside its final name and only replaces it once
@@ -29,6 +42,9 @@
 #include "vtkSmartPointer.h"  // for vtkSmartPointer
 #include "vtkWriter.h"
 
+#include <string>  // for ArrayTolerances
+
+class vtkDataObject;
 class vtkPolyData;
 
 class DYNAPACKIOWRITER_EXPORT vtkDynapackWriter : public vtkWriter
@@ -88,6 +104,22 @@ public:
   ///@}
 
   ///@{
+  /// Positions bit-exact (default off: quantized). Arrays keep their own
+  /// setting (lossless unless ArrayTolerances says otherwise).
+  vtkSetMacro(Lossless, vtkTypeBool);
+  vtkGetMacro(Lossless, vtkTypeBool);
+  vtkBooleanMacro(Lossless, vtkTypeBool);
+  ///@}
+
+  ///@{
+  /// Per-array tolerances, "NAME=ABS;NAME2=rel:REL;*=rel:REL" (default
+  /// empty: every array lossless). A name that is no point or cell array of
+  /// the input, or a malformed entry, is an error naming it.
+  vtkSetStdStringFromCharMacro(ArrayTolerances);
+  vtkGetCharFromStdStringMacro(ArrayTolerances);
+  ///@}
+
+  ///@{
   /// Write every input time step into the file (default on).
   vtkSetMacro(WriteAllTimeSteps, vtkTypeBool);
   vtkGetMacro(WriteAllTimeSteps, vtkTypeBool);
@@ -123,6 +155,10 @@ private:
   // The whole data set on process 0 (the input itself when serial), nullptr
   // elsewhere.
   vtkSmartPointer<vtkPolyData> GatherPieces(vtkPolyData* input);
+  // The input as a polydata: itself, or its blocks appended and surfaced.
+  vtkSmartPointer<vtkPolyData> AsPolyData(vtkDataObject* input);
+  // First pass: the ranges of the arrays a tolerance applies to.
+  void ScanRanges(vtkPolyData* input);
   bool OpenFile(vtkPolyData* input);
   bool AppendFrame(vtkPolyData* input, double time);
   // Drops the file being written; the temporary file goes with it.
@@ -134,6 +170,8 @@ private:
   double MaxError = 0;
   int KeyframeInterval = 0;
   int ReferenceWindow = 1;
+  vtkTypeBool Lossless = 0;
+  std::string ArrayTolerances;
   vtkTypeBool WriteAllTimeSteps = 1;
   int NumberOfTimeSteps = 0;
   int CurrentTimeIndex = 0;

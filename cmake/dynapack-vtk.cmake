@@ -12,7 +12,7 @@
 # VTK modules behind the tools' frame files (vtp, vtu, ply, stl, legacy vtk,
 # pvd), the Dynapack modules and their tests and examples.
 set(_dynapack_vtk_components
-  CommonCore CommonDataModel CommonExecutionModel FiltersCore IOCore IOGeometry IOLegacy
+  CommonCore CommonDataModel CommonExecutionModel FiltersCore FiltersGeometry IOCore IOGeometry IOLegacy
   IOPLY IOXML IOXMLParser ParallelCore)
 
 set(_dynapack_paraview_hint "/usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/paraview-5.11")

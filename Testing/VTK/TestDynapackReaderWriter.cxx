@@ -279,7 +279,20 @@ void CheckArrays(vtkFieldData* expected, vtkFieldData* actual, const std::string
     vtkDataArray* want = expected->GetArray(i);
     if (!want)
     {
-      continue;  // a string array: not stored (the writer warns)
+      // A string array: kept as it is.
+      auto* wantStrings = vtkStringArray::SafeDownCast(expected->GetAbstractArray(i));
+      auto* gotStrings = vtkStringArray::SafeDownCast(
+        actual->GetAbstractArray(expected->GetAbstractArray(i)->GetName()));
+      CHECK(wantStrings && gotStrings &&
+          gotStrings->GetNumberOfValues() == wantStrings->GetNumberOfValues(),
+        where << ": string array " << expected->GetAbstractArray(i)->GetName() << " lost");
+      for (vtkIdType k = 0; gotStrings && wantStrings && k < wantStrings->GetNumberOfValues() &&
+           k < gotStrings->GetNumberOfValues();
+           ++k)
+      {
+        CHECK(gotStrings->GetValue(k) == wantStrings->GetValue(k), where << ": string " << k);
+      }
+      continue;
     }
     vtkDataArray* got = actual->GetArray(want->GetName());
     CHECK(got, where << ": array " << want->GetName() << " missing");
@@ -349,8 +362,7 @@ void RoundTrip(const std::string& path, bool doublePoints, double maxError, int 
       std::is_sorted(progress.begin(), progress.end()),
     label << ": " << progress.size() << " progress events");
   CHECK(writer->GetNumberOfTimeSteps() == NumberOfSteps, label);
-  CHECK(writerLog.Warnings.find("Comment") != std::string::npos,
-    label << ": no warning about the string array: " << writerLog.Warnings);
+  CHECK(writerLog.Warnings.empty(), label << ": warnings: " << writerLog.Warnings);
 
   vtkNew<vtkDynapackReader> reader;
   MessageLog readerLog(reader);
