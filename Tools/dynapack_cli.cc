@@ -9,6 +9,8 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <map>
+#include <optional>
 #include <string>
 #include <unistd.h>
 #include <vector>
@@ -23,7 +25,8 @@ namespace {
 
 const char kUsage[] =
     "usage:\n"
-    "  dynapack encode INPUT... -o OUT.dpk [--bits B | --max-error E]\n"
+    "  dynapack encode INPUT... -o OUT.dpk [--bits B | --max-error E | --lossless]\n"
+    "                  [--array-tolerance NAME=ABS|NAME=rel:REL|NAME=lossless]...\n"
     "                  [--predictor space|time|elp|replica] [--keyframe-interval K]\n"
     "                  [--reference-window W] [-q]\n"
     "      INPUT: frame files, or one directory of them (ordered by the number in\n"
@@ -31,6 +34,10 @@ const char kUsage[] =
     "      --predictor elp, --keyframe-interval 0 (only the first frame),\n"
     "      --reference-window 1 (each frame predicted from the one before; up to\n"
     "      255 lets looped motion refer to its last cycle, holding W + 1 frames).\n"
+    "      --lossless keeps the points bit-exact. Point and cell arrays of VTK\n"
+    "      inputs are kept losslessly unless --array-tolerance (repeatable; NAME *\n"
+    "      for every array not named) bounds their error; field data and string\n"
+    "      arrays are kept as they are.\n"
     "  dynapack decode IN.dpk -o OUTDIR [--format obj|vtp] [--frames A:B] [-q]\n"
     "  dynapack info IN.dpk [--json]\n"
     "  dynapack compare ORIGINAL... DECODED.dpk [--json]\n";
@@ -51,6 +58,12 @@ struct Args {
     for (const auto& [k, v] : options)
       if (k == name) return &v;
     return nullptr;
+  }
+  std::vector<std::string> GetAll(const std::string& name) const {
+    std::vector<std::string> all;
+    for (const auto& [k, v] : options)
+      if (k == name) all.push_back(v);
+    return all;
   }
   bool Has(const std::string& name) const {
     for (const auto& s : switches)
@@ -95,6 +108,12 @@ bool Parse(int argc, char** argv, const std::vector<std::string>& valued,
   return true;
 }
 
+std::string Number(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.6g", v);
+  return text;
+}
+
 bool ParseNumber(const std::string& s, double* out) {
   char* end = nullptr;
   *out = std::strtod(s.c_str(), &end);
@@ -132,8 +151,8 @@ int Encode(int argc, char** argv) {
   Args args;
   std::string error;
   if (!Parse(argc, argv, {"-o", "--output", "--bits", "--max-error", "--predictor",
-                          "--keyframe-interval", "--reference-window"},
-             {"-q", "--quiet"}, &args, &error))
+                          "--keyframe-interval", "--reference-window", "--array-tolerance"},
+             {"-q", "--quiet", "--lossless"}, &args, &error))
     return Fail(error);
   const std::string* out = args.Get("-o");
   if (!out) out = args.Get("--output");
@@ -149,6 +168,17 @@ int Encode(int argc, char** argv) {
     options.predictor = *predictor;
   }
   if (args.Get("--bits") && args.Get("--max-error")) return Fail("give --bits or --max-error, not both");
+  options.lossless = args.Has("--lossless");
+  if (options.lossless && (args.Get("--bits") || args.Get("--max-error")))
+    return Fail("--lossless keeps the points exact: give no --bits or --max-error");
+  std::map<std::string, Tolerance> tolerances;
+  for (const std::string& entry : args.GetAll("--array-tolerance")) {
+    const size_t equals = entry.rfind('=');
+    const std::optional<Tolerance> t =
+        equals == std::string::npos || equals == 0 ? std::nullopt : ParseTolerance(entry.substr(equals + 1));
+    if (!t) return Fail("--array-tolerance '" + entry + "': expected NAME=ABS, NAME=rel:REL or NAME=lossless");
+    tolerances[entry.substr(0, equals)] = *t;
+  }
   if (const std::string* b = args.Get("--bits")) {
     if (!ParseNumber(*b, &value) || value != std::floor(value) || value < 1 || value > 30)
       return Fail("--bits must be an integer from 1 to 30");
@@ -183,7 +213,52 @@ int Encode(int argc, char** argv) {
   mesh.num_vertices = first.value().num_vertices();
   mesh.triangles = first.value().triangles;
   options.point_type = first.value().is_double ? PointType::kFloat64 : PointType::kFloat32;
-  if (options.step <= 0) {
+
+  // VTK inputs: every numeric point and cell array of the first frame is
+  // coded; everything else goes as it is.
+  const bool with_arrays = first.value().cells.has_value();
+  PolyMesh poly;
+  std::vector<AttributeSpec> specs;
+  if (with_arrays) {
+    poly.num_points = mesh.num_vertices;
+    poly.cells = *first.value().cells;
+    for (const LooseArray& a : first.value().arrays) {
+      const uint64_t tuples = a.association == Association::kPoint ? poly.num_points : poly.cells.num_cells();
+      if (a.association == Association::kField || a.type == ValueType::kString || a.tuples != tuples) continue;
+      AttributeSpec spec;
+      spec.name = a.name;
+      spec.association = a.association;
+      spec.type = a.type;
+      spec.components = a.components;
+      spec.role = a.role;
+      spec.app_type = a.app_type;
+      auto named = tolerances.find(a.name);
+      if (named != tolerances.end()) spec.tolerance = named->second;
+      else if (tolerances.count("*")) spec.tolerance = tolerances["*"];
+      specs.push_back(spec);
+    }
+  }
+  for (const auto& [name, t] : tolerances) {
+    if (name == "*") continue;
+    bool found = false;
+    for (const AttributeSpec& spec : specs) found = found || spec.name == name;
+    if (!found)
+      return Fail("--array-tolerance names '" + name + "', which is no point or cell array of '" +
+                  frames[0].path + "'");
+  }
+  auto find = [](const std::vector<LooseArray>& arrays, const AttributeSpec& spec) -> const LooseArray* {
+    for (const LooseArray& a : arrays)
+      if (a.name == spec.name && a.association == spec.association) return &a;
+    return nullptr;
+  };
+
+  // The paper's B bits are over the whole sequence's box, and a tolerance
+  // needs each array's range: a first pass finds them, streaming, so memory
+  // stays that of one frame.
+  bool need_ranges = false;
+  for (const AttributeSpec& spec : specs) need_ranges = need_ranges || spec.tolerance.mode != Tolerance::Mode::kLossless;
+  const bool need_box = options.step <= 0 && !options.lossless;
+  if (need_box || need_ranges) {
     Bounds box;
     Progress scan("scan", frames.size(), quiet);
     for (size_t f = 0; f < frames.size(); ++f) {
@@ -193,21 +268,45 @@ int Encode(int argc, char** argv) {
         return Fail("'" + frames[f].path + "' has " + std::to_string(frame.value().num_vertices()) +
                     " vertices, the first frame " + std::to_string(mesh.num_vertices));
       const std::vector<double>& xyz = frame.value().xyz;
-      for (size_t i = 0; i < xyz.size(); ++i) {
+      for (size_t i = 0; need_box && i < xyz.size(); ++i) {
         const int k = int(i % 3);
         if (!std::isfinite(xyz[i]))
           return Fail("'" + frames[f].path + "' vertex " + std::to_string(i / 3 + 1) + " is not finite");
         if ((f == 0 && i < 3) || xyz[i] < box.min[k]) box.min[k] = xyz[i];
         if ((f == 0 && i < 3) || xyz[i] > box.max[k]) box.max[k] = xyz[i];
       }
+      for (AttributeSpec& spec : specs) {
+        const LooseArray* a = find(frame.value().arrays, spec);
+        if (!a || !IsFloatType(spec.type) || spec.tolerance.mode == Tolerance::Mode::kLossless) continue;
+        const size_t n = a->values.size() / ValueTypeSize(a->type);
+        for (size_t i = 0; i < n; ++i) {
+          double v;
+          if (a->type == ValueType::kFloat32) {
+            float x;
+            std::memcpy(&x, a->values.data() + 4 * i, 4);
+            v = x;
+          } else {
+            std::memcpy(&v, a->values.data() + 8 * i, 8);
+          }
+          if (!std::isfinite(v)) {
+            spec.has_non_finite = true;
+            continue;
+          }
+          if (!spec.range) spec.range = std::array<double, 2>{v, v};
+          (*spec.range)[0] = std::min((*spec.range)[0], v);
+          (*spec.range)[1] = std::max((*spec.range)[1], v);
+        }
+      }
       scan.Update(f + 1);
     }
-    options.bounds = box;
+    if (need_box) options.bounds = box;
   }
 
   Result<std::unique_ptr<FileSink>> sink = FileSink::Open(*out, /*atomic=*/true);
   if (!sink.ok()) return Fail(sink.status());
-  Result<std::unique_ptr<Encoder>> encoder = Encoder::Open(sink.value().get(), mesh, options);
+  Result<std::unique_ptr<Encoder>> encoder = with_arrays
+                                                 ? Encoder::Open(sink.value().get(), poly, specs, options)
+                                                 : Encoder::Open(sink.value().get(), mesh, options);
   if (!encoder.ok()) return Fail("'" + frames[0].path + "': " + encoder.status().message());
   Progress progress("encode", frames.size(), quiet);
   const auto start = std::chrono::steady_clock::now();
@@ -217,7 +316,24 @@ int Encode(int argc, char** argv) {
     if (frame.value().num_vertices() != mesh.num_vertices)
       return Fail("'" + frames[f].path + "' has " + std::to_string(frame.value().num_vertices()) +
                   " vertices, the first frame " + std::to_string(mesh.num_vertices));
-    Status s = encoder.value()->PushFrame(frame.value().xyz.data(), frames[f].time);
+    Status s;
+    if (with_arrays) {
+      FrameAttributes attributes;
+      std::vector<bool> coded(frame.value().arrays.size(), false);
+      for (const AttributeSpec& spec : specs) {
+        const LooseArray* a = find(frame.value().arrays, spec);
+        if (!a || a->type != spec.type || a->components != spec.components)
+          return Fail("'" + frames[f].path + "': " + AssociationName(spec.association) + " array '" + spec.name +
+                      "' of the first frame is missing or changed its type");
+        attributes.values.push_back({a->values.data(), a->tuples});
+        coded[size_t(a - frame.value().arrays.data())] = true;
+      }
+      for (size_t i = 0; i < coded.size(); ++i)
+        if (!coded[i]) attributes.loose.push_back(frame.value().arrays[i]);
+      s = encoder.value()->PushFrame(frame.value().xyz.data(), frames[f].time, attributes);
+    } else {
+      s = encoder.value()->PushFrame(frame.value().xyz.data(), frames[f].time);
+    }
     if (!s.ok()) return Fail("'" + frames[f].path + "': " + s.message());
     progress.Update(f + 1);
   }
@@ -227,11 +343,14 @@ int Encode(int argc, char** argv) {
   if (!quiet) {
     const uint64_t bytes = encoder.value()->bytes_written();
     const double bpc = 8.0 * double(bytes) / (3.0 * mesh.num_vertices * frames.size());
-    std::printf("%s: %zu frames, %u vertices, %u triangles, %s, step %.6g (max error %.6g), "
+    std::printf("%s: %zu frames, %u vertices, %u triangles, %zu arrays, %s, %s, "
                 "%" PRIu64 " bytes, %.3f bpc, %.3f bpvf, %.2fs\n",
-                out->c_str(), frames.size(), mesh.num_vertices, mesh.num_triangles(),
-                PredictorName(options.predictor), encoder.value()->step(),
-                encoder.value()->step() / 2, bytes, bpc, 3 * bpc, seconds);
+                out->c_str(), frames.size(), mesh.num_vertices, mesh.num_triangles(), specs.size(),
+                PredictorName(options.predictor),
+                options.lossless ? "lossless points"
+                                 : ("step " + Number(encoder.value()->step()) + " (max error " +
+                                    Number(encoder.value()->step() / 2) + ")").c_str(),
+                bytes, bpc, 3 * bpc, seconds);
   }
   return 0;
 }
@@ -288,10 +407,30 @@ int Decode(int argc, char** argv) {
     std::snprintf(name, sizeof name, "frame_%0*u.%s", width, f, format.c_str());
     const std::string path = (fs::path(*out) / name).string();
 #ifdef DYNAPACK_HAVE_VTK_IO
-    if (format == "vtp")
-      s = io::WriteVtp(path, xyz.data(), info.num_vertices, decoder.triangles(),
+    if (format == "vtp") {
+      // The coded arrays, then the loose ones, as VTK arrays.
+      std::vector<LooseArray> arrays;
+      for (size_t i = 0; i < decoder.attributes().size(); ++i) {
+        const AttributeSpec& spec = decoder.attributes()[i].spec;
+        LooseArray a;
+        a.name = spec.name;
+        a.association = spec.association;
+        a.type = spec.type;
+        a.components = spec.components;
+        a.role = spec.role;
+        a.app_type = spec.app_type;
+        a.tuples = spec.association == Association::kPoint ? info.num_vertices : info.num_cells;
+        a.values.resize(size_t(a.tuples) * a.components * ValueTypeSize(a.type));
+        if (!(s = decoder.DecodeAttribute(f, i, a.values.data())).ok())
+          return Fail(args.positional[0] + ": " + s.message());
+        arrays.push_back(std::move(a));
+      }
+      Result<std::vector<LooseArray>> loose = decoder.DecodeLooseArrays(f);
+      if (!loose.ok()) return Fail(args.positional[0] + ": " + loose.status().message());
+      for (LooseArray& a : loose.value()) arrays.push_back(std::move(a));
+      s = io::WriteVtp(path, xyz.data(), info.num_vertices, decoder.cells(), arrays,
                        info.point_type == PointType::kFloat64);
-    else
+    } else
 #endif
       s = io::WriteObj(path, xyz.data(), info.num_vertices, decoder.triangles());
     if (!s.ok()) return Fail(s);
@@ -323,24 +462,44 @@ int Info(int argc, char** argv) {
   if (args.positional.size() != 1) return Fail("info needs one IN.dpk");
   Result<std::unique_ptr<Decoder>> opened = Decoder::OpenFile(args.positional[0]);
   if (!opened.ok()) return Fail(opened.status());
-  const FileInfo& i = opened.value()->info();
-  const std::vector<double>& times = opened.value()->times();
+  Decoder& decoder = *opened.value();
+  const FileInfo& i = decoder.info();
+  const std::vector<double>& times = decoder.times();
   const double bpc = i.BitsPerCoordinate();
+  const std::vector<AttributeInfo>& attributes = decoder.attributes();
+  Result<std::vector<uint64_t>> shares = decoder.MeasureAttributeBytes();
+  if (!shares.ok()) return Fail(args.positional[0] + ": " + shares.status().message());
+  auto share = [&](size_t k) { return i.file_bytes ? 100.0 * double(shares.value()[k]) / double(i.file_bytes) : 0.0; };
   if (args.Has("--json")) {
+    std::string arrays = "[";
+    for (size_t k = 0; k < attributes.size(); ++k) {
+      const AttributeInfo& a = attributes[k];
+      char line[512];
+      std::snprintf(line, sizeof line,
+                    "%s{\"name\": %s, \"association\": \"%s\", \"type\": \"%s\", \"components\": %u, "
+                    "\"tolerance\": \"%s\", \"max_error\": %.17g, \"bytes\": %" PRIu64 ", \"percent\": %.3f}",
+                    k ? ", " : "", JsonString(a.spec.name).c_str(), AssociationName(a.spec.association),
+                    ValueTypeName(a.spec.type), a.spec.components, ToleranceText(a.spec.tolerance).c_str(),
+                    a.max_error, shares.value()[k], share(k));
+      arrays += line;
+    }
+    arrays += "]";
     std::printf("{\"file\": %s, \"version\": \"%u.%u\", \"frames\": %u, \"vertices\": %u, "
                 "\"triangles\": %u, \"components\": %u, \"predictor\": \"%s\", \"bits\": %d, "
                 "\"step\": %.17g, \"max_error\": %.17g, \"keyframe_interval\": %u, "
                 "\"reference_window\": %u, "
                 "\"point_type\": \"%s\", \"file_bytes\": %" PRIu64 ", \"connectivity_bytes\": %" PRIu64
                 ", \"complete\": %s, \"first_time\": %.17g, \"last_time\": %.17g, "
-                "\"bpc\": %.6f, \"bpvf\": %.6f}\n",
+                "\"bpc\": %.6f, \"bpvf\": %.6f, \"lossless\": %s, \"cells\": %" PRIu64
+                ", \"arrays\": %s, \"loose_array_bytes\": %" PRIu64 "}\n",
                 JsonString(args.positional[0]).c_str(), i.version_major, i.version_minor,
                 i.num_frames, i.num_vertices, i.num_triangles, i.num_components,
                 PredictorName(i.predictor), i.bits, i.step, i.max_error, i.keyframe_interval,
                 i.reference_window,
                 i.point_type == PointType::kFloat64 ? "float64" : "float32", i.file_bytes,
                 i.connectivity_bytes, i.complete ? "true" : "false",
-                times.empty() ? 0.0 : times.front(), times.empty() ? 0.0 : times.back(), bpc, 3 * bpc);
+                times.empty() ? 0.0 : times.front(), times.empty() ? 0.0 : times.back(), bpc, 3 * bpc,
+                i.lossless ? "true" : "false", i.num_cells, arrays.c_str(), shares.value().back());
     return 0;
   }
   std::printf("file:               %s\n", args.positional[0].c_str());
@@ -352,9 +511,11 @@ int Info(int argc, char** argv) {
   std::printf("triangles:          %u\n", i.num_triangles);
   std::printf("components:         %u\n", i.num_components);
   std::printf("predictor:          %s\n", PredictorName(i.predictor));
-  if (i.bits) std::printf("quantization:       %d bits, step %.6g\n", i.bits, i.step);
+  if (i.lossless) std::printf("quantization:       none: points bit-exact\n");
+  else if (i.bits) std::printf("quantization:       %d bits, step %.6g\n", i.bits, i.step);
   else std::printf("quantization:       step %.6g\n", i.step);
   std::printf("error bound:        %.6g per coordinate\n", i.max_error);
+  std::printf("cells:              %" PRIu64 "\n", i.num_cells);
   std::printf("keyframe interval:  %u%s\n", i.keyframe_interval, i.keyframe_interval ? "" : " (first frame only)");
   std::printf("reference window:   %u%s\n", i.reference_window,
               i.reference_window > 1 ? " frames back" : " (the frame before)");
@@ -362,6 +523,20 @@ int Info(int argc, char** argv) {
   std::printf("file bytes:         %" PRIu64 " (connectivity %" PRIu64 ")\n", i.file_bytes, i.connectivity_bytes);
   std::printf("bpc:                %.4f\n", bpc);
   std::printf("bpvf:               %.4f\n", 3 * bpc);
+  if (!attributes.empty()) {
+    std::printf("arrays:             %zu coded\n", attributes.size());
+    std::printf("  %-24s %-6s %-8s %5s  %-14s %-12s %12s %7s\n", "name", "assoc", "type", "comps",
+                "tolerance", "max error", "bytes", "share");
+    for (size_t k = 0; k < attributes.size(); ++k) {
+      const AttributeInfo& a = attributes[k];
+      std::printf("  %-24s %-6s %-8s %5u  %-14s %-12.6g %12" PRIu64 " %6.2f%%\n", a.spec.name.c_str(),
+                  AssociationName(a.spec.association), ValueTypeName(a.spec.type), a.spec.components,
+                  ToleranceText(a.spec.tolerance).c_str(), a.max_error, shares.value()[k], share(k));
+    }
+  }
+  if (shares.value().back())
+    std::printf("loose arrays:       %" PRIu64 " bytes (%.2f%%): field data, strings, kept as they are\n",
+                shares.value().back(), share(attributes.size()));
   return 0;
 }
 

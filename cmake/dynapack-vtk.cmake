@@ -45,7 +45,7 @@ endif()
 
 set(DYNAPACK_VTK_IO_SOURCES "${PROJECT_SOURCE_DIR}/Tools/io/vtk_frames.cc")
 set(DYNAPACK_VTK_IO_LIBRARIES
-  VTK::CommonCore VTK::CommonDataModel VTK::IOGeometry VTK::IOLegacy VTK::IOPLY VTK::IOXML
+  VTK::CommonCore VTK::CommonDataModel VTK::FiltersGeometry VTK::IOGeometry VTK::IOLegacy VTK::IOPLY VTK::IOXML
   VTK::IOXMLParser)
 unset(_dynapack_vtk_components)
 unset(_dynapack_paraview_hint)

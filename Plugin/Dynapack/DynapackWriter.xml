@@ -5,16 +5,22 @@
                  label="Dynapack Writer"
                  supports_parallel="1">
       <Documentation short_help="Writes every time step into one Dynapack (.dpk) file.">
-        Writes a polydata with fixed connectivity, every time step, into one
+        Writes a data set with fixed connectivity, every time step, into one
         compressed Dynapack file. Points are quantized (QuantizationBits over
-        the first step's bounding box, or MaxError); cells and data arrays
-        are kept exactly.
+        the first step's bounding box, or MaxError) unless Lossless is on;
+        cells are kept exactly; point and cell arrays are coded losslessly,
+        or within ArrayTolerances; field data and string arrays are kept as
+        they are. Input that is not polydata (unstructured grids, multiblock
+        data from Exodus, OpenFOAM or LS-DYNA readers) is written as its
+        outer surface, the blocks appended with their index in the cell
+        array BlockId.
       </Documentation>
       <InputProperty name="Input" command="SetInputConnection" panel_visibility="never">
         <DataTypeDomain name="input_type">
-          <DataType value="vtkPolyData"/>
+          <DataType value="vtkDataSet"/>
+          <DataType value="vtkCompositeDataSet"/>
         </DataTypeDomain>
-        <Documentation>The polydata to write.</Documentation>
+        <Documentation>The data to write.</Documentation>
       </InputProperty>
       <StringVectorProperty name="FileName"
                             command="SetFileName"
@@ -59,6 +65,28 @@
           it wins over QuantizationBits.
         </Documentation>
       </DoubleVectorProperty>
+      <IntVectorProperty name="Lossless"
+                         command="SetLossless"
+                         number_of_elements="1"
+                         default_values="0">
+        <BooleanDomain name="bool"/>
+        <Documentation>
+          Keep the points bit-exact (float or double as given) instead of
+          quantizing them. Arrays keep their own setting (ArrayTolerances).
+        </Documentation>
+      </IntVectorProperty>
+      <StringVectorProperty name="ArrayTolerances"
+                            command="SetArrayTolerances"
+                            number_of_elements="1"
+                            default_values="">
+        <Documentation>
+          Per-array tolerances: "NAME=ABS;NAME2=rel:REL;*=rel:REL". ABS bounds
+          every value's error in data units; rel:REL bounds it by REL times
+          the array's range over all steps; * applies to every array not
+          named. Empty (the default): every array lossless. Integer arrays
+          are always lossless.
+        </Documentation>
+      </StringVectorProperty>
       <IntVectorProperty name="KeyframeInterval"
                          command="SetKeyframeInterval"
                          number_of_elements="1"

@@ -17,6 +17,8 @@
 #include "vtkInformation.h"
 #include "vtkInformationVector.h"
 #include "vtkIntArray.h"
+#include "vtkMultiBlockDataSet.h"
+#include "vtkUnstructuredGrid.h"
 #include "vtkNew.h"
 #include "vtkObjectFactory.h"
 #include "vtkPointData.h"
@@ -212,7 +214,7 @@ protected:
     version->SetName("SheetVersion");
     version->InsertNextValue(7);
     output->GetFieldData()->AddArray(version);
-    vtkNew<vtkStringArray> comment;  // not numeric: the writer warns and skips it
+    vtkNew<vtkStringArray> comment;  // kept as it is
     comment->SetName("Comment");
     comment->InsertNextValue("waving");
     output->GetFieldData()->AddArray(comment);
@@ -586,6 +588,186 @@ void SingleFrame(const std::string& path)
       std::fabs(got[2] - want[2]) <= reader->GetMaxError() + 1e-5,
     "the re-opened file gave old points");
 }
+// Reads every step of `path` and calls check(step, got, want) with the
+// source's step beside it.
+template <typename Check>
+void ForEachStep(const std::string& path, vtkDynapackReader* reader, Check check)
+{
+  reader->SetFileName(path.c_str());
+  reader->UpdateInformation();
+  vtkNew<WavingSheetSource> expected;
+  for (int s = 0; s < NumberOfSteps; ++s)
+  {
+    reader->UpdateTimeStep(StepTime(s));
+    expected->UpdateTimeStep(StepTime(s));
+    check(s, reader->GetOutput(), expected->GetOutput());
+  }
+}
+
+double WorstError(vtkDataArray* a, vtkDataArray* b)
+{
+  double worst = 0;
+  for (vtkIdType i = 0; i < a->GetNumberOfValues() && i < b->GetNumberOfValues(); ++i)
+  {
+    worst = std::max(worst,
+      std::fabs(a->GetComponent(i / a->GetNumberOfComponents(), int(i % a->GetNumberOfComponents())) -
+        b->GetComponent(i / b->GetNumberOfComponents(), int(i % b->GetNumberOfComponents()))));
+  }
+  return worst;
+}
+
+double RangeOverSteps(const char* name, bool cell)
+{
+  double lo = VTK_DOUBLE_MAX, hi = -VTK_DOUBLE_MAX;
+  vtkNew<WavingSheetSource> source;
+  for (int s = 0; s < NumberOfSteps; ++s)
+  {
+    source->UpdateTimeStep(StepTime(s));
+    vtkDataArray* a = cell ? source->GetOutput()->GetCellData()->GetArray(name)
+                           : source->GetOutput()->GetPointData()->GetArray(name);
+    for (int k = 0; k < a->GetNumberOfComponents(); ++k)
+    {
+      double r[2];
+      a->GetRange(r, k);
+      lo = std::min(lo, r[0]);
+      hi = std::max(hi, r[1]);
+    }
+  }
+  return hi - lo;
+}
+
+// Lossless points, per-array tolerances (absolute, relative and "*"),
+// integer arrays exact, the tolerances honoured value by value; a point
+// array deselected in the reader is not in its output.
+void Tolerances(const std::string& directory)
+{
+  const std::string path = directory + "/tolerances.dpk";
+  vtkNew<WavingSheetSource> source;
+  vtkNew<vtkDynapackWriter> writer;
+  MessageLog log(writer);
+  writer->SetInputConnection(source->GetOutputPort());
+  writer->SetFileName(path.c_str());
+  writer->LosslessOn();
+  writer->SetArrayTolerances("Temperature=0.05; *=rel:1e-3");
+  CHECK(writer->Write() == 1, "tolerances: " << log.Errors);
+  const double velocityBound = 1e-3 * RangeOverSteps("Velocity", false);
+  const double pressureBound = 1e-3 * RangeOverSteps("Pressure", true);
+
+  vtkNew<vtkDynapackReader> reader;
+  ForEachStep(path, reader, [&](int s, vtkPolyData* got, vtkPolyData* want) {
+    const std::string where = "tolerances, step " + std::to_string(s);
+    vtkDataArray* gotPoints = got->GetPoints()->GetData();
+    vtkDataArray* wantPoints = want->GetPoints()->GetData();
+    CHECK(gotPoints->GetDataType() == wantPoints->GetDataType() &&
+        std::memcmp(gotPoints->GetVoidPointer(0), wantPoints->GetVoidPointer(0),
+          size_t(wantPoints->GetNumberOfValues()) * 4) == 0,
+      where << ": lossless points differ");
+    CHECK(reader->GetMaxError() == 0, where << ": a lossless file reports a bound");
+    auto point = [&](vtkPolyData* d, const char* name) { return d->GetPointData()->GetArray(name); };
+    auto cell = [&](vtkPolyData* d, const char* name) { return d->GetCellData()->GetArray(name); };
+    CHECK(WorstError(point(got, "Temperature"), point(want, "Temperature")) <= 0.05,
+      where << ": Temperature");
+    CHECK(WorstError(point(got, "Velocity"), point(want, "Velocity")) <= velocityBound,
+      where << ": Velocity");
+    CHECK(WorstError(cell(got, "Pressure"), cell(want, "Pressure")) <= pressureBound,
+      where << ": Pressure");
+    CHECK(WorstError(point(got, "Label"), point(want, "Label")) == 0, where << ": Label not exact");
+    CHECK(WorstError(cell(got, "CellIds"), cell(want, "CellIds")) == 0, where << ": CellIds not exact");
+    CHECK(got->GetPointData()->GetScalars() &&
+        std::string(got->GetPointData()->GetScalars()->GetName()) == "Temperature",
+      where << ": active scalars");
+  });
+  // The quantized file is smaller than the lossless default.
+  vtkNew<vtkDynapackWriter> exact;
+  exact->SetInputConnection(source->GetOutputPort());
+  const std::string exactPath = directory + "/exact.dpk";
+  exact->SetFileName(exactPath.c_str());
+  exact->LosslessOn();
+  CHECK(exact->Write() == 1, "lossless write");
+  CHECK(writer->GetFileSize() < exact->GetFileSize(),
+    "tolerances give " << writer->GetFileSize() << " bytes, lossless " << exact->GetFileSize());
+
+  // Selection: Velocity and Pressure off; the rest still there.
+  CHECK(reader->GetNumberOfPointArrays() == 3 && reader->GetNumberOfCellArrays() == 2,
+    "selection lists " << reader->GetNumberOfPointArrays() << " point and "
+                       << reader->GetNumberOfCellArrays() << " cell arrays");
+  reader->SetPointArrayStatus("Velocity", 0);
+  reader->SetCellArrayStatus("Pressure", 0);
+  reader->UpdateTimeStep(StepTime(3));
+  vtkPolyData* selected = reader->GetOutput();
+  CHECK(!selected->GetPointData()->GetArray("Velocity") && !selected->GetCellData()->GetArray("Pressure"),
+    "deselected arrays were read");
+  CHECK(selected->GetPointData()->GetArray("Temperature") && selected->GetCellData()->GetArray("CellIds"),
+    "selected arrays missing");
+  reader->SetPointArrayStatus("Velocity", 1);
+  reader->UpdateTimeStep(StepTime(4));
+  vtkNew<WavingSheetSource> step4;
+  step4->UpdateTimeStep(StepTime(4));
+  CHECK(reader->GetOutput()->GetPointData()->GetArray("Velocity") &&
+      WorstError(reader->GetOutput()->GetPointData()->GetArray("Velocity"),
+        step4->GetOutput()->GetPointData()->GetArray("Velocity")) <= velocityBound,
+    "a re-selected array came back wrong");
+
+  // Bad tolerance strings fail with a message naming them, and write nothing.
+  for (const char* bad : { "Temperature=abc", "Nope=0.1", "=0.1", "Temperature" })
+  {
+    const std::string badPath = directory + "/bad.dpk";
+    vtkNew<vtkDynapackWriter> refused;
+    MessageLog refusedLog(refused);
+    refused->SetInputConnection(source->GetOutputPort());
+    refused->SetFileName(badPath.c_str());
+    refused->SetArrayTolerances(bad);
+    CHECK(refused->Write() == 0, "'" << bad << "' was accepted");
+    const std::string named = std::string(bad) == "Nope=0.1" ? "Nope" : bad;
+    CHECK(refusedLog.Errors.find(named) != std::string::npos,
+      "'" << bad << "': the error does not name it: " << refusedLog.Errors);
+    CHECK(!vtksys::SystemTools::FileExists(badPath), "'" << bad << "' left a file");
+  }
+}
+
+// A multiblock of unstructured grids (as simulation readers give) is written
+// as its outer surface, the block index kept as the cell array BlockId and
+// the point fields carried over.
+void CompositeInput(const std::string& directory)
+{
+  vtkNew<vtkMultiBlockDataSet> blocks;
+  for (int b = 0; b < 2; ++b)
+  {
+    vtkNew<vtkUnstructuredGrid> grid;
+    vtkNew<vtkPoints> points;
+    vtkNew<vtkFloatArray> heat;
+    heat->SetName("heat");
+    for (int k = 0; k < 2; ++k)
+      for (int j = 0; j < 2; ++j)
+        for (int i = 0; i < 2; ++i)
+        {
+          points->InsertNextPoint(i + 2.0 * b, j, k);
+          heat->InsertNextValue(float(i + 10 * b));
+        }
+    grid->SetPoints(points);
+    const vtkIdType hexahedron[8] = { 0, 1, 3, 2, 4, 5, 7, 6 };
+    grid->InsertNextCell(VTK_HEXAHEDRON, 8, hexahedron);
+    grid->GetPointData()->SetScalars(heat);
+    blocks->SetBlock(b, grid);
+  }
+  const std::string path = directory + "/blocks.dpk";
+  vtkNew<vtkDynapackWriter> writer;
+  MessageLog log(writer);
+  writer->SetInputData(blocks);
+  writer->SetFileName(path.c_str());
+  CHECK(writer->Write() == 1, "multiblock: " << log.Errors);
+  vtkNew<vtkDynapackReader> reader;
+  reader->SetFileName(path.c_str());
+  reader->Update();
+  vtkPolyData* surface = reader->GetOutput();
+  CHECK(surface->GetNumberOfPoints() == 16 && surface->GetNumberOfCells() == 12,
+    "multiblock: " << surface->GetNumberOfPoints() << " points, " << surface->GetNumberOfCells()
+                   << " cells");
+  vtkDataArray* block = surface->GetCellData()->GetArray("BlockId");
+  CHECK(block && block->GetRange()[0] == 0 && block->GetRange()[1] == 1, "multiblock: BlockId");
+  vtkDataArray* heat = surface->GetPointData()->GetArray("heat");
+  CHECK(heat && heat->GetRange()[1] == 11, "multiblock: point field lost");
+}
 } // namespace
 
 int main(int argc, char* argv[])
@@ -602,6 +784,8 @@ int main(int argc, char* argv[])
   RoundTrip(directory + "/float-bound.dpk", false, 2e-3, 12);
   RoundTrip(directory + "/late-arrays.dpk", false, 0, 12, /*arraysFromSecondStep=*/true);
   SingleFrame(directory + "/single.dpk");
+  Tolerances(directory);
+  CompositeInput(directory);
   const std::string changing = directory + "/changing";
   vtksys::SystemTools::MakeDirectory(changing);
   ChangedConnectivity(changing);

@@ -13,6 +13,11 @@ add_executable(dynapack-bench
   vtk_xml_codec.cc  # empty unless DYNAPACK_HAVE_VTK_IO
 )
 target_link_libraries(dynapack-bench PRIVATE dynapack_io)
+
+# dynapack-fields-bench: point and cell fields (docs/BENCH.md).
+add_executable(dynapack-fields-bench fields_bench.cc field_cases.cc byte_compressors.cc)
+target_link_libraries(dynapack-fields-bench PRIVATE dynapack_io)
+target_compile_options(dynapack-fields-bench PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra>)
 target_compile_options(dynapack-bench PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra>)
 
 # Adds a peer's source and macro when its imported target exists.
@@ -20,6 +25,9 @@ function(dynapack_bench_peer macro target)
   target_sources(dynapack-bench PRIVATE ${ARGN})
   target_compile_definitions(dynapack-bench PRIVATE ${macro}=1)
   target_link_libraries(dynapack-bench PRIVATE ${target})
+  # The fields bench calls fpzip, zfp, xz and zstd directly.
+  target_compile_definitions(dynapack-fields-bench PRIVATE ${macro}=1)
+  target_link_libraries(dynapack-fields-bench PRIVATE ${target})
 endfunction()
 
 set(_found)
@@ -50,6 +58,8 @@ find_package(LibLZMA QUIET)
 if(LibLZMA_FOUND)
   target_compile_definitions(dynapack-bench PRIVATE DYNAPACK_BENCH_HAVE_LZMA=1)
   target_link_libraries(dynapack-bench PRIVATE LibLZMA::LibLZMA)
+  target_compile_definitions(dynapack-fields-bench PRIVATE DYNAPACK_BENCH_HAVE_LZMA=1)
+  target_link_libraries(dynapack-fields-bench PRIVATE LibLZMA::LibLZMA)
   list(APPEND _found xz)
 else()
   list(APPEND _missing "xz (liblzma-dev)")

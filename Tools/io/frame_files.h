@@ -6,6 +6,7 @@
 
 #include <dynapack/dynapack.h>
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,10 @@ struct MeshFrame {
   std::vector<double> xyz;          // 3 per vertex
   std::vector<uint32_t> triangles;  // 3 per triangle (when asked for)
   bool is_double = false;           // the file stored doubles
+  // VTK inputs (when asked for triangles): every cell as the file has it,
+  // and every point, cell and field array, values in the machine's order.
+  std::optional<Cells> cells;
+  std::vector<LooseArray> arrays;
   uint32_t num_vertices() const { return uint32_t(xyz.size() / 3); }
 };
 
@@ -31,8 +36,9 @@ struct MeshFrame {
 // their position in the list as time.
 Result<std::vector<FrameSource>> ListFrames(const std::vector<std::string>& inputs);
 
-// Reads one frame file, choosing the reader by extension. Triangles are read
-// only when want_triangles (the first frame); polygons are fanned.
+// Reads one frame file, choosing the reader by extension. Triangles (and
+// cells) are read only when want_triangles (the first frame); polygons are
+// fanned. Arrays are read from VTK files only.
 Result<MeshFrame> ReadFrame(const std::string& path, bool want_triangles);
 
 // Whole animation in memory (tests and benchmarks only; the CLI streams).
@@ -65,6 +71,12 @@ Result<MeshFrame> ReadVtkFrame(const std::string& path, bool want_triangles);
 Result<std::vector<FrameSource>> ListPvdFrames(const std::string& pvd_path);
 Status WriteVtp(const std::string& path, const double* xyz, uint32_t num_vertices,
                 const std::vector<uint32_t>& triangles, bool as_double);
+// A frame with its cells and arrays (LooseArray carries each array's
+// association, role and VTK type).
+enum class VtpCompressor { kZlib, kLzma };
+Status WriteVtp(const std::string& path, const double* xyz, uint32_t num_vertices,
+                const Cells& cells, const std::vector<LooseArray>& arrays, bool as_double,
+                VtpCompressor compressor = VtpCompressor::kZlib);
 #endif
 
 }  // namespace dynapack::io
