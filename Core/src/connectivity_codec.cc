@@ -1,6 +1,7 @@
 #include "connectivity_codec.h"
 
 #include <algorithm>
+#include <array>
 
 #include "bytes.h"
 #include "corner_table.h"
@@ -20,7 +21,14 @@ struct ConnectivityModels {
   AdaptiveModel<2> dummy;
   AdaptiveModel<3> rotation;
   AdaptiveModel<2> next_vertex;  // input-order layout: the vertex is the next number
+  // Adjacent-faces layout: the rank of a triangle among the faces around
+  // the ones before it (by whether the last one escaped), in two levels of
+  // 15 ranks, then the escape.
+  AdaptiveModel<16> face_rank[2], face_rank_more;
 };
+constexpr int kRanksPerLevel = 15;
+constexpr int kFaceEscape = 2 * kRanksPerLevel;  // also the most candidates
+constexpr int kFacesLookedBack = 4;
 
 constexpr uint32_t kUnnumbered = 0xfffffffeu;  // not kDummyVertex
 
@@ -47,6 +55,57 @@ void RankCorners(const std::vector<uint32_t>& numbering, const uint32_t corner[3
   std::sort(ranked, ranked + 3, [&](int x, int y) { return key(x) < key(y); });
 }
 
+// Real walk faces around each walk vertex, in walk order (compressed rows).
+struct FaceIncidence {
+  std::vector<uint32_t> start, faces;
+  FaceIncidence(const Walk& walk, const std::vector<bool>& real) : start(walk.num_vertices + 1, 0) {
+    for (size_t j = 0; j < walk.faces.size(); ++j)
+      if (real[j])
+        for (uint32_t v : {walk.faces[j].tip, walk.faces[j].b, walk.faces[j].a}) ++start[v + 1];
+    for (size_t v = 0; v < walk.num_vertices; ++v) start[v + 1] += start[v];
+    faces.resize(start.back());
+    std::vector<uint32_t> fill(start.begin(), start.end() - 1);
+    for (size_t j = 0; j < walk.faces.size(); ++j)
+      if (real[j])
+        for (uint32_t v : {walk.faces[j].tip, walk.faces[j].b, walk.faces[j].a}) faces[fill[v]++] = uint32_t(j);
+  }
+};
+
+// The faces a triangle is looked for among, given the walk faces of the
+// triangles before it in the input (`recent`, newest first), in rank order:
+// for each of them in turn, the unplaced real faces sharing an edge with it
+// (edges tip-b, b-a, a-tip), then those sharing a vertex (tip, b, a), each
+// group in walk order. At most kFaceEscape of them.
+void FaceCandidates(const Walk& walk, const FaceIncidence& around, const std::vector<bool>& placed,
+                    const std::vector<uint32_t>& recent, std::vector<uint32_t>* out) {
+  out->clear();
+  auto has = [&](uint32_t j, uint32_t v) {
+    const WalkedFace& f = walk.faces[j];
+    return f.tip == v || f.b == v || f.a == v;
+  };
+  auto add = [&](uint32_t j) {
+    if (out->size() < size_t(kFaceEscape) && !placed[j] && std::find(out->begin(), out->end(), j) == out->end())
+      out->push_back(j);
+  };
+  for (uint32_t prev : recent) {
+    const WalkedFace& p = walk.faces[prev];
+    const uint32_t corner[3] = {p.tip, p.b, p.a};
+    for (int e = 0; e < 3; ++e) {
+      const uint32_t u = corner[e], v = corner[(e + 1) % 3];
+      for (uint32_t k = around.start[u]; k < around.start[u + 1]; ++k)
+        if (has(around.faces[k], v)) add(around.faces[k]);
+    }
+    for (uint32_t u : corner)
+      for (uint32_t k = around.start[u]; k < around.start[u + 1]; ++k) add(around.faces[k]);
+  }
+}
+
+// The walk faces of the last kFacesLookedBack triangles, newest first.
+void Remember(std::vector<uint32_t>* recent, uint32_t j) {
+  recent->insert(recent->begin(), j);
+  if (recent->size() > size_t(kFacesLookedBack)) recent->pop_back();
+}
+
 void SerializeConnectivity(const Mesh& mesh, const ManifoldMesh& manifold, const EdgebreakerCode& code,
                            const Connectivity& out, MapLayout layout, std::vector<uint8_t>* payload) {
   ConnectivityModels models;
@@ -70,16 +129,54 @@ void SerializeConnectivity(const Mesh& mesh, const ManifoldMesh& manifold, const
   } else {
     for (uint32_t input : out.walk_input_vertex) rc.Encode(models.dummy, input == kDummyVertex);
   }
+  auto degenerate_list = [&] {
+    EncodeMagnitude(rc, bits, models.count, manifold.degenerate_faces.size());
+    int64_t before = -1;
+    for (FaceIndex f : manifold.degenerate_faces) {
+      EncodeMagnitude(rc, bits, models.face_delta, uint64_t(int64_t(f.value) - before - 1));
+      before = f.value;
+      for (int k = 0; k < 3; ++k) EncodeMagnitude(rc, bits, models.count, mesh.triangles[3 * f.value + k]);
+    }
+  };
   last = -1;
-  for (size_t j = 0; j < out.walk.faces.size(); ++j) {
-    const FaceIndex input = InputFace(manifold, out.walk, j);
-    if (!input.valid()) continue;  // dummy faces are known from their dummy vertex
-    EncodeSigned(rc, bits, models.face_delta, int64_t(input.value) - last - 1);
-    last = input.value;
-    if (layout == MapLayout::kWalkOrder)
-      rc.Encode(models.rotation, int(out.walk.entry_corner[j].value % 3));
+  if (layout == MapLayout::kAdjacentFaces) {
+    // The degenerate triangles first: the order pass skips them.
+    degenerate_list();
+    std::vector<bool> real(out.walk.faces.size()), placed(out.walk.faces.size(), false);
+    std::vector<uint32_t> walk_face(mesh.num_triangles(), kUnnumbered);
+    for (size_t j = 0; j < out.walk.faces.size(); ++j) {
+      const FaceIndex input = InputFace(manifold, out.walk, j);
+      real[j] = input.valid();
+      if (input.valid()) walk_face[input.value] = uint32_t(j);
+    }
+    const FaceIncidence around(out.walk, real);
+    std::vector<uint32_t> candidates, recent;
+    int64_t previous_face = -1;
+    int escaped = 1;
+    for (uint32_t j : walk_face) {
+      if (j == kUnnumbered) continue;
+      FaceCandidates(out.walk, around, placed, recent, &candidates);
+      const auto at = std::find(candidates.begin(), candidates.end(), j);
+      const int rank = at == candidates.end() ? kFaceEscape : int(at - candidates.begin());
+      rc.Encode(models.face_rank[escaped], std::min(rank, kRanksPerLevel));
+      if (rank >= kRanksPerLevel) rc.Encode(models.face_rank_more, rank - kRanksPerLevel);
+      if (rank == kFaceEscape) EncodeSigned(rc, bits, models.face_delta, int64_t(j) - previous_face - 1);
+      escaped = rank == kFaceEscape;
+      placed[j] = true;
+      previous_face = j;
+      Remember(&recent, j);
+    }
+  } else {
+    for (size_t j = 0; j < out.walk.faces.size(); ++j) {
+      const FaceIndex input = InputFace(manifold, out.walk, j);
+      if (!input.valid()) continue;  // dummy faces are known from their dummy vertex
+      EncodeSigned(rc, bits, models.face_delta, int64_t(input.value) - last - 1);
+      last = input.value;
+      if (layout == MapLayout::kWalkOrder)
+        rc.Encode(models.rotation, int(out.walk.entry_corner[j].value % 3));
+    }
   }
-  if (layout == MapLayout::kInputOrder) {
+  if (layout != MapLayout::kWalkOrder) {
     // Triangle by triangle in the input's order: the first corner, then each
     // corner's vertex where it has no number yet, predicted to be the next
     // number after the last one given (vertices numbered by first use cost
@@ -111,13 +208,7 @@ void SerializeConnectivity(const Mesh& mesh, const ManifoldMesh& manifold, const
       }
     }
   }
-  EncodeMagnitude(rc, bits, models.count, manifold.degenerate_faces.size());
-  last = -1;
-  for (FaceIndex f : manifold.degenerate_faces) {
-    EncodeMagnitude(rc, bits, models.face_delta, uint64_t(int64_t(f.value) - last - 1));
-    last = f.value;
-    for (int k = 0; k < 3; ++k) EncodeMagnitude(rc, bits, models.count, mesh.triangles[3 * f.value + k]);
-  }
+  if (layout != MapLayout::kAdjacentFaces) degenerate_list();
 
   payload->clear();
   ByteWriter w(payload);
@@ -160,13 +251,17 @@ Result<Connectivity> EncodeConnectivity(const Mesh& mesh, std::vector<uint8_t>* 
   }
 
   // The input's numbering in the layout that codes it smaller.
-  std::vector<uint8_t> by_walk, by_input;
-  if (layout != MapLayout::kInputOrder)
-    SerializeConnectivity(mesh, manifold, code, out, MapLayout::kWalkOrder, &by_walk);
-  if (layout != MapLayout::kWalkOrder)
-    SerializeConnectivity(mesh, manifold, code, out, MapLayout::kInputOrder, &by_input);
-  out.input_order_maps = layout ? *layout == MapLayout::kInputOrder : by_input.size() < by_walk.size();
-  *payload = std::move(out.input_order_maps ? by_input : by_walk);
+  std::vector<uint8_t> best;
+  for (MapLayout candidate : {MapLayout::kWalkOrder, MapLayout::kInputOrder, MapLayout::kAdjacentFaces}) {
+    if (layout && *layout != candidate) continue;
+    std::vector<uint8_t> bytes;
+    SerializeConnectivity(mesh, manifold, code, out, candidate, &bytes);
+    if (best.empty() || bytes.size() < best.size()) {
+      best = std::move(bytes);
+      out.layout = candidate;
+    }
+  }
+  *payload = std::move(best);
   return out;
 }
 
@@ -226,7 +321,7 @@ Result<Connectivity> DecodeConnectivity(const uint8_t* data, size_t size, uint32
       input = kDummyVertex;
       continue;
     }
-    if (layout == MapLayout::kInputOrder) continue;  // numbered with the triangles
+    if (layout != MapLayout::kWalkOrder) continue;  // numbered with the triangles
     const int64_t v = last + 1 + DecodeSigned(rc, bits, models.vertex_delta, &cls, &bad);
     if (v < 0 || v >= int64_t(num_vertices)) return corrupt("vertex map out of range");
     input = uint32_t(v);
@@ -237,20 +332,77 @@ Result<Connectivity> DecodeConnectivity(const uint8_t* data, size_t size, uint32
   // (walk-order layout) its rotation.
   std::vector<uint32_t> walk_face(num_triangles, kUnnumbered);
   std::vector<int8_t> rotation(out.walk.faces.size(), -1);
-  last = -1;
+  std::vector<bool> real(out.walk.faces.size());
   for (size_t j = 0; j < out.walk.faces.size(); ++j) {
     const WalkedFace& f = out.walk.faces[j];
-    if (out.walk_input_vertex[f.tip] == kDummyVertex || out.walk_input_vertex[f.b] == kDummyVertex ||
-        out.walk_input_vertex[f.a] == kDummyVertex)
-      continue;
-    const int64_t t = last + 1 + DecodeSigned(rc, bits, models.face_delta, &cls, &bad);
-    if (t < 0 || t >= int64_t(num_triangles) || walk_face[t] != kUnnumbered)
-      return corrupt("triangle order out of range");
-    walk_face[t] = uint32_t(j);
-    last = t;
-    if (layout == MapLayout::kWalkOrder) rotation[j] = int8_t(rc.Decode(models.rotation));
+    real[j] = out.walk_input_vertex[f.tip] != kDummyVertex && out.walk_input_vertex[f.b] != kDummyVertex &&
+              out.walk_input_vertex[f.a] != kDummyVertex;
   }
-  if (layout == MapLayout::kInputOrder) {
+  std::vector<bool> degenerate(num_triangles, false);
+  std::vector<std::array<uint32_t, 3>> degenerate_vertices;
+  std::vector<int64_t> degenerate_at;
+  auto read_degenerates = [&]() -> Status {
+    const uint64_t count = DecodeMagnitude(rc, bits, models.count, &cls, &bad);
+    if (count > num_triangles) return corrupt("degenerate count out of range");
+    int64_t before = -1;
+    for (uint64_t i = 0; i < count; ++i) {
+      const int64_t t = before + 1 + int64_t(DecodeMagnitude(rc, bits, models.face_delta, &cls, &bad));
+      std::array<uint32_t, 3> v;
+      for (uint32_t& x : v) {
+        const uint64_t value = DecodeMagnitude(rc, bits, models.count, &cls, &bad);
+        if (value >= num_vertices) return corrupt("degenerate triangle out of range");
+        x = uint32_t(value);
+      }
+      if (t < 0 || t >= int64_t(num_triangles) || degenerate[t]) return corrupt("degenerate triangle out of place");
+      degenerate[t] = true;
+      degenerate_at.push_back(t);
+      degenerate_vertices.push_back(v);
+      before = t;
+    }
+    return Status::Ok();
+  };
+  last = -1;
+  if (layout == MapLayout::kAdjacentFaces) {
+    if (!(s = read_degenerates()).ok()) return s;
+    std::vector<bool> placed(out.walk.faces.size(), false);
+    const FaceIncidence around(out.walk, real);
+    std::vector<uint32_t> candidates, recent;
+    int64_t previous_face = -1;
+    int escaped = 1;
+    for (uint32_t t = 0; t < num_triangles; ++t) {
+      if (degenerate[t]) continue;
+      int rank = rc.Decode(models.face_rank[escaped]);
+      if (rank == kRanksPerLevel) rank += rc.Decode(models.face_rank_more);
+      int64_t j;
+      if (rank == kFaceEscape) {
+        j = previous_face + 1 + DecodeSigned(rc, bits, models.face_delta, &cls, &bad);
+      } else {
+        FaceCandidates(out.walk, around, placed, recent, &candidates);
+        if (size_t(rank) >= candidates.size()) return corrupt("triangle order out of range");
+        j = candidates[rank];
+      }
+      if (j < 0 || j >= int64_t(out.walk.faces.size()) || !real[j] || placed[j])
+        return corrupt("triangle order out of range");
+      placed[j] = true;
+      walk_face[t] = uint32_t(j);
+      previous_face = j;
+      escaped = rank == kFaceEscape;
+      Remember(&recent, uint32_t(j));
+    }
+    for (size_t j = 0; j < placed.size(); ++j)
+      if (real[j] && !placed[j]) return corrupt("walked faces left without a triangle");
+  } else {
+    for (size_t j = 0; j < out.walk.faces.size(); ++j) {
+      if (!real[j]) continue;
+      const int64_t t = last + 1 + DecodeSigned(rc, bits, models.face_delta, &cls, &bad);
+      if (t < 0 || t >= int64_t(num_triangles) || walk_face[t] != kUnnumbered)
+        return corrupt("triangle order out of range");
+      walk_face[t] = uint32_t(j);
+      last = t;
+      if (layout == MapLayout::kWalkOrder) rotation[j] = int8_t(rc.Decode(models.rotation));
+    }
+  }
+  if (layout != MapLayout::kWalkOrder) {
     // The mirror of the encoder's pass (SerializeConnectivity).
     int64_t last_numbered = -1;
     for (uint32_t j : walk_face) {
@@ -301,20 +453,9 @@ Result<Connectivity> DecodeConnectivity(const uint8_t* data, size_t size, uint32
     if (!place(t, v, rotation[j]))  // every listed face got its rotation above
       return corrupt("triangle order out of range");
   }
-  const uint64_t num_degenerate = DecodeMagnitude(rc, bits, models.count, &cls, &bad);
-  if (num_degenerate > num_triangles) return corrupt("degenerate count out of range");
-  last = -1;
-  for (uint64_t i = 0; i < num_degenerate; ++i) {
-    const int64_t t = last + 1 + int64_t(DecodeMagnitude(rc, bits, models.face_delta, &cls, &bad));
-    uint32_t v[3];
-    for (uint32_t& x : v) {
-      const uint64_t value = DecodeMagnitude(rc, bits, models.count, &cls, &bad);
-      if (value >= num_vertices) return corrupt("degenerate triangle out of range");
-      x = uint32_t(value);
-    }
-    if (!place(t, v, 0)) return corrupt("degenerate triangle out of place");
-    last = t;
-  }
+  if (layout != MapLayout::kAdjacentFaces && !(s = read_degenerates()).ok()) return s;
+  for (size_t i = 0; i < degenerate_at.size(); ++i)
+    if (!place(degenerate_at[i], degenerate_vertices[i].data(), 0)) return corrupt("degenerate triangle out of place");
   for (uint32_t t = 0; t < num_triangles; ++t)
     if (!filled[t]) return corrupt("triangles missing");
   if (bad || rc.overran() || bits.overran()) return corrupt("stream damaged");

@@ -21,7 +21,12 @@
 
 namespace dynapack {
 
-enum class MapLayout { kWalkOrder, kInputOrder };
+// kAdjacentFaces (format 2.1): as kInputOrder, and the triangles' order is
+// coded in the input's order too, each triangle as one of the faces around
+// the one before it (ranked), so an input whose triangles follow each other
+// across the mesh (grids, fans, subdivisions, solver meshes) costs a few
+// bits a triangle instead of a walk-order delta.
+enum class MapLayout { kWalkOrder, kInputOrder, kAdjacentFaces };
 
 struct Connectivity {
   Walk walk;
@@ -32,8 +37,8 @@ struct Connectivity {
   std::vector<uint32_t> face_triangle;
   static constexpr uint32_t kNoTriangle = 0xffffffffu;
   uint32_t num_components = 0;
-  // Encoder: the payload uses MapLayout::kInputOrder (HEAD feature bit).
-  bool input_order_maps = false;
+  // Encoder: the layout the payload uses (HEAD feature bits).
+  MapLayout layout = MapLayout::kWalkOrder;
 };
 
 // Builds the manifold, walks it and serializes everything into `payload`, in

@@ -114,8 +114,9 @@ struct Decoder::Impl {
     if (!(s = CheckClaims()).ok()) return s;
     Result<Connectivity> conn = DecodeConnectivity(
         connectivity_bytes.data(), connectivity_bytes.size(), header.num_vertices, header.num_triangles,
-        header.required_features & format::kFeatureInputOrderMaps ? MapLayout::kInputOrder
-                                                                   : MapLayout::kWalkOrder);
+        header.required_features & format::kFeatureAdjacentFaceOrder ? MapLayout::kAdjacentFaces
+        : header.required_features & format::kFeatureInputOrderMaps  ? MapLayout::kInputOrder
+                                                                     : MapLayout::kWalkOrder);
     if (!conn.ok()) return conn.status();
     connectivity = conn.take();
     connectivity_bytes = {};

@@ -199,7 +199,8 @@ struct Encoder::Impl {
       h.required_features |= format::kFeatureReferences;
       h.reference_window = options.reference_window;
     }
-    if (connectivity.input_order_maps) h.required_features |= format::kFeatureInputOrderMaps;
+    if (connectivity.layout == MapLayout::kInputOrder) h.required_features |= format::kFeatureInputOrderMaps;
+    if (connectivity.layout == MapLayout::kAdjacentFaces) h.required_features |= format::kFeatureAdjacentFaceOrder;
     if (with_attributes) h.required_features |= format::kFeatureCells;
     if (with_attributes || options.lossless) h.required_features |= format::kFeatureAttributes;
     if (options.lossless) {

@@ -53,9 +53,12 @@ constexpr uint32_t kFeatureAttributes = 4;
 constexpr uint32_t kFeatureLosslessPositions = 8;
 // 2.1: a CELS chunk gives the cells back from the triangles.
 constexpr uint32_t kFeatureCells = 16;
+// 2.1: CONN codes the triangles' order in the input's order by adjacency
+// (MapLayout::kAdjacentFaces), the vertex numbers as with bit 1.
+constexpr uint32_t kFeatureAdjacentFaceOrder = 32;
 constexpr uint32_t kKnownRequiredFeatures = kFeatureReferences | kFeatureInputOrderMaps |
                                             kFeatureAttributes | kFeatureLosslessPositions |
-                                            kFeatureCells;
+                                            kFeatureCells | kFeatureAdjacentFaceOrder;
 // The most frames back a reference may reach: encoder and decoder hold this
 // many frames plus the one being coded.
 constexpr uint32_t kMaxReferenceWindow = dynapack::kMaxReferenceWindow;

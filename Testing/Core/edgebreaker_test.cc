@@ -15,7 +15,8 @@ void ExpectRoundTrip(const TestMesh& m, MapLayout layout);
 // Encodes and decodes the connectivity in each layout of the maps; the
 // triangles must come back exactly.
 void ExpectRoundTrip(const TestMesh& m) {
-  for (MapLayout layout : {MapLayout::kWalkOrder, MapLayout::kInputOrder}) ExpectRoundTrip(m, layout);
+  for (MapLayout layout : {MapLayout::kWalkOrder, MapLayout::kInputOrder, MapLayout::kAdjacentFaces})
+    ExpectRoundTrip(m, layout);
 }
 
 void ExpectRoundTrip(const TestMesh& m, MapLayout layout) {
@@ -74,8 +75,8 @@ TEST(Edgebreaker, FirstUseNumberingIsCodedInTheInputsOrder) {
   ASSERT_TRUE(EncodeConnectivity(m.mesh, &by_input, MapLayout::kInputOrder).ok());
   Result<Connectivity> c = EncodeConnectivity(m.mesh, &chosen);
   ASSERT_TRUE(c.ok());
-  EXPECT_TRUE(c.value().input_order_maps);
-  EXPECT_EQ(chosen, by_input);
+  EXPECT_NE(c.value().layout, MapLayout::kWalkOrder);
+  EXPECT_LE(chosen.size(), by_input.size());
   EXPECT_LT(double(by_input.size()), 0.8 * double(by_walk.size()))
       << by_input.size() << " vs " << by_walk.size() << " bytes";
   ExpectRoundTrip(m);

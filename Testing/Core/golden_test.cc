@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <cmath>
 #include <fstream>
 #include <iterator>
 
@@ -79,6 +80,80 @@ TEST_P(Golden, BytesAreUnchanged) {
   EXPECT_EQ(Crc32(bytes.data(), bytes.size()), Crc32(golden.data(), golden.size()))
       << "the encoder's output changed; if on purpose, regenerate (see the file's comment)";
   ExpectSameFrames(golden, bytes, m);
+}
+
+// Format 2.1's additions pinned: quads, a line, point and cell attributes
+// (lossless float32, quantized float64 vectors, int32), a string array,
+// lossless positions in a second file.
+std::vector<uint8_t> EncodeFields(bool lossless) {
+  constexpr int nx = 9, ny = 7, frames = 6;
+  PolyMesh mesh;
+  mesh.num_points = nx * ny;
+  mesh.cells.polys.offsets.push_back(0);
+  for (int j = 0; j + 1 < ny; ++j)
+    for (int i = 0; i + 1 < nx; ++i) {
+      const uint32_t a = uint32_t(j * nx + i);
+      mesh.cells.polys.connectivity.insert(mesh.cells.polys.connectivity.end(), {a, a + 1, a + 1 + nx, a + nx});
+      mesh.cells.polys.offsets.push_back(mesh.cells.polys.connectivity.size());
+    }
+  mesh.cells.lines = {{0, 3}, {0, 1, 2}};
+  const uint64_t cells = mesh.cells.num_cells();
+  std::vector<AttributeSpec> specs = {{"heat", Association::kPoint, ValueType::kFloat32, 1},
+                                      {"flow", Association::kPoint, ValueType::kFloat64, 3},
+                                      {"zone", Association::kCell, ValueType::kInt32, 1}};
+  specs[1].tolerance = {Tolerance::Mode::kAbsolute, 1e-3};
+  specs[1].range = std::array<double, 2>{-2, 2};
+  EncoderOptions options;
+  options.lossless = lossless;
+  options.keyframe_interval = 4;
+  MemorySink sink;
+  auto encoder = Encoder::Open(&sink, mesh, specs, options);
+  EXPECT_TRUE(encoder.ok()) << encoder.status().message();
+  if (!encoder.ok()) return {};
+  for (int f = 0; f < frames; ++f) {
+    std::vector<float> xyz(3 * mesh.num_points), heat(mesh.num_points);
+    std::vector<double> flow(3 * mesh.num_points);
+    std::vector<int32_t> zone(cells);
+    for (uint32_t p = 0; p < mesh.num_points; ++p) {
+      const float x = float(p % nx), y = float(p / nx);
+      xyz[3 * p] = x, xyz[3 * p + 1] = y, xyz[3 * p + 2] = 0.1f * std::sin(x + 0.3f * f);
+      heat[p] = 300 + std::cos(0.5f * x - 0.2f * f) * y;
+      for (int k = 0; k < 3; ++k) flow[3 * p + k] = std::sin(0.1 * (p + k) + 0.05 * f);
+    }
+    for (uint64_t c = 0; c < cells; ++c) zone[c] = int32_t(c % 5);
+    FrameAttributes a;
+    a.values = {{heat.data(), mesh.num_points}, {flow.data(), mesh.num_points}, {zone.data(), cells}};
+    LooseArray title;
+    title.name = "Title";
+    title.type = ValueType::kString;
+    title.tuples = 1;
+    title.strings = {"golden"};
+    a.loose = {title};
+    EXPECT_TRUE(encoder.value()->PushFrame(xyz.data(), 0.1 * f, a).ok());
+  }
+  EXPECT_TRUE(encoder.value()->Finish().ok());
+  return sink.TakeBytes();
+}
+
+TEST(Golden, FieldsBytesAreUnchanged) {
+  for (bool lossless : {false, true}) {
+    const std::vector<uint8_t> bytes = EncodeFields(lossless);
+    const std::string path = GoldenPath(lossless ? "golden-fields-lossless.dpk" : "golden-fields.dpk");
+    if (std::getenv("DYNAPACK_REGENERATE_GOLDEN"))
+      std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()),
+                                                  std::streamsize(bytes.size()));
+    const std::vector<uint8_t> golden = ReadFile(path);
+    ASSERT_FALSE(golden.empty()) << "missing " << path;
+    EXPECT_EQ(Crc32(bytes.data(), bytes.size()), Crc32(golden.data(), golden.size()))
+        << path << ": the encoder's output changed; if on purpose, regenerate";
+    auto d = Decoder::OpenBuffer(golden);
+    ASSERT_TRUE(d.ok()) << d.status().message();
+    EXPECT_EQ(d.value()->attributes().size(), 3u);
+    EXPECT_EQ(d.value()->cells().lines.num_cells(), 1u);
+    std::vector<double> flow(3 * 63);
+    EXPECT_TRUE(d.value()->DecodeAttribute(5, 1, flow.data()).ok());
+    EXPECT_NEAR(flow[4], std::sin(0.1 * (1 + 1) + 0.05 * 5), 1e-3);  // point 1, component 1
+  }
 }
 
 // Files that version 1.0 wrote (before the 1.1 features) still decode.

@@ -25,6 +25,18 @@ if(DYNAPACK_WITH_PARAVIEW AND DYNAPACK_HAVE_CHICKEN)
     TIMEOUT 600
     RESOURCE_LOCK dynapack_virtual_display)
 
+  # Point and cell fields made with ParaView's sources and filters: a
+  # multiblock of unstructured grids saved, read back, selected.
+  add_test(NAME paraview_plugin_fields
+    COMMAND ${_dynapack_display_wrapper}
+            "$<TARGET_FILE:ParaView::pvpython>" --force-offscreen-rendering
+            "${CMAKE_CURRENT_SOURCE_DIR}/test_paraview_fields.py"
+            --plugin "$<TARGET_FILE:Dynapack>"
+            --work "${CMAKE_CURRENT_BINARY_DIR}/paraview_fields")
+  set_tests_properties(paraview_plugin_fields PROPERTIES
+    TIMEOUT 600
+    RESOURCE_LOCK dynapack_virtual_display)
+
   # The README's pvpython session, as written, with the plugin found through
   # PV_PLUGIN_PATH.
   add_test(NAME readme_pvpython_session

@@ -227,7 +227,7 @@ struct LooseArray {
   int32_t role = -1;
   uint32_t app_type = 0;
   uint64_t tuples = 0;
-  std::vector<uint8_t> values;        // numeric: tuples x components values, little-endian
+  std::vector<uint8_t> values;        // numeric: tuples x components values, the machine's byte order
   std::vector<std::string> strings;   // kString: tuples x components strings
   bool operator==(const LooseArray& o) const {
     return name == o.name && association == o.association && type == o.type &&
