@@ -11,6 +11,7 @@ namespace dynapack {
 namespace {
 
 Status Corrupt(const std::string& why) { return Status(StatusCode::kCorruptData, why); }
+constexpr uint8_t kBlendPredictor = 4;  // attribute_codec.h: ValuePredictor::kBlend
 
 void PutString(ByteWriter* w, const std::string& s) {
   w->VarU64(s.size());
@@ -115,6 +116,10 @@ void SerializeAttributeSection(const std::vector<CodedAttribute>& coded,
     w.U8(uint8_t(coded[i].storage));
     if (coded[i].storage != AttributeStorage::kCoded) continue;
     w.U8(coded[i].predictor);
+    if (coded[i].predictor == kBlendPredictor) {
+      w.U8(coded[i].weights[0]);
+      w.U8(coded[i].weights[1]);
+    }
     w.VarU64(streams[i].size());
     for (const auto& s : streams[i]) {
       w.U32(uint32_t(s.size()));
@@ -153,7 +158,9 @@ Result<AttributeSection> ParseAttributeSection(const ByteSpan& span, uint32_t fr
     if (c.storage != AttributeStorage::kCoded) continue;
     uint64_t streams;
     // A stream takes 4 + 8 bytes at least.
-    if (!r.U8(&c.predictor) || !r.VarU64(&streams) || streams > r.remaining() / 12)
+    if (!r.U8(&c.predictor) ||
+        (c.predictor == kBlendPredictor && (!r.U8(&c.weights[0]) || !r.U8(&c.weights[1]))) ||
+        !r.VarU64(&streams) || streams > r.remaining() / 12)
       return Corrupt("attribute section damaged");
     c.streams.resize(streams);
     for (ByteSpan& s : c.streams) {

@@ -28,6 +28,7 @@ enum class AttributeStorage : uint8_t {
 struct CodedAttribute {
   AttributeStorage storage = AttributeStorage::kCoded;
   uint8_t predictor = 0;
+  uint8_t weights[2] = {0, 0};  // with predictor 4 (blend): its A and B
   std::vector<ByteSpan> streams;
 };
 

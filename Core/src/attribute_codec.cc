@@ -17,21 +17,38 @@ inline int64_t S(uint64_t v) { return int64_t(v); }
 // floor((x + y) / 2) without overflow: deterministic for any int64 pair.
 inline int64_t Mean(int64_t x, int64_t y) { return (x >> 1) + (y >> 1) + (x & y & 1); }
 
+// The space rule on `values` (this frame's or the reference frame's).
+inline int64_t SpaceRule(Neighbourhood level, size_t ia, size_t ib, size_t io, const int64_t* values,
+                         size_t i, uint32_t k, uint32_t C) {
+  switch (level) {
+    case Neighbourhood::kTriangle: return S(U(values[ia]) + U(values[ib]) - U(values[io]));
+    case Neighbourhood::kEdge: return Mean(values[ia], values[ib]);
+    case Neighbourhood::kOne: return values[ia];
+    case Neighbourhood::kNone: return i ? values[(i - 1) * C + k] : 0;
+  }
+  return 0;
+}
+
+// v' + (A (s - s') + B (s - v')) / 16, exactly, then modulo 2^64.
+inline int64_t BlendRule(int64_t before, int64_t space, int64_t space_before, int change_weight,
+                         int space_weight) {
+  const __int128 sum = __int128(change_weight) * (__int128(space) - space_before) +
+                       __int128(space_weight) * (__int128(space) - before);
+  return S(U(before) + uint64_t(int64_t(sum >> 4)));
+}
+
 // Prediction of element i, component k (C components), modulo 2^64.
 template <ValuePredictor kPredictor>
 inline int64_t Predict(Neighbourhood level, uint32_t a, uint32_t b, uint32_t o, const int64_t* cur,
-                       const int64_t* prev, size_t i, uint32_t k, uint32_t C) {
+                       const int64_t* prev, size_t i, uint32_t k, uint32_t C, const ValueRule& rule) {
   const size_t ia = size_t(a) * C + k, ib = size_t(b) * C + k, io = size_t(o) * C + k;
   if constexpr (kPredictor == ValuePredictor::kTime) {
     return prev[i * C + k];
   } else if constexpr (kPredictor == ValuePredictor::kSpace) {
-    switch (level) {
-      case Neighbourhood::kTriangle: return S(U(cur[ia]) + U(cur[ib]) - U(cur[io]));
-      case Neighbourhood::kEdge: return Mean(cur[ia], cur[ib]);
-      case Neighbourhood::kOne: return cur[ia];
-      case Neighbourhood::kNone: return i ? cur[(i - 1) * C + k] : 0;
-    }
-    return 0;
+    return SpaceRule(level, ia, ib, io, cur, i, k, C);
+  } else if constexpr (kPredictor == ValuePredictor::kBlend) {
+    return BlendRule(prev[i * C + k], SpaceRule(level, ia, ib, io, cur, i, k, C),
+                     SpaceRule(level, ia, ib, io, prev, i, k, C), rule.change_weight, rule.space_weight);
   } else {
     const int64_t before = prev[i * C + k];
     auto change = [&](size_t j) { return S(U(cur[j]) - U(prev[j])); };
@@ -63,6 +80,7 @@ const char* ValuePredictorName(ValuePredictor p) {
     case ValuePredictor::kTime: return "time";
     case ValuePredictor::kElp: return "elp";
     case ValuePredictor::kMean: return "mean";
+    case ValuePredictor::kBlend: return "blend";
   }
   return "unknown";
 }
@@ -90,34 +108,80 @@ void AttributeCodec::Reset() {
   previous_class_.assign(size_t(components_) * (loop_.size() + 1), ClassMemory{0});
 }
 
-ValuePredictor AttributeCodec::Choose(const int64_t* cur, const int64_t* prev) const {
+ValueRule AttributeCodec::Choose(const int64_t* cur, const int64_t* prev) const {
   const size_t n = loop_.size();
   const uint32_t C = components_;
-  if (n == 0) return ValuePredictor::kTime;
+  ValueRule best;
+  if (n == 0) return best;
   const size_t stride = std::max<size_t>(1, n / kChooserSamples);
-  uint64_t cost[kNumValuePredictors] = {0, 0, 0, 0};
+  // Per sampled value: itself, v', and the space rule now and before.
+  struct Sample {
+    int64_t value, before, space, space_before;
+  };
+  std::vector<Sample> samples;
+  samples.reserve(C * (n / stride + 1));
+  uint64_t cost_fixed[kNumValuePredictors] = {0, 0, 0, 0, 0};
+  const ValueRule none;
   for (size_t i = 0; i < n; i += stride) {
     const LoopElement& e = loop_[i];
     for (uint32_t k = 0; k < C; ++k) {
       const int64_t v = cur[i * C + k];
       auto residual = [&](int64_t p) { return S(U(v) - U(p)); };
-      cost[0] += CostOf(residual(Predict<ValuePredictor::kSpace>(e.level, e.a, e.b, e.o, cur, prev, i, k, C)));
+      cost_fixed[0] += CostOf(residual(Predict<ValuePredictor::kSpace>(e.level, e.a, e.b, e.o, cur, prev, i, k, C, none)));
       if (!prev) continue;
-      cost[1] += CostOf(residual(Predict<ValuePredictor::kTime>(e.level, e.a, e.b, e.o, cur, prev, i, k, C)));
-      cost[2] += CostOf(residual(Predict<ValuePredictor::kElp>(e.level, e.a, e.b, e.o, cur, prev, i, k, C)));
-      cost[3] += CostOf(residual(Predict<ValuePredictor::kMean>(e.level, e.a, e.b, e.o, cur, prev, i, k, C)));
+      cost_fixed[2] += CostOf(residual(Predict<ValuePredictor::kElp>(e.level, e.a, e.b, e.o, cur, prev, i, k, C, none)));
+      cost_fixed[3] += CostOf(residual(Predict<ValuePredictor::kMean>(e.level, e.a, e.b, e.o, cur, prev, i, k, C, none)));
+      const size_t ia = size_t(e.a) * C + k, ib = size_t(e.b) * C + k, io = size_t(e.o) * C + k;
+      samples.push_back({v, prev[i * C + k], SpaceRule(e.level, ia, ib, io, cur, i, k, C),
+                         SpaceRule(e.level, ia, ib, io, prev, i, k, C)});
     }
   }
-  if (!prev) return ValuePredictor::kSpace;
-  // Ties go to the cheaper rule to decode: time, then mean, elp, space.
-  ValuePredictor best = ValuePredictor::kTime;
+  if (!prev) {
+    best.predictor = ValuePredictor::kSpace;
+    return best;
+  }
+  // The blend's weights on a grid (time, ELP and space among them); the
+  // fixed rules decode a little faster, so they win ties.
+  uint64_t best_cost = ~uint64_t(0);
+  auto try_weights = [&](int change, int space) {
+    if (change < 0 || space < 0 || change > 2 * kBlendOne || space > 2 * kBlendOne) return;
+    uint64_t cost = 0;
+    for (const Sample& x : samples)
+      cost += CostOf(S(U(x.value) - U(BlendRule(x.before, x.space, x.space_before, change, space))));
+    if (cost < best_cost) {
+      best_cost = cost;
+      best.predictor = ValuePredictor::kBlend;
+      best.change_weight = uint8_t(change);
+      best.space_weight = uint8_t(space);
+    }
+  };
+  // A coarse grid, then finer steps around the best point.
+  for (int change = 0; change <= 2 * kBlendOne; change += 8)
+    for (int space = 0; space <= 2 * kBlendOne; space += 8) try_weights(change, space);
+  for (int step : {4, 2, 1}) {
+    const int c = best.change_weight, sp = best.space_weight;
+    for (int dc = -step; dc <= step; dc += step)
+      for (int ds = -step; ds <= step; ds += step)
+        if (dc || ds) try_weights(c + dc, sp + ds);
+  }
+  const bool corner = best.change_weight % kBlendOne == 0 && best.space_weight % kBlendOne == 0;
+  if (best.predictor == ValuePredictor::kBlend && corner && best.change_weight + best.space_weight <= kBlendOne) {
+    // A corner of the grid is a fixed rule.
+    best.predictor = best.change_weight ? ValuePredictor::kElp
+                     : best.space_weight ? ValuePredictor::kSpace
+                                         : ValuePredictor::kTime;
+    best.change_weight = best.space_weight = 0;
+  }
   for (ValuePredictor p : {ValuePredictor::kMean, ValuePredictor::kElp, ValuePredictor::kSpace})
-    if (cost[int(p)] < cost[int(best)]) best = p;
+    if (cost_fixed[int(p)] <= best_cost) {
+      best_cost = cost_fixed[int(p)];
+      best = ValueRule{p, 0, 0};
+    }
   return best;
 }
 
 template <bool kEncode, ValuePredictor kPredictor, typename Coder>
-bool AttributeCodec::Run(Coder* coders, int64_t* cur, const int64_t* prev) {
+bool AttributeCodec::Run(Coder* coders, int64_t* cur, const int64_t* prev, const ValueRule& rule) {
   const LoopElement* loop = loop_.data();
   const uint32_t n = uint32_t(loop_.size());
   const uint32_t C = components_;
@@ -127,7 +191,7 @@ bool AttributeCodec::Run(Coder* coders, int64_t* cur, const int64_t* prev) {
     const LoopElement& e = loop[i];
     const uint32_t group = e.level == Neighbourhood::kTriangle ? 0 : kGroupContexts;
     for (uint32_t k = 0; k < C; ++k) {
-      const int64_t predicted = Predict<kPredictor>(e.level, e.a, e.b, e.o, cur, prev, i, k, C);
+      const int64_t predicted = Predict<kPredictor>(e.level, e.a, e.b, e.o, cur, prev, i, k, C, rule);
       const uint32_t own = uint32_t(previous_class[size_t(i) * C + k]);
       const uint32_t a = uint32_t(previous_class[size_t(e.a) * C + k]);
       const uint32_t b = uint32_t(previous_class[size_t(e.b) * C + k]);
@@ -150,33 +214,35 @@ bool AttributeCodec::Run(Coder* coders, int64_t* cur, const int64_t* prev) {
 }
 
 template <bool kEncode, typename Coder>
-bool AttributeCodec::Dispatch(ValuePredictor p, Coder* coders, int64_t* cur, const int64_t* prev) {
-  switch (p) {
-    case ValuePredictor::kSpace: return Run<kEncode, ValuePredictor::kSpace>(coders, cur, prev);
-    case ValuePredictor::kTime: return Run<kEncode, ValuePredictor::kTime>(coders, cur, prev);
-    case ValuePredictor::kElp: return Run<kEncode, ValuePredictor::kElp>(coders, cur, prev);
-    case ValuePredictor::kMean: return Run<kEncode, ValuePredictor::kMean>(coders, cur, prev);
+bool AttributeCodec::Dispatch(const ValueRule& rule, Coder* coders, int64_t* cur, const int64_t* prev) {
+  switch (rule.predictor) {
+    case ValuePredictor::kSpace: return Run<kEncode, ValuePredictor::kSpace>(coders, cur, prev, rule);
+    case ValuePredictor::kTime: return Run<kEncode, ValuePredictor::kTime>(coders, cur, prev, rule);
+    case ValuePredictor::kElp: return Run<kEncode, ValuePredictor::kElp>(coders, cur, prev, rule);
+    case ValuePredictor::kMean: return Run<kEncode, ValuePredictor::kMean>(coders, cur, prev, rule);
+    case ValuePredictor::kBlend: return Run<kEncode, ValuePredictor::kBlend>(coders, cur, prev, rule);
   }
   return false;
 }
 
 std::vector<std::vector<uint8_t>> AttributeCodec::Encode(const int64_t* cur, const int64_t* prev,
-                                                         ValuePredictor predictor) {
+                                                         const ValueRule& rule) {
   if (!prev) {
     zeros_.assign(size_t(components_) * loop_.size(), 0);
     prev = zeros_.data();
   }
-  Dispatch<true>(predictor, coders_.data(), const_cast<int64_t*>(cur), prev);
+  Dispatch<true>(rule, coders_.data(), const_cast<int64_t*>(cur), prev);
   std::vector<std::vector<uint8_t>> streams;
   for (RansEncoder& e : coders_) streams.push_back(e.Finish());
   return streams;
 }
 
 Status AttributeCodec::Decode(const ByteSpan* streams, size_t num_streams, const int64_t* prev,
-                              ValuePredictor predictor, int64_t* cur) {
+                              const ValueRule& rule, int64_t* cur) {
   if (num_streams != coders_.size())
     return Status(StatusCode::kCorruptData, "wrong number of attribute streams");
-  if (int(predictor) >= kNumValuePredictors)
+  if (int(rule.predictor) >= kNumValuePredictors || rule.change_weight > 2 * kBlendOne ||
+      rule.space_weight > 2 * kBlendOne)
     return Status(StatusCode::kCorruptData, "unknown attribute predictor");
   if (!prev) {
     zeros_.assign(size_t(components_) * loop_.size(), 0);
@@ -185,7 +251,7 @@ Status AttributeCodec::Decode(const ByteSpan* streams, size_t num_streams, const
   std::vector<RansDecoder> decoders;
   decoders.reserve(num_streams);
   for (size_t s = 0; s < num_streams; ++s) decoders.emplace_back(streams[s].data, streams[s].size);
-  bool ok = Dispatch<false>(predictor, decoders.data(), cur, prev);
+  bool ok = Dispatch<false>(rule, decoders.data(), cur, prev);
   for (const RansDecoder& d : decoders) ok = ok && d.Finished();
   if (!ok) return Status(StatusCode::kCorruptData, "attribute data damaged");
   return Status::Ok();

@@ -29,9 +29,20 @@ enum class ValuePredictor : uint8_t {
   kTime = 1,   // v'(i)
   kElp = 2,    // v'(i) + the change of a + b - o (or of the mean of a and b, or of a)
   kMean = 3,   // v'(i) + the mean change of a and b (or the change of a)
+  // v'(i) + (A (s - s') + B (s - v'(i))) / 16, s and s' the space rule in
+  // this frame and the reference frame: time (A = B = 0), ELP (16, 0) and
+  // space (0, 16) are its corners; the encoder fits A and B to the frame.
+  kBlend = 4,
 };
-constexpr int kNumValuePredictors = 4;
+constexpr int kNumValuePredictors = 5;
+constexpr int kBlendOne = 16;  // the weights' unit
 const char* ValuePredictorName(ValuePredictor p);
+
+// A frame's rule: the predictor, and the blend's weights (0..32).
+struct ValueRule {
+  ValuePredictor predictor = ValuePredictor::kTime;
+  uint8_t change_weight = 0, space_weight = 0;  // A, B of kBlend
+};
 
 class AttributeCodec {
  public:
@@ -48,13 +59,12 @@ class AttributeCodec {
 
   // The predictor that leaves the smallest residuals on a sample. prev is
   // null at a keyframe.
-  ValuePredictor Choose(const int64_t* cur, const int64_t* prev) const;
+  ValueRule Choose(const int64_t* cur, const int64_t* prev) const;
 
   // cur and prev (null at a keyframe): components x elements in coding order.
-  std::vector<std::vector<uint8_t>> Encode(const int64_t* cur, const int64_t* prev,
-                                           ValuePredictor predictor);
-  Status Decode(const ByteSpan* streams, size_t num_streams, const int64_t* prev,
-                ValuePredictor predictor, int64_t* cur);
+  std::vector<std::vector<uint8_t>> Encode(const int64_t* cur, const int64_t* prev, const ValueRule& rule);
+  Status Decode(const ByteSpan* streams, size_t num_streams, const int64_t* prev, const ValueRule& rule,
+                int64_t* cur);
 
  private:
   struct LoopElement {
@@ -62,9 +72,9 @@ class AttributeCodec {
     Neighbourhood level;
   };
   template <bool kEncode, ValuePredictor kPredictor, typename Coder>
-  bool Run(Coder* coders, int64_t* cur, const int64_t* prev);
+  bool Run(Coder* coders, int64_t* cur, const int64_t* prev, const ValueRule& rule);
   template <bool kEncode, typename Coder>
-  bool Dispatch(ValuePredictor p, Coder* coders, int64_t* cur, const int64_t* prev);
+  bool Dispatch(const ValueRule& rule, Coder* coders, int64_t* cur, const int64_t* prev);
 
   uint32_t components_;
   std::vector<LoopElement> loop_;

@@ -451,7 +451,8 @@ struct Decoder::Impl {
         std::memcpy(values, previous, 8 * a.values);
       } else {
         Status s = a.codec->Decode(stored.streams.data(), stored.streams.size(), previous,
-                                   ValuePredictor(stored.predictor), values);
+                                   ValueRule{ValuePredictor(stored.predictor), stored.weights[0], stored.weights[1]},
+                                   values);
         if (!s.ok()) return Status(s.code(), (lossless && i == 0 ? std::string("points") : "array '" + a.info.spec.name + "'") + ": " + s.message());
       }
       a.held.Hold(g);

@@ -299,9 +299,11 @@ struct Encoder::Impl {
       if (before && std::equal(values, values + a.values, before)) {
         c.storage = AttributeStorage::kSameAsReference;
       } else {
-        const ValuePredictor p = a.codec->Choose(values, before);
-        c.predictor = uint8_t(p);
-        s = a.codec->Encode(values, before, p);
+        const ValueRule rule = a.codec->Choose(values, before);
+        c.predictor = uint8_t(rule.predictor);
+        c.weights[0] = rule.change_weight;
+        c.weights[1] = rule.space_weight;
+        s = a.codec->Encode(values, before, rule);
       }
       section->push_back(c);
       streams->push_back(std::move(s));

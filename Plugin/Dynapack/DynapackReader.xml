@@ -34,8 +34,7 @@
                             repeat_command="1"
                             number_of_elements_per_command="2"
                             element_types="2 0"
-                            information_property="PointArrayInfo"
-                            label="Point Arrays">
+                            information_property="PointArrayInfo">
         <ArraySelectionDomain name="array_list">
           <RequiredProperties>
             <Property name="PointArrayInfo" function="ArrayList"/>
@@ -53,8 +52,7 @@
                             repeat_command="1"
                             number_of_elements_per_command="2"
                             element_types="2 0"
-                            information_property="CellArrayInfo"
-                            label="Cell Arrays">
+                            information_property="CellArrayInfo">
         <ArraySelectionDomain name="array_list">
           <RequiredProperties>
             <Property name="CellArrayInfo" function="ArrayList"/>

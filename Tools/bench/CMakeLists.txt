@@ -131,6 +131,13 @@ if(_missing)
   message(STATUS "dynapack-bench skips: ${_missing}")
 endif()
 
+# The fields bench on small solver runs: every method runs and every
+# Dynapack decode is checked (exact, or within its bound).
+add_test(NAME bench_fields_small
+  COMMAND dynapack-fields-bench --small --modes lossless,rel:1e-3
+          --scratch ${CMAKE_CURRENT_BINARY_DIR}/fields_scratch)
+set_tests_properties(bench_fields_small PROPERTIES TIMEOUT 600)
+
 # CI's short bench on a slice of the chicken: every built-in method must run,
 # and the acceptance of issue 4 must hold on it.
 set(DYNAPACK_BENCH_CHICKEN "${PROJECT_SOURCE_DIR}/../shared/data/chicken-crossing-obj.tar.xz")

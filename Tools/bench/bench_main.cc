@@ -32,7 +32,7 @@ const char kUsage[] =
     "  --frames A:B     only frames A..B-1 of the input (0-based; 'A:' to the end)\n"
     "  --runs N         encode and decode runs per setting; speeds are medians (3)\n"
     "  --bits LIST      bit depths for Dynapack and the quantizing peers\n"
-    "                   (default 7,8,9,10,11,12,13,14,16)\n"
+    "                   (default 7,8,9,10,11,12,13,14,16,18,20)\n"
     "  --windows LIST   Dynapack reference windows, each at every --bits (1,64;\n"
     "                   1 is the paper's scheme, more refers back to older frames)\n"
     "  --fpzip LIST     fpzip precisions in bits, 32 = lossless (16,20,24,28,32)\n"
@@ -88,7 +88,9 @@ bool ParseSlice(const std::string& text, Options* options) {
 
 // Returns an error message, empty on success.
 std::string ParseArguments(int argc, char** argv, Options* options) {
-  options->plan.bits = {7, 8, 9, 10, 11, 12, 13, 14, 16};
+  // Up to 20 bits: every peer's finest setting (zfp's finest tolerance on
+  // the chicken lies between the 16- and 18-bit steps) meets a row of ours.
+  options->plan.bits = {7, 8, 9, 10, 11, 12, 13, 14, 16, 18, 20};
   options->plan.fpzip_precisions = {16, 20, 24, 28, 32};
   options->plan.reference_windows = {1, 64};
   for (int i = 1; i < argc; ++i) {

@@ -18,7 +18,7 @@ uint64_t Encoded::bytes() const {
 }
 
 std::vector<std::string> AllMethodNames() {
-  return {"dynapack-space", "dynapack-time", "dynapack-elp", "dynapack-replica",
+  return {"dynapack-space", "dynapack-time", "dynapack-elp", "dynapack-replica", "dynapack-lossless",
           "draco",          "meshopt-zstd",  "fpzip",        "zfp",
           "zstd-raw",       "delta-xz",      "delta-zstd",   "vtk-xml-zlib",
           "raw"};
@@ -57,6 +57,7 @@ CodecList MakeCodecs(const BenchAnimation& animation, const CodecPlan& plan) {
   };
 
   list.codecs = MakeDynapackCodecs(plan, plan.bits, box);
+  add(MakeDynapackLosslessCodec());
 
 #ifdef DYNAPACK_BENCH_HAVE_DRACO
   for (int bits : plan.bits) add(MakeDracoCodec(bits, box));

@@ -9,7 +9,9 @@ namespace {
 
 class DynapackCodec : public Codec {
  public:
-  DynapackCodec(Predictor predictor, int bits, int reference_window, const Bounds& sequence_bounds) {
+  DynapackCodec(Predictor predictor, int bits, int reference_window, const Bounds& sequence_bounds,
+                bool lossless = false) {
+    options_.lossless = lossless;
     options_.predictor = predictor;
     options_.bits = bits;
     options_.reference_window = uint32_t(reference_window);
@@ -17,13 +19,14 @@ class DynapackCodec : public Codec {
     options_.bounds = sequence_bounds;
   }
   std::string method() const override {
-    return std::string("dynapack-") + PredictorName(options_.predictor);
+    return options_.lossless ? "dynapack-lossless" : std::string("dynapack-") + PredictorName(options_.predictor);
   }
   std::string setting() const override {
+    if (options_.lossless) return "float32 bit-exact";
     const uint32_t window = options_.reference_window;
     return std::to_string(options_.bits) + " bits" + (window > 1 ? ", window " + std::to_string(window) : "");
   }
-  bool lossy() const override { return true; }
+  bool lossy() const override { return !options_.lossless; }
 
   Status Encode(const BenchAnimation& animation, Encoded* out) override {
     out->buffers.clear();
@@ -35,7 +38,10 @@ class DynapackCodec : public Codec {
     auto encoder = Encoder::Open(&sink, mesh, options_);
     if (!encoder.ok()) return encoder.status();
     for (uint32_t f = 0; f < animation.num_frames; ++f) {
-      Status status = encoder.value()->PushFrame(animation.frames[f].data(), animation.times[f]);
+      // Lossless: the float32 frames the other lossless peers take.
+      Status status = options_.lossless
+                          ? encoder.value()->PushFrame(animation.frame32(f), animation.times[f])
+                          : encoder.value()->PushFrame(animation.frames[f].data(), animation.times[f]);
       if (!status.ok()) return status;
     }
     Status status = encoder.value()->Finish();
@@ -70,6 +76,10 @@ class DynapackCodec : public Codec {
 std::unique_ptr<Codec> MakeDynapackCodec(Predictor predictor, int bits, int reference_window,
                                          const Bounds& sequence_bounds) {
   return std::make_unique<DynapackCodec>(predictor, bits, reference_window, sequence_bounds);
+}
+
+std::unique_ptr<Codec> MakeDynapackLosslessCodec() {
+  return std::make_unique<DynapackCodec>(Predictor::kElp, 12, 1, Bounds{}, /*lossless=*/true);
 }
 
 }  // namespace dynapack::bench
