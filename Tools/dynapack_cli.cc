@@ -226,12 +226,7 @@ int Encode(int argc, char** argv) {
       const uint64_t tuples = a.association == Association::kPoint ? poly.num_points : poly.cells.num_cells();
       if (a.association == Association::kField || a.type == ValueType::kString || a.tuples != tuples) continue;
       AttributeSpec spec;
-      spec.name = a.name;
-      spec.association = a.association;
-      spec.type = a.type;
-      spec.components = a.components;
-      spec.role = a.role;
-      spec.app_type = a.app_type;
+      static_cast<ArrayDescription&>(spec) = a;
       auto named = tolerances.find(a.name);
       if (named != tolerances.end()) spec.tolerance = named->second;
       else if (tolerances.count("*")) spec.tolerance = tolerances["*"];
@@ -413,12 +408,7 @@ int Decode(int argc, char** argv) {
       for (size_t i = 0; i < decoder.attributes().size(); ++i) {
         const AttributeSpec& spec = decoder.attributes()[i].spec;
         LooseArray a;
-        a.name = spec.name;
-        a.association = spec.association;
-        a.type = spec.type;
-        a.components = spec.components;
-        a.role = spec.role;
-        a.app_type = spec.app_type;
+        static_cast<ArrayDescription&>(a) = spec;
         a.tuples = spec.association == Association::kPoint ? info.num_vertices : info.num_cells;
         a.values.resize(size_t(a.tuples) * a.components * ValueTypeSize(a.type));
         if (!(s = decoder.DecodeAttribute(f, i, a.values.data())).ok())

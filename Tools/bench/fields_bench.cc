@@ -44,11 +44,7 @@ const char kUsage[] =
     "  --write-pvd DIR write each generated case as a .pvd series of .vtp into DIR\n";
 
 // One array over all frames, as every peer sees it.
-struct Stack {
-  std::string name;
-  Association association = Association::kPoint;
-  ValueType type = ValueType::kFloat32;
-  uint32_t components = 1;
+struct Stack : ArrayDescription {
   uint64_t tuples = 0;
   size_t frames = 0;
   std::vector<uint8_t> bytes;  // frames x tuples x components values
@@ -70,10 +66,7 @@ std::vector<Stack> StacksOf(const FieldAnimation& a) {
   std::vector<Stack> stacks;
   auto add = [&](const LooseArray& first, bool points, size_t index) {
     Stack s;
-    s.name = first.name;
-    s.association = first.association;
-    s.type = first.type;
-    s.components = first.components;
+    static_cast<ArrayDescription&>(s) = first;
     s.tuples = first.tuples;
     s.frames = a.num_frames();
     s.is_points = points;
@@ -291,12 +284,7 @@ Status RunDynapack(const FieldAnimation& a, const std::vector<Stack>& stacks, do
     const LooseArray& x = a.arrays[0][i];
     if (x.association == Association::kField || x.type == ValueType::kString) continue;
     AttributeSpec spec;
-    spec.name = x.name;
-    spec.association = x.association;
-    spec.type = x.type;
-    spec.components = x.components;
-    spec.role = x.role;
-    spec.app_type = x.app_type;
+    static_cast<ArrayDescription&>(spec) = x;
     if (relative > 0) {
       spec.tolerance = {Tolerance::Mode::kRelative, relative};
       for (const Stack& s : stacks)

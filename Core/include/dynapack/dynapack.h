@@ -188,15 +188,24 @@ struct Tolerance {
 std::optional<Tolerance> ParseTolerance(const std::string& text);
 std::string ToleranceText(const Tolerance& tolerance);
 
-// A point or cell array coded in every frame, declared when the encoder
-// opens.
-struct AttributeSpec {
+// What every array is: name, association, type, components, and two codes
+// the application gives and gets back as they are.
+struct ArrayDescription {
   std::string name;
-  Association association = Association::kPoint;  // kPoint or kCell
+  Association association = Association::kPoint;
   ValueType type = ValueType::kFloat32;
   uint32_t components = 1;
-  int32_t role = -1;      // the application's attribute role (VTK: scalars, vectors, normals...), kept
-  uint32_t app_type = 0;  // the application's own type code (VTK: its data type), kept
+  int32_t role = -1;      // the application's attribute role (VTK: scalars, vectors, normals...)
+  uint32_t app_type = 0;  // the application's own type code (VTK: its data type)
+  bool operator==(const ArrayDescription& o) const {
+    return name == o.name && association == o.association && type == o.type &&
+           components == o.components && role == o.role && app_type == o.app_type;
+  }
+};
+
+// A point or cell array coded in every frame, declared when the encoder
+// opens (association kPoint or kCell, a numeric type).
+struct AttributeSpec : ArrayDescription {
   Tolerance tolerance;
   // Min and max over all components and frames (a first pass over the
   // frames). Needed for kRelative; for a float tolerance it also lets the
@@ -219,20 +228,13 @@ struct ArrayValues {
 // Any other array of a frame, stored exactly as given: field data, string
 // arrays, arrays that a frame has beyond the declared ones. An array equal
 // to the same-named one of an earlier frame is stored as a reference.
-struct LooseArray {
-  std::string name;
-  Association association = Association::kField;
-  ValueType type = ValueType::kFloat64;
-  uint32_t components = 1;
-  int32_t role = -1;
-  uint32_t app_type = 0;
+struct LooseArray : ArrayDescription {
   uint64_t tuples = 0;
   std::vector<uint8_t> values;        // numeric: tuples x components values, the machine's byte order
   std::vector<std::string> strings;   // kString: tuples x components strings
   bool operator==(const LooseArray& o) const {
-    return name == o.name && association == o.association && type == o.type &&
-           components == o.components && role == o.role && app_type == o.app_type &&
-           tuples == o.tuples && values == o.values && strings == o.strings;
+    return ArrayDescription::operator==(o) && tuples == o.tuples && values == o.values &&
+           strings == o.strings;
   }
 };
 
