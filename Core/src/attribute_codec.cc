@@ -106,6 +106,9 @@ void AttributeCodec::Reset() {
   low_models_.assign(kContexts, ResidualLowModel());
   high_models_.assign(kContexts, ResidualHighModel());
   previous_class_.assign(size_t(components_) * (loop_.size() + 1), ClassMemory{0});
+  length_models_.assign(size_t(kLengthContexts) * kComponentBuckets, LengthModel());
+  top_bit_models_.assign(kComponentBuckets, TopBitModels());
+  last_length_.assign(size_t(components_) * loop_.size(), 0);
 }
 
 ValueRule AttributeCodec::Choose(const int64_t* cur, const int64_t* prev) const {
@@ -198,13 +201,17 @@ bool AttributeCodec::Run(Coder* coders, int64_t* cur, const int64_t* prev, const
       const uint32_t context =
           group + std::min(k, kComponentBuckets - 1) * kComponentContexts + ContextWithin(own, a, b);
       Coder& coder = coders[C == 1 ? (i & 1) : k];
+      const uint32_t bucket = std::min(k, kComponentBuckets - 1);
+      LengthModel* lengths = &length_models_[bucket * kLengthContexts];
+      TopBitModels* top = &top_bit_models_[bucket];
+      uint8_t* last_length = &last_length_[size_t(i) * C + k];
       uint8_t class_and_sign;
       if constexpr (kEncode) {
-        class_and_sign = EncodeResidual(coder, low_models_[context], high_models_[context],
-                                        S(U(cur[size_t(i) * C + k]) - U(predicted)));
+        class_and_sign = EncodeAttributeResidual(coder, low_models_[context], high_models_[context], lengths,
+                                                 top, last_length, S(U(cur[size_t(i) * C + k]) - U(predicted)));
       } else {
-        const int64_t residual = DecodeResidual(coder, low_models_[context], high_models_[context],
-                                                &class_and_sign, &corrupt, kMaxAttributeResidual);
+        const int64_t residual = DecodeAttributeResidual(coder, low_models_[context], high_models_[context],
+                                                         lengths, top, last_length, &class_and_sign, &corrupt);
         cur[size_t(i) * C + k] = S(U(predicted) + U(residual));
       }
       previous_class[size_t(i) * C + k] = ClassMemory(class_and_sign);

@@ -16,6 +16,7 @@
 
 #include "container.h"
 #include "rans_coder.h"
+#include "attribute_residuals.h"
 #include "residual_coder.h"
 #include "traversal.h"
 
@@ -82,6 +83,9 @@ class AttributeCodec {
   std::vector<ResidualHighModel> high_models_;
   enum class ClassMemory : uint8_t {};
   std::vector<ClassMemory> previous_class_;  // per element and component, then the sentinel's
+  std::vector<LengthModel> length_models_;   // per kLengthContexts, per component bucket
+  std::vector<TopBitModels> top_bit_models_;  // per component bucket
+  std::vector<uint8_t> last_length_;         // per element and component
   std::vector<int64_t> zeros_;               // the reference at a keyframe
   std::vector<RansEncoder> coders_;          // kept for their buffers
 };

@@ -55,6 +55,18 @@ uint64_t SampledDistance(const int32_t* a, const int32_t* b, size_t vertices, ui
     for (int k = 0; k < 3; ++k) d += uint64_t(std::abs(int64_t(a[3 * v + k]) - b[3 * v + k]));
   return d;
 }
+// The same on 64-bit codes (lossless positions), distances taken modulo
+// 2^64 as the codes' arithmetic is, and the sum saturating.
+uint64_t SampledDistance(const int64_t* a, const int64_t* b, size_t vertices, uint64_t limit) {
+  const size_t stride = std::max<size_t>(1, vertices / 1024);
+  uint64_t d = 0;
+  for (size_t v = 0; v < vertices && d < limit; v += stride)
+    for (int k = 0; k < 3; ++k) {
+      const uint64_t diff = uint64_t(a[3 * v + k]) - uint64_t(b[3 * v + k]);
+      d += std::min({diff, uint64_t(0) - diff, ~uint64_t(0) - d});
+    }
+  return d;
+}
 
 Fingerprint Mix(Fingerprint f, Fingerprint g) {
   return {(f.a ^ g.a) * 0x9e3779b97f4a7c15ull + 1, (f.b + g.b) * 0xff51afd7ed558ccdull};
@@ -285,6 +297,28 @@ struct Encoder::Impl {
     return Status::Ok();
   }
 
+  // Lossless positions: the frame within reach that looks closest on the
+  // sampled vertices, when it is under 3/4 of the distance to the frame
+  // just before (else that one), as Code() screens quantized frames.
+  uint32_t LosslessReference(uint32_t frame, uint32_t oldest) {
+    const int64_t* current = attribute_slots[0];
+    const uint32_t previous = frame - 1;
+    uint32_t best = previous;
+    uint64_t best_distance = SampledDistance(current, coded[0].held.Find(previous), num_vertices, ~0ull) / 4 * 3;
+    for (uint32_t r = oldest; r + 1 < frame && best_distance > 0; ++r) {
+      const uint64_t d = SampledDistance(current, coded[0].held.Find(r), num_vertices, best_distance);
+      if (d < best_distance) best_distance = d, best = r;
+    }
+    if (best == previous) return previous;
+    // Both tried on copies of the models; the smaller wins.
+    auto trial = [&](uint32_t r) {
+      AttributeCodec copy = *coded[0].codec;
+      const int64_t* before = coded[0].held.Find(r);
+      return StreamBytes(copy.Encode(current, before, copy.Choose(current, before)));
+    };
+    return trial(best) < trial(previous) ? best : previous;
+  }
+
   // Attribute section of a coded frame predicted from `reference`.
   void CodeAttributes(bool keyframe, bool fresh, uint32_t reference,
                       std::vector<CodedAttribute>* section,
@@ -439,6 +473,7 @@ struct Encoder::Impl {
       flags |= format::kFrameFlagCopy;
     } else {
       if (!lossless) reference = Code(current, frame, fresh, keyframe, oldest_reference, &streams);
+      else if (!keyframe && !fresh) reference = LosslessReference(frame, oldest_reference);
       if (reference + 1 != frame && !keyframe) flags |= format::kFrameFlagReference;
       CodeAttributes(keyframe, fresh, reference, &section, &section_streams);
       if (fresh) restart = frame;

@@ -1,4 +1,5 @@
 #include "residual_coder.h"
+#include "attribute_residuals.h"
 
 namespace dynapack {
 
@@ -33,6 +34,48 @@ int64_t DecodeLargeResidual(RansDecoder& rc, ResidualHighModel& high, uint8_t* c
   }
   *class_and_sign = ClassAndSign(cls, negative);
   return int64_t(negative ? uint64_t(0) - m : m);  // m = 2^63 too
+}
+
+}  // namespace dynapack
+
+namespace dynapack {
+
+int64_t DecodeLargeAttributeResidual(RansDecoder& rc, ResidualHighModel& high, LengthModel* lengths,
+                                     TopBitModels* top, uint8_t* last_length, uint8_t* class_and_sign,
+                                     bool* corrupt) {
+  const int cls = kFirstHighClass + rc.DecodeSymbol(high);
+  if (cls < kEscapeClass) {
+    *last_length = 0;
+    const int bits = cls - 2;
+    const uint32_t raw = rc.EndStep(bits + 1);
+    const uint64_t m = kClasses[cls].base + (raw & ((1u << bits) - 1));
+    const uint32_t negative = raw >> bits;
+    *class_and_sign = ClassAndSign(cls, negative);
+    return negative ? -int64_t(m) : int64_t(m);
+  }
+  rc.EndStep(0);
+  if (cls > kEscapeClass) *corrupt = true;  // an unused symbol
+  LengthModel& model = lengths[*last_length];
+  const int quarter = rc.Decode(model.quarter);
+  const int n = 16 * quarter + rc.Decode(model.within[quarter]) + 1;  // 1..64
+  uint64_t rest = 0;
+  int raw = n - 1;
+  if (raw > 0) rest = uint64_t(rc.Decode(top->by_length[n])) << --raw;
+  for (int done = 0; done < raw; done += kRansMaxRawBits)
+    rest |= uint64_t(rc.EndStep(std::min(raw - done, kRansMaxRawBits))) << done;
+  const uint32_t negative = rc.EndStep(1);
+  // A magnitude past 2^63 is in no valid file (residuals are 64-bit).
+  const uint64_t x = (uint64_t(1) << (n - 1)) + rest;
+  if (n == 64 || x > kMaxAttributeResidual - kEscapeBase) {
+    *corrupt = true;
+    *last_length = 0;
+    *class_and_sign = ClassAndSign(kEscapeClass, false);
+    return 0;
+  }
+  *last_length = uint8_t(n);
+  *class_and_sign = ClassAndSign(kEscapeClass, negative);
+  const uint64_t m = x + kEscapeBase;
+  return int64_t(negative ? uint64_t(0) - m : m);
 }
 
 }  // namespace dynapack

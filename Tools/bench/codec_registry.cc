@@ -57,7 +57,7 @@ CodecList MakeCodecs(const BenchAnimation& animation, const CodecPlan& plan) {
   };
 
   list.codecs = MakeDynapackCodecs(plan, plan.bits, box);
-  add(MakeDynapackLosslessCodec());
+  for (int window : plan.reference_windows) add(MakeDynapackLosslessCodec(window));
 
 #ifdef DYNAPACK_BENCH_HAVE_DRACO
   for (int bits : plan.bits) add(MakeDracoCodec(bits, box));

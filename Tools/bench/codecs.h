@@ -17,7 +17,7 @@ namespace dynapack::bench {
 std::unique_ptr<Codec> MakeDynapackCodec(Predictor predictor, int bits, int reference_window,
                                          const Bounds& sequence_bounds);
 // Positions bit-exact (float32 frames).
-std::unique_ptr<Codec> MakeDynapackLosslessCodec();
+std::unique_ptr<Codec> MakeDynapackLosslessCodec(int reference_window);
 std::unique_ptr<Codec> MakeRawCodec();
 #ifdef DYNAPACK_BENCH_HAVE_DRACO
 std::unique_ptr<Codec> MakeDracoCodec(int bits, const Bounds& sequence_bounds);

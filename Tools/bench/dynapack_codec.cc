@@ -22,7 +22,9 @@ class DynapackCodec : public Codec {
     return options_.lossless ? "dynapack-lossless" : std::string("dynapack-") + PredictorName(options_.predictor);
   }
   std::string setting() const override {
-    if (options_.lossless) return "float32 bit-exact";
+    if (options_.lossless)
+      return options_.reference_window > 1 ? "bit-exact, window " + std::to_string(options_.reference_window)
+                                           : "float32 bit-exact";
     const uint32_t window = options_.reference_window;
     return std::to_string(options_.bits) + " bits" + (window > 1 ? ", window " + std::to_string(window) : "");
   }
@@ -78,8 +80,8 @@ std::unique_ptr<Codec> MakeDynapackCodec(Predictor predictor, int bits, int refe
   return std::make_unique<DynapackCodec>(predictor, bits, reference_window, sequence_bounds);
 }
 
-std::unique_ptr<Codec> MakeDynapackLosslessCodec() {
-  return std::make_unique<DynapackCodec>(Predictor::kElp, 12, 1, Bounds{}, /*lossless=*/true);
+std::unique_ptr<Codec> MakeDynapackLosslessCodec(int reference_window) {
+  return std::make_unique<DynapackCodec>(Predictor::kElp, 12, reference_window, Bounds{}, /*lossless=*/true);
 }
 
 }  // namespace dynapack::bench

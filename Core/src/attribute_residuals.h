@@ -1,0 +1,82 @@
+// Residuals of the attribute codec: the frame coder's binarization
+// (residual_coder.h) with one change for large residuals. Above 8192 the
+// frame coder gives the bit length of the excess in 6 raw bits, which costs
+// nothing in positions (a valid frame almost never has one) but is most of
+// the cost of a lossless float field, whose residuals are mostly that
+// large. Here the length is an adaptive symbol instead, in the context of
+// the length this element and component had last time (0: its residual was
+// not that large), since a field's noise level per value persists.
+#ifndef DYNAPACK_ATTRIBUTE_RESIDUALS_H_
+#define DYNAPACK_ATTRIBUTE_RESIDUALS_H_
+
+#include <algorithm>
+#include <cstdint>
+
+#include "residual_coder.h"
+
+namespace dynapack {
+
+// The length n (1..64) of x = m - 8192 as two symbols: (n - 1) >> 4, then
+// (n - 1) & 15 in the model of that quarter.
+struct LengthModel {
+  AdaptiveModel<4> quarter;
+  AdaptiveModel<16> within[4];
+};
+// The bit below the leading one, by length: a value's residuals are more
+// often small than large within their power of two.
+struct TopBitModels {
+  AdaptiveModel<2> by_length[65];
+};
+constexpr int kLengthContexts = 65;  // the last length, 0..64
+
+inline uint8_t EncodeAttributeResidual(RansEncoder& rc, ResidualLowModel& low, ResidualHighModel& high,
+                                       LengthModel* lengths, TopBitModels* top, uint8_t* last_length,
+                                       int64_t r) {
+  const uint64_t m = r < 0 ? uint64_t(0) - uint64_t(r) : uint64_t(r);
+  if (m <= kEscapeBase) {
+    *last_length = 0;
+    return EncodeResidual(rc, low, high, r);
+  }
+  rc.Encode(low, kLowLarger);
+  rc.Encode(high, kEscapeClass - kFirstHighClass);
+  const uint64_t x = m - kEscapeBase;
+  const int n = BitLength(x);
+  LengthModel& model = lengths[*last_length];
+  rc.Encode(model.quarter, (n - 1) >> 4);
+  rc.Encode(model.within[(n - 1) >> 4], (n - 1) & 15);
+  const uint64_t rest = x - (uint64_t(1) << (n - 1));
+  int raw = n - 1;
+  if (raw > 0) rc.Encode(top->by_length[n], int(rest >> --raw) & 1);
+  for (int done = 0; done < raw; done += kRansMaxRawBits)
+    rc.Put(uint32_t(rest >> done), std::min(raw - done, kRansMaxRawBits));
+  rc.Put(r < 0, 1);
+  *last_length = uint8_t(n);
+  return ClassAndSign(kEscapeClass, r < 0);
+}
+
+// The rare path of DecodeAttributeResidual.
+int64_t DecodeLargeAttributeResidual(RansDecoder& rc, ResidualHighModel& high, LengthModel* lengths,
+                                     TopBitModels* top, uint8_t* last_length, uint8_t* class_and_sign,
+                                     bool* corrupt);
+
+inline int64_t DecodeAttributeResidual(RansDecoder& rc, ResidualLowModel& low, ResidualHighModel& high,
+                                       LengthModel* lengths, TopBitModels* top, uint8_t* last_length,
+                                       uint8_t* class_and_sign, bool* corrupt) {
+  const int s = rc.DecodeSymbol(low);
+  if (__builtin_expect(s == kLowLarger, 0)) {
+    rc.EndStep(0);
+    RansDecoder slow = rc;
+    const int64_t r = DecodeLargeAttributeResidual(slow, high, lengths, top, last_length, class_and_sign, corrupt);
+    rc = slow;
+    return r;
+  }
+  *last_length = 0;
+  const LowSymbol& l = kLowSymbols[s];
+  const uint32_t raw = rc.EndStepWithBit(l.raw_bit);
+  *class_and_sign = l.class_and_sign;
+  return kLowResiduals[s][raw];
+}
+
+}  // namespace dynapack
+
+#endif  // DYNAPACK_ATTRIBUTE_RESIDUALS_H_
