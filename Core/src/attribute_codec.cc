@@ -189,33 +189,59 @@ bool AttributeCodec::Run(Coder* coders, int64_t* cur, const int64_t* prev, const
   const uint32_t n = uint32_t(loop_.size());
   const uint32_t C = components_;
   ClassMemory* previous_class = previous_class_.data();
+  uint8_t* last_length = last_length_.data();
+  ResidualLowModel* low_models = low_models_.data();
+  ResidualHighModel* high_models = high_models_.data();
   bool corrupt = false;
-  for (uint32_t i = 0; i < n; ++i) {
+  // One value: element i, component k, on `coder`.
+  auto value = [&](Coder& coder, uint32_t i, uint32_t k) {
     const LoopElement& e = loop[i];
     const uint32_t group = e.level == Neighbourhood::kTriangle ? 0 : kGroupContexts;
-    for (uint32_t k = 0; k < C; ++k) {
-      const int64_t predicted = Predict<kPredictor>(e.level, e.a, e.b, e.o, cur, prev, i, k, C, rule);
-      const uint32_t own = uint32_t(previous_class[size_t(i) * C + k]);
-      const uint32_t a = uint32_t(previous_class[size_t(e.a) * C + k]);
-      const uint32_t b = uint32_t(previous_class[size_t(e.b) * C + k]);
-      const uint32_t context =
-          group + std::min(k, kComponentBuckets - 1) * kComponentContexts + ContextWithin(own, a, b);
-      Coder& coder = coders[C == 1 ? (i & 1) : k];
-      const uint32_t bucket = std::min(k, kComponentBuckets - 1);
-      LengthModel* lengths = &length_models_[bucket * kLengthContexts];
-      TopBitModels* top = &top_bit_models_[bucket];
-      uint8_t* last_length = &last_length_[size_t(i) * C + k];
-      uint8_t class_and_sign;
-      if constexpr (kEncode) {
-        class_and_sign = EncodeAttributeResidual(coder, low_models_[context], high_models_[context], lengths,
-                                                 top, last_length, S(U(cur[size_t(i) * C + k]) - U(predicted)));
-      } else {
-        const int64_t residual = DecodeAttributeResidual(coder, low_models_[context], high_models_[context],
-                                                         lengths, top, last_length, &class_and_sign, &corrupt);
-        cur[size_t(i) * C + k] = S(U(predicted) + U(residual));
-      }
-      previous_class[size_t(i) * C + k] = ClassMemory(class_and_sign);
+    const int64_t predicted = Predict<kPredictor>(e.level, e.a, e.b, e.o, cur, prev, i, k, C, rule);
+    const size_t at = size_t(i) * C + k;
+    const uint32_t own = uint32_t(previous_class[at]);
+    const uint32_t a = uint32_t(previous_class[size_t(e.a) * C + k]);
+    const uint32_t b = uint32_t(previous_class[size_t(e.b) * C + k]);
+    const uint32_t bucket = std::min(k, kComponentBuckets - 1);
+    const uint32_t context = group + bucket * kComponentContexts + ContextWithin(own, a, b);
+    LengthModel* lengths = &length_models_[bucket * kLengthContexts];
+    TopBitModels* top = &top_bit_models_[bucket];
+    uint8_t class_and_sign;
+    if constexpr (kEncode) {
+      class_and_sign = EncodeAttributeResidual(coder, low_models[context], high_models[context], lengths, top,
+                                               &last_length[at], S(U(cur[at]) - U(predicted)));
+    } else {
+      const int64_t residual = DecodeAttributeResidual(coder, low_models[context], high_models[context], lengths,
+                                                       top, &last_length[at], &class_and_sign, &corrupt);
+      cur[at] = S(U(predicted) + U(residual));
     }
+    previous_class[at] = ClassMemory(class_and_sign);
+  };
+  // Local coders, not an array: the compiler then keeps the decoders' state
+  // in registers (as the frame codec does).
+  if (C == 1) {
+    Coder even = std::move(coders[0]), odd = std::move(coders[1]);
+    uint32_t i = 0;
+    for (; i + 1 < n; i += 2) {
+      value(even, i, 0);
+      value(odd, i + 1, 0);
+    }
+    if (i < n) value(even, i, 0);
+    coders[0] = std::move(even);
+    coders[1] = std::move(odd);
+  } else if (C == 3) {
+    Coder x = std::move(coders[0]), y = std::move(coders[1]), z = std::move(coders[2]);
+    for (uint32_t i = 0; i < n; ++i) {
+      value(x, i, 0);
+      value(y, i, 1);
+      value(z, i, 2);
+    }
+    coders[0] = std::move(x);
+    coders[1] = std::move(y);
+    coders[2] = std::move(z);
+  } else {
+    for (uint32_t i = 0; i < n; ++i)
+      for (uint32_t k = 0; k < C; ++k) value(coders[k], i, k);
   }
   return !corrupt;
 }
