@@ -8,6 +8,7 @@
 #include <random>
 
 #include "cell_structure.h"
+#include "crc32.h"
 #include "value_mapping.h"
 
 namespace dynapack {
@@ -398,6 +399,96 @@ TEST(Attributes, StripsAndSmallPolygonsComeBack) {
   ASSERT_TRUE(d.ok()) << d.status().message();
   EXPECT_TRUE(SameCells(d.value()->cells().polys, mesh.cells.polys));
   EXPECT_TRUE(SameCells(d.value()->cells().strips, mesh.cells.strips));
+}
+
+}  // namespace
+}  // namespace dynapack
+
+namespace dynapack {
+namespace {
+
+// Format 2.0's VTK writer kept its cells in a CELL chunk and its arrays in
+// each frame's application bytes (FORMAT.md, Compatibility). Such a file,
+// made here byte by byte as that writer made it, reads through the Core API:
+// cells restored, arrays as loose arrays, "same as frame 0" resolved.
+std::vector<uint8_t> LegacyCellChunk() {
+  // One quad (fanned into two triangles), no small polygons, one vertex
+  // cell, no lines, no strips; ids as plain varints.
+  return {1, /*runs*/ 1, 4, 1, /*small*/ 0, /*verts*/ 1, 1, 3, /*lines*/ 0, /*strips*/ 0};
+}
+
+std::vector<uint8_t> LegacyArrays(float temperature, bool same_ids) {
+  std::vector<uint8_t> out = {1, 2};  // version, two arrays
+  // Point array "T": association 0, inline, role 0 (scalars) + 1, VTK_FLOAT (10), 1 component, 4 tuples.
+  out.insert(out.end(), {0, 0, 1, 'T', 1, 10, 1, 4});
+  for (int i = 0; i < 4; ++i) {
+    const float v = temperature + float(i);
+    uint8_t b[4];
+    std::memcpy(b, &v, 4);
+    out.insert(out.end(), b, b + 4);
+  }
+  // Cell array "id": association 1, VTK_ID_TYPE (12), 1 component, 2 tuples (quad + vertex).
+  out.insert(out.end(), {1, uint8_t(same_ids ? 1 : 0), 2, 'i', 'd', 0, 12, 1, 2});
+  if (!same_ids)
+    for (int64_t id : {int64_t(7), int64_t(-9)}) {
+      uint8_t b[8];
+      std::memcpy(b, &id, 8);
+      out.insert(out.end(), b, b + 8);
+    }
+  return out;
+}
+
+TEST(Attributes, Version20VtkFilesStillRead) {
+  Mesh mesh;
+  mesh.num_vertices = 4;
+  mesh.triangles = {0, 1, 2, 0, 2, 3};
+  MemorySink sink;
+  auto encoder = Encoder::Open(&sink, mesh, EncoderOptions());
+  ASSERT_TRUE(encoder.ok());
+  ASSERT_TRUE(encoder.value()->AddChunk(ChunkTag("CELX"), LegacyCellChunk()).ok());
+  const double xyz[12] = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0};
+  ASSERT_TRUE(encoder.value()->PushFrame(xyz, 0, LegacyArrays(20, false)).ok());
+  ASSERT_TRUE(encoder.value()->PushFrame(xyz, 1, LegacyArrays(30, true)).ok());
+  ASSERT_TRUE(encoder.value()->Finish().ok());
+  // The tag as 2.0 wrote it, its CRC recomputed.
+  std::vector<uint8_t> bytes = sink.TakeBytes();
+  const uint32_t from = ChunkTag("CELX"), to = ChunkTag("CELL");
+  for (size_t at = 16; at + 8 <= bytes.size();) {
+    uint32_t tag, size;
+    std::memcpy(&tag, &bytes[at], 4);
+    std::memcpy(&size, &bytes[at + 4], 4);
+    if (tag == from) {
+      std::memcpy(&bytes[at], &to, 4);
+      const uint32_t crc = Crc32(&bytes[at], 8 + size_t(size));
+      std::memcpy(&bytes[at + 8 + size], &crc, 4);
+      break;
+    }
+    at += 12 + size_t(size);
+  }
+  auto d = Decoder::OpenBuffer(bytes);
+  ASSERT_TRUE(d.ok()) << d.status().message();
+  const Cells& cells = d.value()->cells();
+  EXPECT_EQ(cells.polys.connectivity, (std::vector<uint32_t>{0, 1, 2, 3}));
+  EXPECT_EQ(cells.verts.connectivity, (std::vector<uint32_t>{3}));
+  for (uint32_t frame : {1u, 0u}) {
+    Result<std::vector<LooseArray>> arrays = d.value()->DecodeLooseArrays(frame);
+    ASSERT_TRUE(arrays.ok()) << arrays.status().message();
+    ASSERT_EQ(arrays.value().size(), 2u);
+    const LooseArray& t = arrays.value()[0];
+    EXPECT_EQ(t.name, "T");
+    EXPECT_EQ(t.type, ValueType::kFloat32);
+    EXPECT_EQ(t.role, 0);
+    EXPECT_EQ(t.app_type, 10u);
+    float first;
+    std::memcpy(&first, t.values.data(), 4);
+    EXPECT_EQ(first, frame == 0 ? 20.0f : 30.0f);
+    const LooseArray& id = arrays.value()[1];
+    EXPECT_EQ(id.association, Association::kCell);
+    EXPECT_EQ(id.type, ValueType::kInt64);
+    int64_t second;
+    std::memcpy(&second, id.values.data() + 8, 8);
+    EXPECT_EQ(second, -9);  // frame 1 refers to frame 0's
+  }
 }
 
 }  // namespace
