@@ -27,7 +27,7 @@ const char kUsage[] =
     "usage:\n"
     "  dynapack encode INPUT... -o OUT.dpk [--bits B | --max-error E | --lossless]\n"
     "                  [--array-tolerance NAME=ABS|NAME=rel:REL|NAME=lossless]...\n"
-    "                  [--predictor space|time|elp|replica] [--keyframe-interval K]\n"
+    "                  [--predictor space|time|elp|replica|auto] [--keyframe-interval K]\n"
     "                  [--reference-window W] [-q]\n"
     "      INPUT: frame files, or one directory of them (ordered by the number in\n"
     "      the name). Defaults: --bits 12 over the whole sequence's bounding box,\n"
@@ -164,7 +164,7 @@ int Encode(int argc, char** argv) {
   double value;
   if (const std::string* p = args.Get("--predictor")) {
     std::optional<Predictor> predictor = ParsePredictor(*p);
-    if (!predictor) return Fail("unknown predictor '" + *p + "' (space, time, elp, replica)");
+    if (!predictor) return Fail("unknown predictor '" + *p + "' (space, time, elp, replica, auto)");
     options.predictor = *predictor;
   }
   if (args.Get("--bits") && args.Get("--max-error")) return Fail("give --bits or --max-error, not both");

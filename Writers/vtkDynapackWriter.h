@@ -60,7 +60,8 @@ public:
     SPACE = 0,   // parallelogram in the same frame
     TIME = 1,    // the vertex's position in the previous frame
     ELP = 2,     // extended Lorenzo: exact for translations
-    REPLICA = 3  // exact for rigid motions with uniform scaling
+    REPLICA = 3, // exact for rigid motions with uniform scaling
+    AUTO = 4     // per step, the rule that fits it best (slower to decode)
   };
 
   ///@{
@@ -70,7 +71,7 @@ public:
 
   ///@{
   /// The space-time predictor (default ELP).
-  vtkSetClampMacro(Predictor, int, SPACE, REPLICA);
+  vtkSetClampMacro(Predictor, int, SPACE, AUTO);
   vtkGetMacro(Predictor, int);
   ///@}
 

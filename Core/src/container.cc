@@ -115,7 +115,11 @@ Result<FileHeader> FileHeader::Parse(const std::vector<uint8_t>& payload) {
     return Status(StatusCode::kUnsupported, "file needs features this reader lacks");
   if (h.reference_window < 1 || h.reference_window > format::kMaxReferenceWindow)
     return Corrupt("reference window out of range");
-  if (predictor > uint8_t(Predictor::kReplica)) return Corrupt("unknown predictor");
+  const bool auto_positions = h.required_features & format::kFeatureAutoPositions;
+  if (predictor > uint8_t(Predictor::kAuto) || (predictor == uint8_t(Predictor::kAuto)) != auto_positions ||
+      (auto_positions && ((h.required_features & format::kFeatureLosslessPositions) ||
+                          !(h.required_features & format::kFeatureAttributes))))
+    return Corrupt("unknown predictor");
   if (point_type > uint8_t(PointType::kFloat64)) return Corrupt("unknown point type");
   h.predictor = Predictor(predictor);
   h.point_type = PointType(point_type);

@@ -59,6 +59,9 @@ struct Decoder::Impl {
   std::vector<AttributeInfo> attribute_infos;  // the file's, as ATTR lists them
   std::vector<DecodedAttributeState> coded;  // lossless positions first, then the attributes
   bool lossless = false, with_attributes = false;
+  bool auto_positions = false;  // quantized positions in the attribute section
+  bool in_section = false;      // lossless or auto: positions are attribute 0
+  std::vector<int32_t> quantized;  // auto: a frame's positions for the quantizer
   std::vector<uint8_t> attribute_table_bytes, cells_bytes;
   bool have_cells = false, have_table = false;
   std::vector<LooseArray> legacy_frame_zero;  // format 2.0's VTK arrays of frame 0
@@ -124,7 +127,8 @@ struct Decoder::Impl {
     if (!(s = OpenCellsAndAttributes()).ok()) return s;
     quantizer.step = header.step;
     quantizer.origin = header.origin;
-    codec.reset(new FrameCodec(&connectivity.order.records, header.predictor));
+    codec.reset(new FrameCodec(&connectivity.order.records,
+                               header.predictor == Predictor::kAuto ? Predictor::kElp : header.predictor));
     // No more slots than frames; each is sized when a frame is decoded into it.
     held = FrameRing(std::min<uint32_t>(header.reference_window, std::max<size_t>(1, frames.size())),
                      3ull * header.num_vertices);
@@ -151,10 +155,12 @@ struct Decoder::Impl {
   Status OpenCellsAndAttributes() {
     const uint32_t features = header.required_features;
     lossless = features & format::kFeatureLosslessPositions;
+    auto_positions = features & format::kFeatureAutoPositions;
+    in_section = lossless || auto_positions;
     with_attributes = features & format::kFeatureAttributes;
     if ((features & format::kFeatureCells) && !have_cells)
       return Status(StatusCode::kCorruptData, "cells chunk missing");
-    if ((lossless && !with_attributes) || (with_attributes && !have_table))
+    if ((in_section && !with_attributes) || (with_attributes && !have_table))
       return Status(StatusCode::kCorruptData, "attribute table missing");
     if (features & format::kFeatureCells) {
       Result<Cells> c = RestoreCells(cells_bytes.data(), cells_bytes.size(), connectivity.triangles,
@@ -179,11 +185,13 @@ struct Decoder::Impl {
     attribute_infos = table.take();
     attribute_table_bytes = {};
     const uint32_t window = std::min<uint32_t>(header.reference_window, std::max<size_t>(1, frames.size()));
-    if (lossless) {
+    if (in_section) {
       AttributeInfo positions;
       positions.spec.name = "points";
       positions.spec.components = 3;
-      positions.spec.type = header.point_type == PointType::kFloat64 ? ValueType::kFloat64 : ValueType::kFloat32;
+      positions.spec.type = auto_positions ? ValueType::kInt32
+                            : header.point_type == PointType::kFloat64 ? ValueType::kFloat64
+                                                                       : ValueType::kFloat32;
       AddCoded(positions, &connectivity.order.input_vertex, &connectivity.order.records, window);
     }
     bool any_cell = false;
@@ -374,7 +382,7 @@ struct Decoder::Impl {
     } else if (!header.IsKeyframe(restart)) {
       Status s = Seek(restart - 1, depth + 1);  // the copy before: its values
       if (!s.ok()) return s;
-      if (!lossless) {
+      if (!in_section) {
         int32_t* copy = held.Slot(restart - 1);
         if (copy != current) std::memcpy(copy, current, 12ull * header.num_vertices);
         held.Hold(restart - 1);
@@ -408,15 +416,15 @@ struct Decoder::Impl {
     Result<FrameChunk> f = LoadFrame(g);
     if (!f.ok()) return f.status();
     const FrameChunk& c = f.value();
-    if (c.streams.size() != (lossless ? 0 : size_t(StreamsPerFrame(coding))))
+    if (c.streams.size() != (in_section ? 0 : size_t(StreamsPerFrame(coding))))
       return Status(StatusCode::kCorruptData, "wrong number of streams");
-    if (!lossless && !StreamsCanHold(c))
+    if (!in_section && !StreamsCanHold(c))
       return Status(StatusCode::kCorruptData, "frame too short for its vertex count");
     const bool keyframe = header.IsKeyframe(g);
     if (c.reference + 1 != g && (Fresh(g) || c.reference < restart || g - c.reference > held.window()))
       return Status(StatusCode::kCorruptData, "reference frame " + std::to_string(c.reference) + " out of reach");
     ++frames_decoded;
-    if (!lossless) {
+    if (!in_section) {
       const int32_t* previous = keyframe ? nullptr : held.Find(c.reference);
       if (!keyframe && !previous)
         return Status(StatusCode::kCorruptData, "reference frame " + std::to_string(c.reference) + " not held");
@@ -453,7 +461,7 @@ struct Decoder::Impl {
         Status s = a.codec->Decode(stored.streams.data(), stored.streams.size(), previous,
                                    ValueRule{ValuePredictor(stored.predictor), stored.weights[0], stored.weights[1]},
                                    values);
-        if (!s.ok()) return Status(s.code(), (lossless && i == 0 ? std::string("points") : "array '" + a.info.spec.name + "'") + ": " + s.message());
+        if (!s.ok()) return Status(s.code(), (in_section && i == 0 ? std::string("points") : "array '" + a.info.spec.name + "'") + ": " + s.message());
       }
       a.held.Hold(g);
     }
@@ -461,18 +469,22 @@ struct Decoder::Impl {
   }
 
   bool HoldsFrame(uint32_t frame) const {
-    if (!lossless && !held.Find(frame)) return false;
+    if (!in_section && !held.Find(frame)) return false;
     for (const DecodedAttributeState& a : coded)
       if (a.enabled && !a.held.Find(frame)) return false;
-    return lossless ? !coded.empty() : true;
+    return in_section ? !coded.empty() : true;
   }
 
   template <typename T>
   Status Decode(uint32_t frame, T* xyz) {
     Status s = Seek(frame);
     if (!s.ok()) return s;
-    if (!lossless) {
+    if (!in_section) {
       quantizer.Dequantize(current, connectivity.order.input_vertex, xyz);
+      return s;
+    }
+    if (auto_positions) {
+      quantizer.Dequantize(QuantizedPositions(), connectivity.order.input_vertex, xyz);
       return s;
     }
     const DecodedAttributeState& positions = coded[0];
@@ -495,7 +507,15 @@ struct Decoder::Impl {
     return s;
   }
 
-  size_t FirstAttribute() const { return lossless ? 1 : 0; }
+  size_t FirstAttribute() const { return in_section ? 1 : 0; }
+
+  // Auto positions: the current frame's codes as the quantizer's integers.
+  const int32_t* QuantizedPositions() {
+    const size_t n = 3ull * header.num_vertices;
+    quantized.resize(n + 1);
+    for (size_t v = 0; v < n; ++v) quantized[v] = int32_t(uint32_t(uint64_t(coded[0].current[v])));
+    return quantized.data();
+  }
 
   Status DecodeAttribute(uint32_t frame, size_t attribute, void* values) {
     if (attribute >= attribute_infos.size())
@@ -615,8 +635,10 @@ Status Decoder::DecodeFrameQuantized(uint32_t frame, int32_t* xyz) {
   Status s = Guarded([&] { return impl_->Seek(frame); });
   if (!s.ok()) return s;
   const std::vector<uint32_t>& order = impl_->connectivity.order.input_vertex;
+  if (impl_->lossless) return Status(StatusCode::kUnsupported, "lossless positions are not quantized");
+  const int32_t* q = impl_->auto_positions ? impl_->QuantizedPositions() : impl_->current;
   for (size_t i = 0; i < order.size(); ++i)
-    for (int k = 0; k < 3; ++k) xyz[3 * size_t(order[i]) + k] = impl_->current[3 * i + k];
+    for (int k = 0; k < 3; ++k) xyz[3 * size_t(order[i]) + k] = q[3 * i + k];
   return Status::Ok();
 }
 

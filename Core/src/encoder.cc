@@ -174,6 +174,9 @@ struct Encoder::Impl {
   std::vector<double> converted_positions;
   std::vector<float> converted_floats;
 
+  // Lossless or "auto" positions are attribute 0 of each frame's section.
+  bool PositionsInSection() const { return options.lossless || options.predictor == Predictor::kAuto; }
+
   void AddCoded(const AttributeInfo& info, const std::vector<uint32_t>* order,
                 const std::vector<VertexRecord>* records) {
     CodedAttributeState a;
@@ -214,7 +217,8 @@ struct Encoder::Impl {
     if (connectivity.layout == MapLayout::kInputOrder) h.required_features |= format::kFeatureInputOrderMaps;
     if (connectivity.layout == MapLayout::kAdjacentFaces) h.required_features |= format::kFeatureAdjacentFaceOrder;
     if (with_attributes) h.required_features |= format::kFeatureCells;
-    if (with_attributes || options.lossless) h.required_features |= format::kFeatureAttributes;
+    if (with_attributes || PositionsInSection()) h.required_features |= format::kFeatureAttributes;
+    if (options.predictor == Predictor::kAuto && !options.lossless) h.required_features |= format::kFeatureAutoPositions;
     if (options.lossless) {
       h.required_features |= format::kFeatureLosslessPositions;
       h.bits = 0;
@@ -225,7 +229,7 @@ struct Encoder::Impl {
     AppendChunk(format::kTagHeader, h.Serialize(), &bytes);
     AppendChunk(format::kTagConnectivity, connectivity_payload, &bytes);
     if (with_attributes) AppendChunk(format::kTagCells, cells_payload, &bytes);
-    if (with_attributes || options.lossless)
+    if (with_attributes || PositionsInSection())
       AppendChunk(format::kTagAttributes, attribute_table.empty() ? SerializeAttributeTable({}) : attribute_table,
                   &bytes);
     for (const auto& [tag, payload] : extra_chunks) AppendChunk(tag, payload, &bytes);
@@ -409,7 +413,7 @@ struct Encoder::Impl {
       return Status(StatusCode::kInvalidArgument, "attributes need an encoder opened with a PolyMesh");
     Status s;
     if (with_attributes && !(s = CheckAttributes(frame, attributes)).ok()) return s;
-    const bool lossless = options.lossless;
+    const bool lossless = options.lossless, in_section = PositionsInSection();
     if (!lossless && !quantizer) {
       Result<Quantizer> q = Quantizer::Choose(options, xyz, num_vertices);
       if (!q.ok()) return q.status();
@@ -425,11 +429,15 @@ struct Encoder::Impl {
       CodedAttributeState& a = coded[i];
       attribute_slots[i] = a.held.Slot(frame);
       const void* values = nullptr;
-      const bool is_positions = lossless && i == 0;
+      const bool is_positions = in_section && i == 0;
+      if (is_positions && !lossless) {  // auto: the quantized positions, widened
+        for (size_t v = 0; v < 3ull * num_vertices; ++v) attribute_slots[0][v] = current[v];
+        continue;
+      }
       if (is_positions) {
         if (!(s = LosslessPositions(xyz, frame, &values)).ok()) return s;
       } else {
-        values = attributes->values[i - (lossless ? 1 : 0)].data;
+        values = attributes->values[i - (in_section ? 1 : 0)].data;
       }
       s = a.mapping.ToCodes(values, *a.order, a.info.spec.components, attribute_slots[i]);
       if (!s.ok())
@@ -472,7 +480,7 @@ struct Encoder::Impl {
       for (int k = 0; k < 4; ++k) streams[0][k] = uint8_t(copy_of >> (8 * k));
       flags |= format::kFrameFlagCopy;
     } else {
-      if (!lossless) reference = Code(current, frame, fresh, keyframe, oldest_reference, &streams);
+      if (!in_section) reference = Code(current, frame, fresh, keyframe, oldest_reference, &streams);
       else if (!keyframe && !fresh) reference = LosslessReference(frame, oldest_reference);
       if (reference + 1 != frame && !keyframe) flags |= format::kFrameFlagReference;
       CodeAttributes(keyframe, fresh, reference, &section, &section_streams);
@@ -480,7 +488,7 @@ struct Encoder::Impl {
       coded_frames.emplace(fingerprint, CodedFrame{frame, restart});
     }
     std::vector<uint8_t> attribute_bytes;
-    const bool has_section = with_attributes || lossless;
+    const bool has_section = with_attributes || in_section;
     if (has_section)
       SerializeAttributeSection(section, section_streams,
                                 LooseEntries(frame, attributes ? attributes->loose : std::vector<LooseArray>{}),
@@ -492,7 +500,7 @@ struct Encoder::Impl {
                 &chunk);
     const uint64_t offset = bytes_written;
     if (!(s = Emit(chunk)).ok() || !(s = sink->Flush()).ok()) return failure = s;
-    if (!lossless) held.Hold(frame);
+    if (!lossless) held.Hold(frame);  // (auto: the quantized frame, for the fingerprint)
     for (CodedAttributeState& a : coded) a.held.Hold(frame);
     previous_was_copy = copy_of != format::kNotACopy;
     previous_fingerprint = fingerprint;
@@ -515,7 +523,7 @@ Result<std::unique_ptr<Encoder>> Encoder::Open(Sink* sink, const Mesh& mesh,
                   "bits must be 1.." + std::to_string(format::kMaxBits));
   if (options.step < 0 || !std::isfinite(options.step))
     return Status(StatusCode::kInvalidArgument, "step must be finite and positive");
-  if (int(options.predictor) > int(Predictor::kReplica))
+  if (int(options.predictor) > int(Predictor::kAuto))
     return Status(StatusCode::kInvalidArgument, "unknown predictor");
   if (options.reference_window < 1 || options.reference_window > format::kMaxReferenceWindow)
     return Status(StatusCode::kInvalidArgument,
@@ -537,13 +545,18 @@ Result<std::unique_ptr<Encoder>> Encoder::Open(Sink* sink, const Mesh& mesh,
   if (!c.ok()) return c.status();
   d.connectivity = c.take();
   d.connectivity.triangles.clear();  // the encoder needs the order only
-  d.codec.reset(new FrameCodec(&d.connectivity.order.records, options.predictor));
+  // (The frame codec is not used for positions in the attribute section.)
+  d.codec.reset(new FrameCodec(&d.connectivity.order.records,
+                               options.predictor == Predictor::kAuto ? Predictor::kElp : options.predictor));
   if (!options.lossless) d.held = FrameRing(d.options.reference_window, 3ull * mesh.num_vertices);
-  if (options.lossless) {
+  if (d.PositionsInSection()) {
     AttributeInfo positions;
     positions.spec.name = "points";
     positions.spec.components = 3;
-    positions.spec.type = options.point_type == PointType::kFloat64 ? ValueType::kFloat64 : ValueType::kFloat32;
+    // Auto: the quantized integers as they are.
+    positions.spec.type = !options.lossless ? ValueType::kInt32
+                          : options.point_type == PointType::kFloat64 ? ValueType::kFloat64
+                                                                      : ValueType::kFloat32;
     d.AddCoded(positions, &d.connectivity.order.input_vertex, &d.connectivity.order.records);
   }
   return encoder;

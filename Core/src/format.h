@@ -56,9 +56,13 @@ constexpr uint32_t kFeatureCells = 16;
 // 2.1: CONN codes the triangles' order in the input's order by adjacency
 // (MapLayout::kAdjacentFaces), the vertex numbers as with bit 1.
 constexpr uint32_t kFeatureAdjacentFaceOrder = 32;
+// 2.1: the quantized positions coded as attribute 0 of each attribute
+// section (HEAD predictor 4, "auto"; needs bit 2, excludes bit 3).
+constexpr uint32_t kFeatureAutoPositions = 64;
 constexpr uint32_t kKnownRequiredFeatures = kFeatureReferences | kFeatureInputOrderMaps |
                                             kFeatureAttributes | kFeatureLosslessPositions |
-                                            kFeatureCells | kFeatureAdjacentFaceOrder;
+                                            kFeatureCells | kFeatureAdjacentFaceOrder |
+                                            kFeatureAutoPositions;
 // The most frames back a reference may reach: encoder and decoder hold this
 // many frames plus the one being coded.
 constexpr uint32_t kMaxReferenceWindow = dynapack::kMaxReferenceWindow;

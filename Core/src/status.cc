@@ -13,12 +13,13 @@ const char* PredictorName(Predictor predictor) {
     case Predictor::kTime: return "time";
     case Predictor::kElp: return "elp";
     case Predictor::kReplica: return "replica";
+    case Predictor::kAuto: return "auto";
   }
   return "unknown";
 }
 
 std::optional<Predictor> ParsePredictor(const std::string& name) {
-  for (Predictor p : {Predictor::kSpace, Predictor::kTime, Predictor::kElp, Predictor::kReplica})
+  for (Predictor p : {Predictor::kSpace, Predictor::kTime, Predictor::kElp, Predictor::kReplica, Predictor::kAuto})
     if (name == PredictorName(p)) return p;
   return std::nullopt;
 }

@@ -37,12 +37,15 @@
           <Entry value="1" text="Time"/>
           <Entry value="2" text="ELP"/>
           <Entry value="3" text="Replica"/>
+          <Entry value="4" text="Auto"/>
         </EnumerationDomain>
         <Documentation>
           How each vertex is predicted: Space (parallelogram in the frame),
           Time (previous frame), ELP (extended Lorenzo, exact for
-          translations) or Replica (exact for rigid motion with uniform
-          scaling).
+          translations), Replica (exact for rigid motion with uniform
+          scaling) or Auto (per step, whichever of time, space, ELP, a mean
+          of the neighbours' motion or a fitted blend leaves the smallest
+          residuals; decodes more slowly).
         </Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="QuantizationBits"

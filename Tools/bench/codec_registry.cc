@@ -18,7 +18,7 @@ uint64_t Encoded::bytes() const {
 }
 
 std::vector<std::string> AllMethodNames() {
-  return {"dynapack-space", "dynapack-time", "dynapack-elp", "dynapack-replica", "dynapack-lossless",
+  return {"dynapack-space", "dynapack-time", "dynapack-elp", "dynapack-replica", "dynapack-auto", "dynapack-lossless",
           "draco",          "meshopt-zstd",  "fpzip",        "zfp",
           "zstd-raw",       "delta-xz",      "delta-zstd",   "vtk-xml-zlib",
           "raw"};
@@ -36,7 +36,7 @@ std::vector<std::unique_ptr<Codec>> MakeDynapackCodecs(const CodecPlan& plan,
                                                        const Bounds& sequence_bounds) {
   std::vector<std::unique_ptr<Codec>> codecs;
   for (Predictor predictor :
-       {Predictor::kSpace, Predictor::kTime, Predictor::kElp, Predictor::kReplica})
+       {Predictor::kSpace, Predictor::kTime, Predictor::kElp, Predictor::kReplica, Predictor::kAuto})
     for (int window : plan.reference_windows)
       if (window == 1 || predictor != Predictor::kSpace)
         for (int b : bits) {

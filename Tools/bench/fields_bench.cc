@@ -13,6 +13,7 @@
 #include <cstring>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -41,7 +42,8 @@ const char kUsage[] =
     "  --modes LIST    lossless and/or rel:R tolerances (default lossless,rel:1e-3,rel:1e-4)\n"
     "  --scratch DIR   for the .vtp series (default: a fresh temp folder, removed)\n"
     "  --targets       check the targets of issue 10; exit status 3 when one fails\n"
-    "  --write-pvd DIR write each generated case as a .pvd series of .vtp into DIR\n";
+    "  --write-pvd DIR write each generated case as a .pvd series of .vtp into DIR\n"
+    "  --predictor P   the positions' predictor at a tolerance (default elp; auto)\n";
 
 // One array over all frames, as every peer sees it.
 struct Stack : ArrayDescription {
@@ -277,7 +279,7 @@ struct DynapackResult {
 };
 
 Status RunDynapack(const FieldAnimation& a, const std::vector<Stack>& stacks, double relative,
-                   DynapackResult* out) {
+                   Predictor predictor, DynapackResult* out) {
   std::vector<AttributeSpec> specs;
   std::vector<size_t> coded_index;  // per spec: the frame array it is
   for (size_t i = 0; i < a.arrays[0].size(); ++i) {
@@ -298,6 +300,7 @@ Status RunDynapack(const FieldAnimation& a, const std::vector<Stack>& stacks, do
     coded_index.push_back(i);
   }
   EncoderOptions options;
+  options.predictor = predictor;
   const bool points_double = a.points[0].type == ValueType::kFloat64;
   options.point_type = points_double ? PointType::kFloat64 : PointType::kFloat32;
   if (relative > 0) {
@@ -464,6 +467,7 @@ struct Verdict {
 int Run(int argc, char** argv) {
   std::vector<std::string> cases = {"heat", "cloth"}, inputs, modes = {"lossless", "rel:1e-3", "rel:1e-4"};
   bool small = false, targets = false;
+  Predictor predictor = Predictor::kElp;
   std::string scratch, write_pvd;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -481,6 +485,11 @@ int Run(int argc, char** argv) {
     else if (a == "--targets") targets = true;
     else if (a == "--scratch") scratch = value();
     else if (a == "--write-pvd") write_pvd = value();
+    else if (a == "--predictor") {
+      const std::optional<Predictor> p = ParsePredictor(value());
+      if (!p) { std::fprintf(stderr, "unknown predictor\n%s", kUsage); return 1; }
+      predictor = *p;
+    }
     else if (a == "--help" || a == "-h") { std::fputs(kUsage, stdout); return 0; }
     else if (!a.empty() && a[0] == '-') { std::fprintf(stderr, "unknown option %s\n%s", a.c_str(), kUsage); return 1; }
     else inputs.push_back(a);
@@ -514,8 +523,9 @@ int Run(int argc, char** argv) {
     const std::vector<Stack> stacks = StacksOf(a);
     size_t values_per_frame = 0;
     for (const Stack& s : stacks) values_per_frame += s.is_points ? 0 : size_t(s.tuples) * s.components;
-    std::printf("\n## %s: %u points, %llu cells, %zu frames, %zu arrays\n", a.name.c_str(), a.num_points,
-                static_cast<unsigned long long>(a.cells.num_cells()), a.num_frames(), stacks.size() - 1);
+    std::printf("\n## %s: %u points, %llu cells, %zu frames, %zu arrays; positions at a tolerance: %s\n",
+                a.name.c_str(), a.num_points, static_cast<unsigned long long>(a.cells.num_cells()), a.num_frames(),
+                stacks.size() - 1, PredictorName(predictor));
     uint64_t vtp_zlib = 0, vtp_lzma = 0;
 #ifdef DYNAPACK_HAVE_VTK_IO
     vtp_zlib = VtpSeries(a, (fs::path(scratch) / "zlib").string(), io::VtpCompressor::kZlib, false);
@@ -524,7 +534,7 @@ int Run(int argc, char** argv) {
     for (const std::string& mode : modes) {
       const double relative = mode == "lossless" ? 0 : std::atof(mode.c_str() + 4);
       DynapackResult d;
-      Status s = RunDynapack(a, stacks, relative, &d);
+      Status s = RunDynapack(a, stacks, relative, predictor, &d);
       if (!s.ok()) { std::fprintf(stderr, "%s %s: %s\n", a.name.c_str(), mode.c_str(), s.message().c_str()); return 2; }
       checks_ok = checks_ok && d.exact && d.within;
       std::printf("\n### %s, %s\n\n", a.name.c_str(), mode.c_str());

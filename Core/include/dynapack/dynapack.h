@@ -72,6 +72,11 @@ enum class Predictor : uint8_t {
   kElp = 2,      // Extended Lorenzo: exact for translations
   kReplica = 3,  // local frame of the opposite triangle: exact for rigid
                  // motion with uniform scaling
+  // Per frame, the rule (time, space, ELP, a mean of the neighbours'
+  // motion, or a fitted blend of time, space and ELP) that leaves the
+  // smallest residuals, on the attribute codec (format 2.1). Decodes more
+  // slowly than the fixed predictors.
+  kAuto = 4,
 };
 const char* PredictorName(Predictor predictor);
 // Parses "space", "time", "elp" or "replica".
