@@ -493,3 +493,47 @@ TEST(Attributes, Version20VtkFilesStillRead) {
 
 }  // namespace
 }  // namespace dynapack
+
+#include "test_meshes.h"
+
+namespace dynapack {
+namespace {
+
+// Predictor auto codes the same quantized integers as the fixed predictors,
+// in any seek order, with keyframes and a reference window.
+TEST(Attributes, AutoPredictorGivesTheQuantizedFramesBack) {
+  const testing::TestMesh m = testing::ManyComponents();
+  std::vector<std::vector<double>> frames = testing::Wobble(m.positions, 10, 5);
+  for (int f = 6; f < 10; ++f) frames[f] = frames[f - 6];  // a loop, for the window
+  auto encode = [&](Predictor p) {
+    EncoderOptions options;
+    options.predictor = p;
+    options.bits = 11;
+    options.keyframe_interval = 4;
+    options.reference_window = 6;
+    MemorySink sink;
+    auto encoder = Encoder::Open(&sink, m.mesh, options);
+    EXPECT_TRUE(encoder.ok());
+    for (size_t f = 0; f < frames.size(); ++f) EXPECT_TRUE(encoder.value()->PushFrame(frames[f].data(), double(f)).ok());
+    EXPECT_TRUE(encoder.value()->Finish().ok());
+    return sink.TakeBytes();
+  };
+  auto fixed = Decoder::OpenBuffer(encode(Predictor::kElp));
+  auto chosen = Decoder::OpenBuffer(encode(Predictor::kAuto));
+  ASSERT_TRUE(fixed.ok() && chosen.ok()) << chosen.status().message();
+  EXPECT_EQ(chosen.value()->info().predictor, Predictor::kAuto);
+  EXPECT_EQ(chosen.value()->triangles(), m.mesh.triangles);
+  std::vector<int32_t> a(3 * m.mesh.num_vertices), b(a.size());
+  std::vector<double> xyz(a.size());
+  for (uint32_t f : {9u, 0u, 5u, 3u, 8u, 1u, 2u, 7u, 6u, 4u}) {
+    ASSERT_TRUE(fixed.value()->DecodeFrameQuantized(f, a.data()).ok());
+    ASSERT_TRUE(chosen.value()->DecodeFrameQuantized(f, b.data()).ok());
+    EXPECT_EQ(a, b) << "frame " << f;
+    ASSERT_TRUE(chosen.value()->DecodeFrame(f, xyz.data()).ok());
+    for (size_t i = 0; i < xyz.size(); ++i)
+      ASSERT_LE(std::fabs(xyz[i] - frames[f][i]), chosen.value()->info().max_error * (1 + 1e-12)) << f;
+  }
+}
+
+}  // namespace
+}  // namespace dynapack

@@ -137,6 +137,13 @@ add_test(NAME bench_fields_small
   COMMAND dynapack-fields-bench --small --modes lossless,rel:1e-3
           --scratch ${CMAKE_CURRENT_BINARY_DIR}/fields_scratch)
 set_tests_properties(bench_fields_small PROPERTIES TIMEOUT 600)
+if(DYNAPACK_VTK_IO_SOURCES)
+  add_test(NAME cli_fields
+    COMMAND ${CMAKE_COMMAND} -DDYNAPACK=$<TARGET_FILE:dynapack>
+            -DFIELDS_BENCH=$<TARGET_FILE:dynapack-fields-bench>
+            -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_fields
+            -P ${PROJECT_SOURCE_DIR}/Testing/Core/cli_fields_test.cmake)
+endif()
 
 # CI's short bench on a slice of the chicken: every built-in method must run,
 # and the acceptance of issue 4 must hold on it.
