@@ -37,6 +37,19 @@ if(DYNAPACK_WITH_PARAVIEW AND DYNAPACK_HAVE_CHICKEN)
     TIMEOUT 600
     RESOURCE_LOCK dynapack_virtual_display)
 
+  if(TARGET dynapack-fields-bench)
+    add_test(NAME bench_fields_paraview_case
+      COMMAND ${_dynapack_display_wrapper} ${CMAKE_COMMAND}
+              -DPVPYTHON=$<TARGET_FILE:ParaView::pvpython>
+              -DSCRIPT=${PROJECT_SOURCE_DIR}/Tools/bench/make_paraview_case.py
+              -DFIELDS_BENCH=$<TARGET_FILE:dynapack-fields-bench>
+              -DWORK=${CMAKE_CURRENT_BINARY_DIR}/paraview_case
+              -P ${CMAKE_CURRENT_SOURCE_DIR}/paraview_case_bench.cmake)
+    set_tests_properties(bench_fields_paraview_case PROPERTIES
+      TIMEOUT 600
+      RESOURCE_LOCK dynapack_virtual_display)
+  endif()
+
   # The README's pvpython session, as written, with the plugin found through
   # PV_PLUGIN_PATH.
   add_test(NAME readme_pvpython_session

@@ -16,7 +16,9 @@ serve_and_run() {
     while [ -e "/tmp/.X$display-lock" ] || [ -e "/tmp/.X11-unix/X$display" ]; do
       display=$((display + 1))
     done
-    Xvfb ":$display" -screen 0 1280x1024x24 -nolisten tcp >/dev/null 2>&1 &
+    # -noreset: without it the server resets when its last client (the
+    # xdpyinfo probe) leaves, and a client connecting then fails.
+    Xvfb ":$display" -screen 0 1280x1024x24 -nolisten tcp -noreset >/dev/null 2>&1 &
     server=$!
     waited=0
     until DISPLAY=":$display" xdpyinfo >/dev/null 2>&1; do
