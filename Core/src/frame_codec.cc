@@ -64,6 +64,7 @@ bool FrameCodec::Run(Coder* coder, int32_t* cur, const int32_t* prev) {
         case Predictor::kTime: PredictTime(prev, i, exact); break;
         case Predictor::kElp: PredictElp(records[i], cur, prev, i, exact); break;
         case Predictor::kReplica: PredictReplica(records[i], cur, prev, i, exact); break;
+        case Predictor::kAuto: break;  // coded by the attribute codec, never here
       }
       for (int k = 0; k < 3; ++k) predicted[k] = Wrap32(exact[k]);
     }
@@ -102,6 +103,7 @@ bool FrameCodec::Dispatch(Predictor p, Coder* coder, int32_t* cur, const int32_t
     case Predictor::kTime: return Run<kEncode, Predictor::kTime>(coder, cur, prev);
     case Predictor::kElp: return Run<kEncode, Predictor::kElp>(coder, cur, prev);
     case Predictor::kReplica: return Run<kEncode, Predictor::kReplica>(coder, cur, prev);
+    case Predictor::kAuto: break;  // positions on the attribute codec (encoder.cc)
   }
   return false;
 }
