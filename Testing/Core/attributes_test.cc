@@ -537,3 +537,63 @@ TEST(Attributes, AutoPredictorGivesTheQuantizedFramesBack) {
 
 }  // namespace
 }  // namespace dynapack
+
+#include <fstream>
+#include <iterator>
+
+namespace dynapack {
+namespace {
+
+// Every frame, attribute and loose array of a file; an error is fine.
+Status DecodeEverything(const std::vector<uint8_t>& bytes) {
+  auto d = Decoder::OpenBuffer(bytes);
+  if (!d.ok()) return d.status();
+  Decoder& decoder = *d.value();
+  const FileInfo& info = decoder.info();
+  std::vector<double> xyz(3ull * info.num_vertices);
+  Status last;
+  for (uint32_t f = 0; f < info.num_frames; ++f) {
+    Status s = decoder.DecodeFrame(f, xyz.data());
+    if (!s.ok()) last = s;
+    for (size_t i = 0; i < decoder.attributes().size(); ++i) {
+      const AttributeSpec& spec = decoder.attributes()[i].spec;
+      const uint64_t tuples = spec.association == Association::kPoint ? info.num_vertices : info.num_cells;
+      std::vector<uint8_t> values(size_t(tuples) * spec.components * ValueTypeSize(spec.type));
+      if (!(s = decoder.DecodeAttribute(f, i, values.data())).ok()) last = s;
+    }
+    if (!decoder.DecodeLooseArrays(f).ok()) last = Status(StatusCode::kCorruptData, "loose");
+  }
+  if (!decoder.MeasureAttributeBytes().ok()) last = Status(StatusCode::kCorruptData, "measure");
+  return last;
+}
+
+// Damage behind recomputed CRCs in every chunk of the 2.1 golden files
+// (cells, attribute table, attribute sections, lossless positions): an
+// error or some values, never a crash or a read out of bounds (the
+// sanitizer builds watch).
+TEST(Attributes, DamageBehindValidCrcsIsAnErrorNotACrash) {
+  for (const char* name : {"golden-fields.dpk", "golden-fields-lossless.dpk"}) {
+    std::ifstream in(std::string(DYNAPACK_SOURCE_DIR) + "/Testing/Data/" + name, std::ios::binary);
+    const std::vector<uint8_t> full((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    ASSERT_FALSE(full.empty()) << name;
+    ASSERT_TRUE(DecodeEverything(full).ok()) << name;
+    std::mt19937 rng(23);
+    int errors = 0, tries = 0;
+    for (size_t chunk = 16; chunk + 12 <= full.size();) {
+      uint32_t length = 0;
+      std::memcpy(&length, &full[chunk + 4], 4);
+      for (int t = 0; t < 40 && length; ++t, ++tries) {
+        std::vector<uint8_t> bad = full;
+        bad[chunk + 8 + rng() % length] ^= uint8_t(1 + rng() % 255);
+        const uint32_t crc = Crc32(&bad[chunk], 8 + length);
+        std::memcpy(&bad[chunk + 8 + length], &crc, 4);
+        errors += !DecodeEverything(bad).ok();
+      }
+      chunk += 12 + length;
+    }
+    EXPECT_GT(errors, tries / 4) << name;
+  }
+}
+
+}  // namespace
+}  // namespace dynapack
