@@ -26,6 +26,7 @@ struct LengthModel {
 // often small than large within their power of two.
 struct TopBitModels {
   AdaptiveModel<2> by_length[65];
+  AdaptiveModel<2> by_class[kEscapeClass];  // classes 4..14
 };
 constexpr int kLengthContexts = 65;  // the last length, 0..64
 
@@ -33,9 +34,21 @@ inline uint8_t EncodeAttributeResidual(RansEncoder& rc, ResidualLowModel& low, R
                                        LengthModel* lengths, TopBitModels* top, uint8_t* last_length,
                                        int64_t r) {
   const uint64_t m = r < 0 ? uint64_t(0) - uint64_t(r) : uint64_t(r);
-  if (m <= kEscapeBase) {
+  if (m <= 4) {
     *last_length = 0;
     return EncodeResidual(rc, low, high, r);
+  }
+  if (m <= kEscapeBase) {
+    // Classes 4..14: the raw bits but the top one and the sign in the
+    // class's step, then the top one as a symbol of the class.
+    *last_length = 0;
+    rc.Encode(low, kLowLarger);
+    const int cls = ClassOf(m), bits = cls - 2;
+    const uint32_t offset = uint32_t(m - 1 - (uint64_t(1) << bits));
+    const uint32_t below = offset & ((1u << (bits - 1)) - 1);
+    rc.Encode(high, cls - kFirstHighClass, below | uint32_t(r < 0) << (bits - 1), bits);
+    rc.Encode(top->by_class[cls], int(offset >> (bits - 1)));
+    return ClassAndSign(cls, r < 0);
   }
   rc.Encode(low, kLowLarger);
   rc.Encode(high, kEscapeClass - kFirstHighClass);

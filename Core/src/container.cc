@@ -116,7 +116,12 @@ Result<FileHeader> FileHeader::Parse(const std::vector<uint8_t>& payload) {
   if (h.reference_window < 1 || h.reference_window > format::kMaxReferenceWindow)
     return Corrupt("reference window out of range");
   const bool auto_positions = h.required_features & format::kFeatureAutoPositions;
-  if (predictor > uint8_t(Predictor::kAuto) || (predictor == uint8_t(Predictor::kAuto)) != auto_positions ||
+  const bool lossless_positions = h.required_features & format::kFeatureLosslessPositions;
+  // Predictor 4 (auto) codes the positions in the attribute section: with
+  // the auto bit, or in a lossless file (whose positions are there anyway).
+  if (predictor > uint8_t(Predictor::kAuto) ||
+      (predictor == uint8_t(Predictor::kAuto) && !auto_positions && !lossless_positions) ||
+      (auto_positions && predictor != uint8_t(Predictor::kAuto)) ||
       (auto_positions && ((h.required_features & format::kFeatureLosslessPositions) ||
                           !(h.required_features & format::kFeatureAttributes))))
     return Corrupt("unknown predictor");

@@ -47,9 +47,10 @@ int64_t DecodeLargeAttributeResidual(RansDecoder& rc, ResidualHighModel& high, L
   if (cls < kEscapeClass) {
     *last_length = 0;
     const int bits = cls - 2;
-    const uint32_t raw = rc.EndStep(bits + 1);
-    const uint64_t m = kClasses[cls].base + (raw & ((1u << bits) - 1));
-    const uint32_t negative = raw >> bits;
+    const uint32_t raw = rc.EndStep(bits);
+    const uint32_t top_bit = uint32_t(rc.Decode(top->by_class[cls]));
+    const uint64_t m = kClasses[cls].base + (top_bit << (bits - 1)) + (raw & ((1u << (bits - 1)) - 1));
+    const uint32_t negative = raw >> (bits - 1);
     *class_and_sign = ClassAndSign(cls, negative);
     return negative ? -int64_t(m) : int64_t(m);
   }
