@@ -84,10 +84,7 @@ inline int64_t DecodeAttributeResidual(RansDecoder& rc, ResidualLowModel& low, R
     return r;
   }
   *last_length = 0;
-  const LowSymbol& l = kLowSymbols[s];
-  const uint32_t raw = rc.EndStepWithBit(l.raw_bit);
-  *class_and_sign = l.class_and_sign;
-  return kLowResiduals[s][raw];
+  return FinishSmallResidual(rc, s, class_and_sign);
 }
 
 }  // namespace dynapack

@@ -4,7 +4,7 @@
 namespace dynapack {
 
 int64_t DecodeLargeResidual(RansDecoder& rc, ResidualHighModel& high, uint8_t* class_and_sign,
-                            bool* corrupt, uint64_t max_magnitude) {
+                            bool* corrupt) {
   int cls = kFirstHighClass + rc.DecodeSymbol(high);
   uint64_t m;
   uint32_t negative;
@@ -27,7 +27,7 @@ int64_t DecodeLargeResidual(RansDecoder& rc, ResidualHighModel& high, uint8_t* c
     negative = rc.EndStep(1);
     // Refusing what no valid frame holds (n = 64 would even wrap m) keeps
     // the decoder's sums in range.
-    if (n == 64 || m > max_magnitude) {
+    if (n == 64 || m > kMaxResidual) {
       *corrupt = true;
       m = 0;
     }

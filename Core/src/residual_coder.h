@@ -199,27 +199,31 @@ constexpr int8_t kLowResiduals[8][2] = {{0, 0},  {1, 1},   {-1, -1}, {2, 2},
 
 // The rare path: |r| >= 5, after the low symbol's step.
 int64_t DecodeLargeResidual(RansDecoder& rc, ResidualHighModel& high, uint8_t* class_and_sign,
-                            bool* corrupt, uint64_t max_magnitude);
+                            bool* corrupt);
+
+// The end of a small residual's step (low symbol s, not kLowLarger).
+inline int64_t FinishSmallResidual(RansDecoder& rc, int s, uint8_t* class_and_sign) {
+  const LowSymbol& l = kLowSymbols[s];
+  const uint32_t raw = rc.EndStepWithBit(l.raw_bit);
+  *class_and_sign = l.class_and_sign;
+  return kLowResiduals[s][raw];
+}
 
 // Decodes a residual and sets *class_and_sign; sets *corrupt on an
 // impossible class or escape.
 inline int64_t DecodeResidual(RansDecoder& rc, ResidualLowModel& low, ResidualHighModel& high,
-                              uint8_t* class_and_sign, bool* corrupt,
-                              uint64_t max_magnitude = kMaxResidual) {
+                              uint8_t* class_and_sign, bool* corrupt) {
   const int s = rc.DecodeSymbol(low);
   if (__builtin_expect(s == kLowLarger, 0)) {
     rc.EndStep(0);
     // On a copy: a decoder whose address escapes to a call could not live
     // in registers.
     RansDecoder slow = rc;
-    const int64_t r = DecodeLargeResidual(slow, high, class_and_sign, corrupt, max_magnitude);
+    const int64_t r = DecodeLargeResidual(slow, high, class_and_sign, corrupt);
     rc = slow;
     return r;
   }
-  const LowSymbol& l = kLowSymbols[s];
-  const uint32_t raw = rc.EndStepWithBit(l.raw_bit);
-  *class_and_sign = l.class_and_sign;
-  return kLowResiduals[s][raw];
+  return FinishSmallResidual(rc, s, class_and_sign);
 }
 
 }  // namespace dynapack
