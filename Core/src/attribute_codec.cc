@@ -74,6 +74,26 @@ inline int CostOf(int64_t r) {
 
 }  // namespace
 
+AttributeStream::AttributeStream(const AttributeInfo& attribute, const std::vector<uint32_t>* coding_order,
+                                 const std::vector<VertexRecord>* records, uint32_t window)
+    : info(attribute),
+      order(coding_order),
+      codec(new AttributeCodec(records, attribute.spec.components)),
+      values(size_t(attribute.spec.components) * coding_order->size()),
+      held(window, values) {
+  mapping.type = attribute.spec.type;
+  mapping.step = attribute.step;
+  mapping.tolerance = attribute.max_error;
+}
+
+AttributeInfo PositionsAttribute(ValueType type) {
+  AttributeInfo positions;
+  positions.spec.name = "points";
+  positions.spec.components = 3;
+  positions.spec.type = type;
+  return positions;
+}
+
 const char* ValuePredictorName(ValuePredictor p) {
   switch (p) {
     case ValuePredictor::kSpace: return "space";

@@ -15,10 +15,12 @@
 #include <vector>
 
 #include "container.h"
+#include "frame_ring.h"
 #include "rans_coder.h"
 #include "attribute_residuals.h"
 #include "residual_coder.h"
 #include "traversal.h"
+#include "value_mapping.h"
 
 namespace dynapack {
 
@@ -89,6 +91,24 @@ class AttributeCodec {
   std::vector<int64_t> zeros_;               // the reference at a keyframe
   std::vector<RansEncoder> coders_;          // kept for their buffers
 };
+
+// An attribute as the encoder and the decoder both hold it: what it is, its
+// value mapping and codec, and its integers (coding order) for the frames a
+// reference may reach.
+struct AttributeStream {
+  AttributeStream(const AttributeInfo& info, const std::vector<uint32_t>* order,
+                  const std::vector<VertexRecord>* records, uint32_t window);
+  AttributeInfo info;
+  ValueMapping mapping;
+  const std::vector<uint32_t>* order;  // coding index -> point or cell
+  std::unique_ptr<AttributeCodec> codec;
+  size_t values;  // per frame
+  BasicFrameRing<int64_t> held;
+};
+
+// Attribute 0 when the positions are coded in the attribute section:
+// lossless (float32 or float64) or "auto" (the quantizer's integers, int32).
+AttributeInfo PositionsAttribute(ValueType type);
 
 }  // namespace dynapack
 

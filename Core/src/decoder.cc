@@ -21,14 +21,9 @@ namespace dynapack {
 
 // A coded attribute (or the lossless positions): its integers for the
 // frames held, in coding order.
-struct DecodedAttributeState {
-  AttributeInfo info;
-  ValueMapping mapping;
-  const std::vector<uint32_t>* order = nullptr;
-  std::unique_ptr<AttributeCodec> codec;
-  BasicFrameRing<int64_t> held;
-  const int64_t* current = nullptr;
-  size_t values = 0;
+struct DecodedAttributeState : AttributeStream {
+  using AttributeStream::AttributeStream;
+  const int64_t* current = nullptr;  // the current frame's, in `held`
   bool enabled = true;
 };
 
@@ -186,12 +181,10 @@ struct Decoder::Impl {
     attribute_table_bytes = {};
     const uint32_t window = std::min<uint32_t>(header.reference_window, std::max<size_t>(1, frames.size()));
     if (in_section) {
-      AttributeInfo positions;
-      positions.spec.name = "points";
-      positions.spec.components = 3;
-      positions.spec.type = auto_positions ? ValueType::kInt32
-                            : header.point_type == PointType::kFloat64 ? ValueType::kFloat64
-                                                                       : ValueType::kFloat32;
+      const AttributeInfo positions =
+          PositionsAttribute(auto_positions ? ValueType::kInt32
+                             : header.point_type == PointType::kFloat64 ? ValueType::kFloat64
+                                                                        : ValueType::kFloat32);
       AddCoded(positions, &connectivity.order.input_vertex, &connectivity.order.records, window);
     }
     bool any_cell = false;
@@ -211,15 +204,7 @@ struct Decoder::Impl {
 
   void AddCoded(const AttributeInfo& info, const std::vector<uint32_t>* order,
                 const std::vector<VertexRecord>* records, uint32_t window) {
-    DecodedAttributeState a;
-    a.info = info;
-    a.mapping.type = info.spec.type;
-    a.mapping.step = info.step;
-    a.order = order;
-    a.codec.reset(new AttributeCodec(records, info.spec.components));
-    a.values = size_t(info.spec.components) * order->size();
-    a.held = BasicFrameRing<int64_t>(window, a.values);
-    coded.push_back(std::move(a));
+    coded.emplace_back(info, order, records, window);
   }
 
   const std::vector<uint8_t>* Find(uint32_t tag) const {

@@ -75,12 +75,6 @@ Fingerprint FingerprintOf64(const int64_t* q, size_t n) {
   return FingerprintOf(reinterpret_cast<const int32_t*>(q), 2 * n);
 }
 
-std::string Number(double v) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.9g", v);
-  return text;
-}
-
 // The step that keeps every value of `spec` within its tolerance, or 0
 // where the array is better kept lossless: integers, non-finite values, a
 // tolerance of 0, or one finer than the type's own precision over the range.
@@ -122,17 +116,6 @@ size_t StreamBytes(const std::vector<std::vector<uint8_t>>& streams) {
 
 }  // namespace
 
-// One coded attribute (or the positions, when lossless): its integers in
-// coding order, held for the frames a reference may reach.
-struct CodedAttributeState {
-  AttributeInfo info;
-  ValueMapping mapping;
-  const std::vector<uint32_t>* order = nullptr;  // coding index -> point or cell
-  std::unique_ptr<AttributeCodec> codec;
-  BasicFrameRing<int64_t> held;
-  size_t values = 0;  // per frame
-};
-
 struct Encoder::Impl {
   Sink* sink = nullptr;
   EncoderOptions options;
@@ -167,7 +150,7 @@ struct Encoder::Impl {
   uint64_t num_cells = 0;
   CellOrder cell_order;
   std::vector<AttributeSpec> specs;  // as coded
-  std::vector<CodedAttributeState> coded;  // positions first when lossless, then specs
+  std::vector<AttributeStream> coded;  // positions first when lossless, then specs
   // Loose arrays by association and name: the frame that stored them last.
   std::map<std::pair<int, std::string>, std::pair<uint32_t, LooseArray>> loose_stored;
   std::vector<int64_t*> attribute_slots;  // this frame's, per coded attribute
@@ -179,16 +162,7 @@ struct Encoder::Impl {
 
   void AddCoded(const AttributeInfo& info, const std::vector<uint32_t>* order,
                 const std::vector<VertexRecord>* records) {
-    CodedAttributeState a;
-    a.info = info;
-    a.mapping.type = info.spec.type;
-    a.mapping.step = info.step;
-    a.mapping.tolerance = info.max_error;
-    a.order = order;
-    a.codec.reset(new AttributeCodec(records, info.spec.components));
-    a.values = size_t(info.spec.components) * order->size();
-    a.held = BasicFrameRing<int64_t>(options.reference_window, a.values);
-    coded.push_back(std::move(a));
+    coded.emplace_back(info, order, records, options.reference_window);
   }
 
   Status Emit(const std::vector<uint8_t>& bytes) {
@@ -275,7 +249,7 @@ struct Encoder::Impl {
   // frame, which later frames must match exactly.
   template <typename T>
   Status LosslessPositions(const T* xyz, uint32_t frame, const void** values) {
-    CodedAttributeState& positions = coded[0];
+    AttributeStream& positions = coded[0];
     const ValueType pushed = std::is_same<T, float>::value ? ValueType::kFloat32 : ValueType::kFloat64;
     if (frame == 0) {
       positions.mapping.type = positions.info.spec.type = pushed;
@@ -328,7 +302,7 @@ struct Encoder::Impl {
                       std::vector<CodedAttribute>* section,
                       std::vector<std::vector<std::vector<uint8_t>>>* streams) {
     for (size_t i = 0; i < coded.size(); ++i) {
-      CodedAttributeState& a = coded[i];
+      AttributeStream& a = coded[i];
       const int64_t* values = attribute_slots[i];
       const int64_t* before = keyframe ? nullptr : a.held.Find(reference);
       if (fresh) a.codec->Reset();
@@ -405,8 +379,8 @@ struct Encoder::Impl {
       return Status(StatusCode::kInvalidArgument, "frame " + std::to_string(frame) + ": time is not finite");
     if (frame > 0 && !(time > index.back().time))
       return Status(StatusCode::kInvalidArgument,
-                    "frame " + std::to_string(frame) + ": time " + Number(time) +
-                        " does not increase (previous " + Number(index.back().time) + ")");
+                    "frame " + std::to_string(frame) + ": time " + NumberText(time) +
+                        " does not increase (previous " + NumberText(index.back().time) + ")");
     if (frame >= format::kMaxFrames) return Status(StatusCode::kInvalidArgument, "too many frames");
     if (!xyz && num_vertices) return Status(StatusCode::kInvalidArgument, "no coordinates");
     if (attributes && !with_attributes)
@@ -426,7 +400,7 @@ struct Encoder::Impl {
       return s;
     attribute_slots.resize(coded.size());
     for (size_t i = 0; i < coded.size(); ++i) {
-      CodedAttributeState& a = coded[i];
+      AttributeStream& a = coded[i];
       attribute_slots[i] = a.held.Slot(frame);
       const void* values = nullptr;
       const bool is_positions = in_section && i == 0;
@@ -501,7 +475,7 @@ struct Encoder::Impl {
     const uint64_t offset = bytes_written;
     if (!(s = Emit(chunk)).ok() || !(s = sink->Flush()).ok()) return failure = s;
     if (!lossless) held.Hold(frame);  // (auto: the quantized frame, for the fingerprint)
-    for (CodedAttributeState& a : coded) a.held.Hold(frame);
+    for (AttributeStream& a : coded) a.held.Hold(frame);
     previous_was_copy = copy_of != format::kNotACopy;
     previous_fingerprint = fingerprint;
     player_state = previous_was_copy ? copy_of : frame;
@@ -550,13 +524,11 @@ Result<std::unique_ptr<Encoder>> Encoder::Open(Sink* sink, const Mesh& mesh,
                                options.predictor == Predictor::kAuto ? Predictor::kElp : options.predictor));
   if (!options.lossless) d.held = FrameRing(d.options.reference_window, 3ull * mesh.num_vertices);
   if (d.PositionsInSection()) {
-    AttributeInfo positions;
-    positions.spec.name = "points";
-    positions.spec.components = 3;
     // Auto: the quantized integers as they are.
-    positions.spec.type = !options.lossless ? ValueType::kInt32
-                          : options.point_type == PointType::kFloat64 ? ValueType::kFloat64
-                                                                      : ValueType::kFloat32;
+    const AttributeInfo positions =
+        PositionsAttribute(!options.lossless ? ValueType::kInt32
+                           : options.point_type == PointType::kFloat64 ? ValueType::kFloat64
+                                                                       : ValueType::kFloat32);
     d.AddCoded(positions, &d.connectivity.order.input_vertex, &d.connectivity.order.records);
   }
   return encoder;

@@ -2,7 +2,7 @@
 
 #include <cmath>
 #include <cstring>
-#include <sstream>
+#include <cstdio>
 #include <string>
 
 #include "rounding.h"
@@ -37,14 +37,13 @@ void UnmapExact(const int64_t* codes, const std::vector<uint32_t>& order, uint32
       Store<T>(values, size_t(order[i]) * components + k, value_of(codes[i * components + k]));
 }
 
-std::string Number(double v) {
-  std::ostringstream out;
-  out.precision(9);
-  out << v;
-  return out.str();
-}
-
 }  // namespace
+
+std::string NumberText(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.9g", v);
+  return text;
+}
 
 double ValueMapping::Dequantized(int64_t q) const {
   const double v = double(q) * step;
@@ -66,7 +65,7 @@ Status ValueMapping::ToCodes(const void* values, const std::vector<uint32_t>& or
         const double scaled = v * inverse + 0.5;
         if (!(scaled > -limit && scaled < limit)) {
           return Status(StatusCode::kInvalidArgument,
-                        "value " + Number(v) + " of tuple " + std::to_string(order[i]) +
+                        "value " + NumberText(v) + " of tuple " + std::to_string(order[i]) +
                             (std::isfinite(v) ? " is too large for the tolerance"
                                               : " is not finite (keep the array lossless)"));
         }
@@ -78,8 +77,8 @@ Status ValueMapping::ToCodes(const void* values, const std::vector<uint32_t>& or
           else if (std::fabs(Dequantized(q + 1) - v) <= tolerance) ++q;
           else
             return Status(StatusCode::kInvalidArgument,
-                          "value " + Number(v) + " of tuple " + std::to_string(order[i]) +
-                              " cannot be kept within " + Number(tolerance) + " in " +
+                          "value " + NumberText(v) + " of tuple " + std::to_string(order[i]) +
+                              " cannot be kept within " + NumberText(tolerance) + " in " +
                               ValueTypeName(type) + " (keep the array lossless)");
         }
         codes[i * components + k] = q;

@@ -11,6 +11,7 @@
 #include <dynapack/dynapack.h>
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 namespace dynapack {
@@ -33,6 +34,9 @@ inline uint64_t Float64BitsFromOrdered(int64_t code) {
   const uint64_t u = uint64_t(code);
   return code >= 0 ? u : u ^ 0x7fffffffffffffffull;
 }
+
+// A number in messages: 9 significant digits, 1e+30 rather than thirty.
+std::string NumberText(double v);
 
 struct ValueMapping {
   ValueType type = ValueType::kFloat32;
