@@ -2,7 +2,8 @@
 # The whole test suite: installs what is missing, builds everything (codec,
 # CLI, benchmarks, VTK modules, ParaView plugin) and runs ctest; then builds
 # the VTK modules against plain VTK, and the codec and CLI alone without VTK,
-# and runs their tests too.
+# and runs their tests too; last, the codec and CLI with clang under ASan and
+# UBSan: each fuzz target for a minute (DYNAPACK_FUZZ_SECONDS), then the tests.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 full=${BUILD_DIR:-$here/build}
@@ -12,3 +13,7 @@ BUILD_DIR=$full-vtk DYNAPACK_VTK_ONLY=1 "$here/Tools/setup.sh"
 (cd "$full-vtk" && ctest --output-on-failure -j2)
 BUILD_DIR=$full-core DYNAPACK_CORE_ONLY=1 "$here/Tools/setup.sh"
 (cd "$full-core" && ctest --output-on-failure -j2)
+BUILD_DIR=$full-fuzz DYNAPACK_FUZZ=1 "$here/Tools/setup.sh"
+export UBSAN_OPTIONS=print_stacktrace=1
+"$here/Testing/Fuzz/run_fuzzers.sh" "$full-fuzz" "${DYNAPACK_FUZZ_SECONDS:-60}"
+(cd "$full-fuzz" && ctest --output-on-failure -j2)

@@ -488,7 +488,11 @@ bool vtkDynapackReader::OpenIfNeeded()
   }
   internals.Close();
 
-  auto opened = dynapack::Decoder::OpenFile(this->FileName);
+  // Salvaging: a damaged file is reported as an error, and the frames that
+  // are intact stay readable.
+  dynapack::DecoderOptions options;
+  options.salvage = true;
+  auto opened = dynapack::Decoder::OpenFile(this->FileName, options);
   if (!opened.ok())
   {
     vtkErrorMacro("Cannot read " << this->FileName << ": " << opened.status().message());
@@ -496,6 +500,16 @@ bool vtkDynapackReader::OpenIfNeeded()
   }
   std::unique_ptr<dynapack::Decoder> decoder = opened.take();
   const dynapack::FileInfo& info = decoder->info();
+  if (!info.damage.empty())
+  {
+    vtkErrorMacro(<< this->FileName << " is damaged: " << info.damage << "; the " << info.num_frames
+                  << " frames before it are read.");
+  }
+  else if (!info.complete)
+  {
+    vtkWarningMacro(<< this->FileName << " has no index (its writer stopped early); " << info.num_frames
+                    << " complete frames recovered.");
+  }
   if (info.num_frames == 0)
   {
     vtkErrorMacro(<< this->FileName << " holds no complete frame.");

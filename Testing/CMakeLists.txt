@@ -10,13 +10,17 @@ add_executable(dynapack_core_tests
   Core/rans_coder_test.cc
   Core/codec_roundtrip_test.cc
   Core/container_test.cc
+  Core/damage_test.cc
   Core/golden_test.cc
   Core/reference_frames_test.cc
   Core/attributes_test.cc
+  Core/obj_io_test.cc
 )
 target_include_directories(dynapack_core_tests PRIVATE
-  ${PROJECT_SOURCE_DIR}/Core/src ${CMAKE_CURRENT_SOURCE_DIR}/Core ${PROJECT_SOURCE_DIR}/Tools)
-target_link_libraries(dynapack_core_tests PRIVATE dynapack_io GTest::gtest_main)
+  ${PROJECT_SOURCE_DIR}/Core/src ${CMAKE_CURRENT_SOURCE_DIR}/Core ${PROJECT_SOURCE_DIR}/Tools
+  ${CMAKE_CURRENT_SOURCE_DIR}/Fuzz)
+# dynapack_fuzz_support (Fuzz/): files edited behind their CRCs.
+target_link_libraries(dynapack_core_tests PRIVATE dynapack_io dynapack_fuzz_support GTest::gtest_main)
 target_compile_definitions(dynapack_core_tests PRIVATE
   DYNAPACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   DYNAPACK_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
@@ -29,3 +33,17 @@ add_test(NAME cli_bundled_sample
           -DSAMPLE=${PROJECT_SOURCE_DIR}/Data/chicken-40.tar.xz
           -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_sample
           -P ${CMAKE_CURRENT_SOURCE_DIR}/Core/cli_test.cmake)
+
+# The CLI on finished files that are damaged: errors, --salvage, --verify.
+add_test(NAME cli_damaged_files
+  COMMAND ${CMAKE_COMMAND} -DDYNAPACK=$<TARGET_FILE:dynapack>
+          -DDATA=${CMAKE_CURRENT_SOURCE_DIR}/Data
+          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_damaged
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/Core/cli_damage_test.cmake)
+
+# The CLI on inputs it must refuse naming file and line, its messages for
+# steps and NaNs, and the temporary files a killed encode leaves.
+add_test(NAME cli_bad_input
+  COMMAND ${CMAKE_COMMAND} -DDYNAPACK=$<TARGET_FILE:dynapack>
+          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_bad_input
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/Core/cli_input_test.cmake)

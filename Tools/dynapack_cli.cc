@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <map>
 #include <optional>
+#include <new>
 #include <string>
 #include <unistd.h>
 #include <vector>
@@ -38,8 +39,11 @@ const char kUsage[] =
     "      inputs are kept losslessly unless --array-tolerance (repeatable; NAME *\n"
     "      for every array not named) bounds their error; field data and string\n"
     "      arrays are kept as they are.\n"
-    "  dynapack decode IN.dpk -o OUTDIR [--format obj|vtp] [--frames A:B] [-q]\n"
-    "  dynapack info IN.dpk [--json]\n"
+    "  dynapack decode IN.dpk -o OUTDIR [--format obj|vtp] [--frames A:B] [--salvage] [-q]\n"
+    "      A finished file that is damaged is an error naming the first damaged\n"
+    "      frame; --salvage writes the frames that are intact and says what is lost.\n"
+    "  dynapack info IN.dpk [--json] [--verify]\n"
+    "      --verify reads every frame and checks its CRC.\n"
     "  dynapack compare ORIGINAL... DECODED.dpk [--json]\n";
 
 int Fail(const std::string& message) {
@@ -106,12 +110,6 @@ bool Parse(int argc, char** argv, const std::vector<std::string>& valued,
     }
   }
   return true;
-}
-
-std::string Number(double v) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.6g", v);
-  return text;
 }
 
 bool ParseNumber(const std::string& s, double* out) {
@@ -241,6 +239,17 @@ int Encode(int argc, char** argv) {
       return Fail("--array-tolerance names '" + name + "', which is no point or cell array of '" +
                   frames[0].path + "'");
   }
+  // Frame f of either pass: later frames must keep the first's faces and
+  // vertex count, for the file codes one connectivity.
+  auto read_frame = [&](size_t f) -> Result<io::MeshFrame> {
+    if (f == 0) return first;
+    Result<io::MeshFrame> frame = io::ReadLaterFrame(frames[f].path, mesh.triangles);
+    if (frame.ok() && frame.value().num_vertices() != mesh.num_vertices)
+      return Status(StatusCode::kInvalidArgument,
+                    "'" + frames[f].path + "' has " + std::to_string(frame.value().num_vertices()) +
+                        " vertices, the first frame " + std::to_string(mesh.num_vertices));
+    return frame;
+  };
   auto find = [](const std::vector<LooseArray>& arrays, const AttributeSpec& spec) -> const LooseArray* {
     for (const LooseArray& a : arrays)
       if (a.name == spec.name && a.association == spec.association) return &a;
@@ -255,20 +264,20 @@ int Encode(int argc, char** argv) {
   const bool need_box = options.step <= 0 && !options.lossless;
   if (need_box || need_ranges) {
     Bounds box;
+    std::array<bool, 3> box_started{};
     Progress scan("scan", frames.size(), quiet);
     for (size_t f = 0; f < frames.size(); ++f) {
-      Result<io::MeshFrame> frame = f == 0 ? first : io::ReadFrame(frames[f].path, false);
+      Result<io::MeshFrame> frame = read_frame(f);
       if (!frame.ok()) return Fail(frame.status());
-      if (frame.value().num_vertices() != mesh.num_vertices)
-        return Fail("'" + frames[f].path + "' has " + std::to_string(frame.value().num_vertices()) +
-                    " vertices, the first frame " + std::to_string(mesh.num_vertices));
       const std::vector<double>& xyz = frame.value().xyz;
       for (size_t i = 0; need_box && i < xyz.size(); ++i) {
+        // The encoder refuses a non-finite coordinate naming its frame and
+        // vertex, as with --max-error: the box is of the finite ones.
+        if (!std::isfinite(xyz[i])) continue;
         const int k = int(i % 3);
-        if (!std::isfinite(xyz[i]))
-          return Fail("'" + frames[f].path + "' vertex " + std::to_string(i / 3 + 1) + " is not finite");
-        if ((f == 0 && i < 3) || xyz[i] < box.min[k]) box.min[k] = xyz[i];
-        if ((f == 0 && i < 3) || xyz[i] > box.max[k]) box.max[k] = xyz[i];
+        if (!box_started[k] || xyz[i] < box.min[k]) box.min[k] = xyz[i];
+        if (!box_started[k] || xyz[i] > box.max[k]) box.max[k] = xyz[i];
+        box_started[k] = true;
       }
       for (AttributeSpec& spec : specs) {
         const LooseArray* a = find(frame.value().arrays, spec);
@@ -306,11 +315,8 @@ int Encode(int argc, char** argv) {
   Progress progress("encode", frames.size(), quiet);
   const auto start = std::chrono::steady_clock::now();
   for (size_t f = 0; f < frames.size(); ++f) {
-    Result<io::MeshFrame> frame = f == 0 ? first : io::ReadFrame(frames[f].path, false);
+    Result<io::MeshFrame> frame = read_frame(f);
     if (!frame.ok()) return Fail(frame.status());
-    if (frame.value().num_vertices() != mesh.num_vertices)
-      return Fail("'" + frames[f].path + "' has " + std::to_string(frame.value().num_vertices()) +
-                  " vertices, the first frame " + std::to_string(mesh.num_vertices));
     Status s;
     if (with_arrays) {
       FrameAttributes attributes;
@@ -343,8 +349,8 @@ int Encode(int argc, char** argv) {
                 out->c_str(), frames.size(), mesh.num_vertices, mesh.num_triangles(), specs.size(),
                 PredictorName(options.predictor),
                 options.lossless ? "lossless points"
-                                 : ("step " + Number(encoder.value()->step()) + " (max error " +
-                                    Number(encoder.value()->step() / 2) + ")").c_str(),
+                                 : ("step " + NumberText(encoder.value()->step()) + " (max error " +
+                                    NumberText(encoder.value()->step() / 2) + ")").c_str(),
                 bytes, bpc, 3 * bpc, seconds);
   }
   return 0;
@@ -363,10 +369,22 @@ bool ParseRange(const std::string& s, uint32_t count, uint32_t* a, uint32_t* b) 
   return true;
 }
 
+// A frame-sized buffer: a file may hold more vertices than memory does,
+// which is the user's error to hear about, not an abort.
+bool Allocate(std::vector<double>* values, uint64_t n) {
+  try {
+    values->assign(size_t(n), 0.0);
+    return true;
+  } catch (const std::bad_alloc&) {
+    return false;
+  }
+}
+
 int Decode(int argc, char** argv) {
   Args args;
   std::string error;
-  if (!Parse(argc, argv, {"-o", "--output", "--format", "--frames"}, {"-q", "--quiet"}, &args, &error))
+  if (!Parse(argc, argv, {"-o", "--output", "--format", "--frames"}, {"-q", "--quiet", "--salvage"}, &args,
+             &error))
     return Fail(error);
   if (args.positional.size() != 1) return Fail("decode needs one IN.dpk");
   const std::string* out = args.Get("-o");
@@ -377,10 +395,18 @@ int Decode(int argc, char** argv) {
 #ifndef DYNAPACK_HAVE_VTK_IO
   if (format == "vtp") return Fail("--format vtp needs a build with VTK");
 #endif
-  Result<std::unique_ptr<Decoder>> opened = Decoder::OpenFile(args.positional[0]);
-  if (!opened.ok()) return Fail(opened.status());
+  DecoderOptions options;
+  options.salvage = args.Has("--salvage");
+  Result<std::unique_ptr<Decoder>> opened = Decoder::OpenFile(args.positional[0], options);
+  if (!opened.ok()) {
+    if (opened.status().code() != StatusCode::kCorruptData || options.salvage) return Fail(opened.status());
+    return Fail(opened.status().message() + " (decode --salvage keeps what is intact)");
+  }
   Decoder& decoder = *opened.value();
   const FileInfo& info = decoder.info();
+  // Said even with -q: the user asked to salvage and must know what is lost.
+  if (!info.damage.empty())
+    std::fprintf(stderr, "dynapack: warning: '%s' salvaged: %s\n", args.positional[0].c_str(), info.damage.c_str());
   uint32_t a = 0, b = info.num_frames;
   if (const std::string* r = args.Get("--frames"))
     if (!ParseRange(*r, info.num_frames, &a, &b))
@@ -392,11 +418,18 @@ int Decode(int argc, char** argv) {
   if (!info.complete && !quiet)
     std::fprintf(stderr, "dynapack: warning: '%s' has no index (its writer stopped early); "
                  "%u complete frames recovered\n", args.positional[0].c_str(), info.num_frames);
-  std::vector<double> xyz(3ull * info.num_vertices);
+  std::vector<double> xyz;
+  if (!Allocate(&xyz, 3ull * info.num_vertices)) return Fail("not enough memory for a frame of " + args.positional[0]);
   const int width = std::max<int>(4, int(std::to_string(info.num_frames).size()));
   Progress progress("decode", b - a, quiet);
   for (uint32_t f = a; f < b; ++f) {
     Status s = decoder.DecodeFrame(f, xyz.data());
+    if (!s.ok() && options.salvage) {
+      std::fprintf(stderr, "dynapack: warning: '%s' salvaged: %s; frames %u..%u are lost\n",
+                   args.positional[0].c_str(), s.message().c_str(), f, b - 1);
+      b = f;
+      break;
+    }
     if (!s.ok()) return Fail(args.positional[0] + ": " + s.message());
     char name[64];
     std::snprintf(name, sizeof name, "frame_%0*u.%s", width, f, format.c_str());
@@ -448,11 +481,15 @@ std::string JsonString(const std::string& s) {
 int Info(int argc, char** argv) {
   Args args;
   std::string error;
-  if (!Parse(argc, argv, {}, {"--json"}, &args, &error)) return Fail(error);
+  if (!Parse(argc, argv, {}, {"--json", "--verify"}, &args, &error)) return Fail(error);
   if (args.positional.size() != 1) return Fail("info needs one IN.dpk");
   Result<std::unique_ptr<Decoder>> opened = Decoder::OpenFile(args.positional[0]);
   if (!opened.ok()) return Fail(opened.status());
   Decoder& decoder = *opened.value();
+  if (args.Has("--verify")) {
+    Status verified = decoder.Verify();
+    if (!verified.ok()) return Fail(args.positional[0] + ": " + verified.message());
+  }
   const FileInfo& i = decoder.info();
   const std::vector<double>& times = decoder.times();
   const double bpc = i.BitsPerCoordinate();
@@ -548,12 +585,16 @@ int Compare(int argc, char** argv) {
     return Fail(std::to_string(frames.size()) + " original frames but '" + dpk + "' holds " +
                 std::to_string(info.num_frames));
   io::ErrorAccumulator errors;
-  std::vector<double> decoded(3ull * info.num_vertices);
+  std::vector<double> decoded;
+  if (!Allocate(&decoded, 3ull * info.num_vertices)) return Fail("not enough memory for a frame of " + dpk);
   bool same_connectivity = true;
   Progress progress("compare", frames.size(), args.Has("-q") || args.Has("--quiet") || args.Has("--json"));
+  std::vector<uint32_t> first_triangles;  // the originals' faces, which every frame must repeat
   for (uint32_t f = 0; f < info.num_frames; ++f) {
-    Result<io::MeshFrame> original = io::ReadFrame(frames[f].path, f == 0);
+    Result<io::MeshFrame> original =
+        f == 0 ? io::ReadFrame(frames[f].path, true) : io::ReadLaterFrame(frames[f].path, first_triangles);
     if (!original.ok()) return Fail(original.status());
+    if (f == 0) first_triangles = original.value().triangles;
     if (original.value().num_vertices() != info.num_vertices)
       return Fail("'" + frames[f].path + "' has " + std::to_string(original.value().num_vertices()) +
                   " vertices, '" + dpk + "' " + std::to_string(info.num_vertices));

@@ -4,12 +4,19 @@
 #   DYNAPACK_CORE_ONLY=1  the codec and CLI alone: C++17, no VTK.
 #   DYNAPACK_VTK_ONLY=1   the VTK modules against plain VTK (ParaView's
 #                         bundled VTK on Debian), with Python wrapping.
+#   DYNAPACK_FUZZ=1       the codec and CLI alone with clang, under ASan and
+#                         UBSan (any finding fails), and the libFuzzer
+#                         targets of Testing/Fuzz.
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 build_dir=${BUILD_DIR:-$here/build}
-core_only=${DYNAPACK_CORE_ONLY:-0}
+fuzz=${DYNAPACK_FUZZ:-0}
+core_only=${DYNAPACK_CORE_ONLY:-$fuzz}
 
 packages=(cmake g++ make pkg-config xz-utils libgtest-dev)
+# clang, libFuzzer and the sanitizers' runtimes; llvm for llvm-symbolizer,
+# which turns the reports' addresses into lines.
+if [ "$fuzz" = 1 ]; then packages+=(clang libclang-rt-14-dev llvm); fi
 if [ "$core_only" != 1 ]; then
   # ParaView 5.11's SDK and what its CMake config asks for.
   packages+=(paraview-dev paraview python3-paraview libdouble-conversion-dev
@@ -29,7 +36,12 @@ if [ ${#missing[@]} -gt 0 ]; then
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
-options=(-DCMAKE_BUILD_TYPE=Release -DDYNAPACK_BUILD_TESTS=ON)
+options=(-DCMAKE_BUILD_TYPE=Release -DDYNAPACK_BUILD_TESTS=ON -DDYNAPACK_BUILD_FUZZERS=OFF -DDYNAPACK_SANITIZERS=)
+if [ "$fuzz" = 1 ]; then
+  # -O2 -g: fast enough to fuzz, and the reports name the lines.
+  options=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DDYNAPACK_BUILD_TESTS=ON -DDYNAPACK_BUILD_FUZZERS=ON
+           -DDYNAPACK_SANITIZERS=address,undefined -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++)
+fi
 # Every option given explicitly, so a build folder reused for another
 # variant does not keep the last one's from its cache.
 if [ "$core_only" = 1 ]; then

@@ -6,6 +6,7 @@
 
 #include "bytes.h"
 #include "format.h"
+#include "rans_coder.h"
 
 namespace dynapack {
 namespace {
@@ -165,7 +166,9 @@ Result<AttributeSection> ParseAttributeSection(const ByteSpan& span, uint32_t fr
     c.streams.resize(streams);
     for (ByteSpan& s : c.streams) {
       uint32_t size;
-      if (!r.U32(&size) || !r.Span(size, &s.data)) return Corrupt("attribute stream truncated");
+      // Every stream starts with the rANS state, as the bound above has it.
+      if (!r.U32(&size) || size < kRansStateBytes || !r.Span(size, &s.data))
+        return Corrupt("attribute stream truncated");
       s.size = size;
     }
   }

@@ -118,7 +118,7 @@ AttributeCodec::AttributeCodec(const std::vector<VertexRecord>* records, uint32_
     e.b = r.level >= Neighbourhood::kEdge ? r.b : e.a;
     e.o = r.level == Neighbourhood::kTriangle ? r.o : e.a;
   }
-  coders_.resize(components == 1 ? 2 : components);
+  coders_.resize(AttributeStreams(components));
   Reset();
 }
 
@@ -301,12 +301,50 @@ Status AttributeCodec::Decode(const ByteSpan* streams, size_t num_streams, const
     zeros_.assign(size_t(components_) * loop_.size(), 0);
     prev = zeros_.data();
   }
-  std::vector<RansDecoder> decoders;
-  decoders.reserve(num_streams);
-  for (size_t s = 0; s < num_streams; ++s) decoders.emplace_back(streams[s].data, streams[s].size);
+  std::vector<RansDecoder> decoders = Decoders(streams, num_streams);
   bool ok = Dispatch<false>(rule, decoders.data(), cur, prev);
   for (const RansDecoder& d : decoders) ok = ok && d.Finished();
   if (!ok) return Status(StatusCode::kCorruptData, "attribute data damaged");
+  return Status::Ok();
+}
+
+std::vector<RansDecoder> AttributeCodec::Decoders(const ByteSpan* streams, size_t num_streams) {
+  std::vector<RansDecoder> decoders;
+  decoders.reserve(num_streams);
+  for (size_t s = 0; s < num_streams; ++s) decoders.emplace_back(streams[s].data, streams[s].size);
+  return decoders;
+}
+
+Status AttributeCodec::ShowKeyframeTail(const ByteSpan* streams, size_t num_streams, const ValueRule& rule,
+                                        uint64_t unused) {
+  const uint32_t n = uint32_t(loop_.size()), C = components_;
+  if (num_streams != coders_.size() || int(rule.predictor) >= kNumValuePredictors)
+    return Status(StatusCode::kCorruptData, "wrong number of attribute streams");
+  Reset();
+  std::vector<int64_t> cur(size_t(C) * (n + 1));
+  zeros_.assign(size_t(C) * n, 0);
+  std::vector<RansDecoder> decoders = Decoders(streams, num_streams);
+  bool ok = Dispatch<false>(rule, decoders.data(), cur.data(), zeros_.data());
+  // Elements without neighbours read the sentinel's class (0); their own
+  // last class and length a keyframe has reset.
+  const uint32_t within = ContextWithin(0, 0, 0);
+  bool corrupt = false;
+  uint8_t class_and_sign;
+  for (uint64_t i = n; i < n + unused; ++i) {
+    if (i % 4096 == 0)
+      for (const RansDecoder& d : decoders)
+        if (d.overran()) return Status(StatusCode::kCorruptData, "frame 0 does not hold the vertices the header claims");
+    for (uint32_t k = 0; k < C; ++k) {
+      const uint32_t bucket = std::min(k, kComponentBuckets - 1);
+      const uint32_t context = kGroupContexts + bucket * kComponentContexts + within;
+      uint8_t last_length = 0;
+      DecodeAttributeResidual(decoders[C == 1 ? i % 2 : k], low_models_[context], high_models_[context],
+                              &length_models_[bucket * kLengthContexts], &top_bit_models_[bucket], &last_length,
+                              &class_and_sign, &corrupt);
+    }
+  }
+  for (const RansDecoder& d : decoders) ok = ok && d.Finished();
+  if (!ok || corrupt) return Status(StatusCode::kCorruptData, "frame 0 does not hold the vertices the header claims");
   return Status::Ok();
 }
 

@@ -47,6 +47,10 @@ struct ValueRule {
   uint8_t change_weight = 0, space_weight = 0;  // A, B of kBlend
 };
 
+// Streams of a frame: one per component (two for one component, elements
+// alternating, so that a scalar decodes on two chains at once).
+constexpr uint32_t AttributeStreams(uint32_t components) { return components == 1 ? 2 : components; }
+
 class AttributeCodec {
  public:
   // records: per coding index, its neighbours (coding indices).
@@ -56,9 +60,7 @@ class AttributeCodec {
 
   uint32_t components() const { return components_; }
   size_t num_elements() const { return loop_.size(); }
-  // Streams of a frame: one per component (two for one component, elements
-  // alternating, so that a scalar decodes on two chains at once).
-  int num_streams() const { return int(coders_.size()); }
+  int num_streams() const { return int(coders_.size()); }  // AttributeStreams(components)
 
   // The predictor that leaves the smallest residuals on a sample. prev is
   // null at a keyframe.
@@ -68,6 +70,12 @@ class AttributeCodec {
   std::vector<std::vector<uint8_t>> Encode(const int64_t* cur, const int64_t* prev, const ValueRule& rule);
   Status Decode(const ByteSpan* streams, size_t num_streams, const int64_t* prev, const ValueRule& rule,
                 int64_t* cur);
+  // A keyframe whose elements go on past the records with `unused` ones no
+  // face uses: decodes the records' elements, then reads the others'
+  // residuals without keeping them (in a keyframe their contexts are all
+  // one). Shows that the streams hold every element a header claims before
+  // the decoder sizes anything by the claim.
+  Status ShowKeyframeTail(const ByteSpan* streams, size_t num_streams, const ValueRule& rule, uint64_t unused);
 
  private:
   struct LoopElement {
@@ -78,6 +86,7 @@ class AttributeCodec {
   bool Run(Coder* coders, int64_t* cur, const int64_t* prev, const ValueRule& rule);
   template <bool kEncode, typename Coder>
   bool Dispatch(const ValueRule& rule, Coder* coders, int64_t* cur, const int64_t* prev);
+  static std::vector<RansDecoder> Decoders(const ByteSpan* streams, size_t num_streams);
 
   uint32_t components_;
   std::vector<LoopElement> loop_;

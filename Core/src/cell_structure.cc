@@ -1,5 +1,6 @@
 #include "cell_structure.h"
 
+#include <algorithm>
 #include <string>
 
 #include "bytes.h"
@@ -83,6 +84,14 @@ void AddCell(CellArray* cells, const uint32_t* ids, uint64_t size) {
   cells->offsets.push_back(cells->connectivity.size());
 }
 
+// Triangle i of a strip: strips alternate their orientation.
+void StripTriangle(const uint32_t* ids, uint64_t i, uint32_t out[3]) {
+  const bool even = i % 2 == 0;
+  out[0] = ids[even ? i : i + 1];
+  out[1] = ids[even ? i + 1 : i];
+  out[2] = ids[i + 2];
+}
+
 uint64_t StripTriangles(const CellArray& strips) {
   uint64_t n = 0;
   for (uint64_t c = 0; c < strips.num_cells(); ++c) {
@@ -112,14 +121,14 @@ Result<CellTriangles> TriangulateCells(const Cells& cells, uint32_t num_points) 
       out.triangle_cell.push_back(cell);
     }
   }
-  // Strips alternate their orientation.
   const CellArray& strips = cells.strips;
   for (uint64_t c = 0; c < strips.num_cells(); ++c, ++cell) {
     const uint32_t* ids = strips.connectivity.data() + strips.offsets[c];
     const uint64_t size = strips.offsets[c + 1] - strips.offsets[c];
     for (uint64_t i = 0; i + 2 < size; ++i) {
-      const bool even = i % 2 == 0;
-      out.triangles.insert(out.triangles.end(), {ids[even ? i : i + 1], ids[even ? i + 1 : i], ids[i + 2]});
+      uint32_t t[3];
+      StripTriangle(ids, i, t);
+      out.triangles.insert(out.triangles.end(), t, t + 3);
       out.triangle_cell.push_back(cell);
     }
   }
@@ -189,6 +198,10 @@ Result<Cells> RestoreCells(const uint8_t* data, size_t size, const std::vector<u
         continue;
       }
       const uint32_t* fan = &triangles[3 * triangle];
+      // Each triangle from the polygon's first point, on from the one before.
+      for (uint64_t i = 1; i + 2 < poly_size; ++i)
+        if (fan[3 * i] != fan[0] || fan[3 * i + 1] != fan[3 * i - 1])
+          return corrupt("a polygon's triangles are not its fan");
       if (out.polys.offsets.empty()) out.polys.offsets.push_back(0);
       out.polys.connectivity.push_back(fan[0]);
       out.polys.connectivity.push_back(fan[1]);
@@ -200,6 +213,16 @@ Result<Cells> RestoreCells(const uint8_t* data, size_t size, const std::vector<u
   if (next_small != small.num_cells()) return corrupt("small polygons left over");
   if (triangle + StripTriangles(out.strips) != num_triangles)
     return corrupt("the cells do not match the file's triangles");
+  // The strips' triangles come after the fans, in order.
+  const CellArray& strips = out.strips;
+  for (uint64_t c = 0; c < strips.num_cells(); ++c) {
+    const uint32_t* ids = strips.connectivity.data() + strips.offsets[c];
+    for (uint64_t i = 0; i + 2 < strips.offsets[c + 1] - strips.offsets[c]; ++i, ++triangle) {
+      uint32_t t[3];
+      StripTriangle(ids, i, t);
+      if (!std::equal(t, t + 3, &triangles[3 * triangle])) return corrupt("a strip's triangles are not the file's");
+    }
+  }
   return out;
 }
 

@@ -8,11 +8,10 @@
 #include "edgebreaker.h"
 #include "range_coder.h"
 #include "residual_coder.h"
+#include "symbol_bounds.h"
 
 namespace dynapack {
 namespace {
-
-constexpr uint64_t kMinSymbolsPerBit = 5700;  // 5-ary model: >= 1.76e-4 bits each
 
 // The adaptive models of the CONN chunk, one per kind of value.
 struct ConnectivityModels {
@@ -265,6 +264,35 @@ Result<Connectivity> EncodeConnectivity(const Mesh& mesh, std::vector<uint8_t>* 
   return out;
 }
 
+namespace {
+
+// Decodes the CLERS symbols without keeping them, in constant memory, and
+// checks that they are there and can close `components` manifolds. With C
+// new vertices and total genus G, Euler's formula gives 2C + components +
+// 4G symbols; every E closes a branch, of which each component opens one
+// and each S one more, and each handle takes two away (the S that joins two
+// loops across it leaves branches found dead): E = components + S - 2G.
+// Only then are the symbols and the walk sized by the claimed counts.
+Status CheckClersString(const uint8_t* data, size_t size, uint64_t num_symbols, uint64_t components) {
+  RangeDecoder rc(data, size);
+  AdaptiveModel<kNumClersSymbols> clers[kNumClersSymbols];
+  int previous = int(Clers::kC);
+  uint64_t count[kNumClersSymbols] = {};
+  for (uint64_t i = 0; i < num_symbols; ++i) {
+    previous = rc.Decode(clers[previous]);
+    if (rc.overran())
+      return Status(StatusCode::kCorruptData, "connectivity: symbols end early");
+    ++count[previous];
+  }
+  const uint64_t c = count[int(Clers::kC)], e = count[int(Clers::kE)], s = count[int(Clers::kS)];
+  const uint64_t rest = num_symbols - std::min(num_symbols, 2 * c + components);
+  if (num_symbols < 2 * c + components || rest % 4 != 0 || e + rest / 2 != components + s)
+    return Status(StatusCode::kCorruptData, "connectivity: symbols do not close a manifold");
+  return Status::Ok();
+}
+
+}  // namespace
+
 Result<Connectivity> DecodeConnectivity(const uint8_t* data, size_t size, uint32_t num_vertices,
                                         uint32_t num_triangles, MapLayout layout) {
   auto corrupt = [](const char* why) {
@@ -280,15 +308,16 @@ Result<Connectivity> DecodeConnectivity(const uint8_t* data, size_t size, uint32
   if (num_faces > 4ull * num_triangles || num_walk_vertices > 3 * num_faces ||
       num_symbols > num_faces || num_s > num_symbols || arithmetic_size > r.remaining())
     return corrupt("counts out of range");
-  // A CLERS symbol costs at least -log2(1 - 4/32768) bits, so the bytes
-  // present bound how many symbols can follow: no allocation from a bare claim.
-  if (num_faces > (arithmetic_size + 8) * 8 * kMinSymbolsPerBit)
+  // Every walk face but a seed has a symbol: the bytes present bound them.
+  if (num_symbols > MaxSymbolsIn(arithmetic_size) || num_faces - num_symbols > num_symbols)
     return corrupt("more faces than the bytes can hold");
   const uint8_t* arithmetic;
   r.Span(arithmetic_size, &arithmetic);
   const uint8_t* raw;
   const size_t raw_size = r.remaining();
   r.Span(raw_size, &raw);
+  Status shown = CheckClersString(arithmetic, arithmetic_size, num_symbols, num_faces - num_symbols);
+  if (!shown.ok()) return shown;
   RangeDecoder rc(arithmetic, arithmetic_size);
   const std::vector<uint8_t> padded_raw = BitReader::PaddedCopy(raw, raw_size);
   BitReader bits(padded_raw.data(), raw_size);
@@ -428,7 +457,8 @@ Result<Connectivity> DecodeConnectivity(const uint8_t* data, size_t size, uint32
     for (uint32_t input : out.walk_input_vertex)
       if (input == kUnnumbered) return corrupt("vertex map incomplete");
   }
-  Result<CodingOrder> order = BuildCodingOrder(out.walk, out.walk_input_vertex, num_vertices);
+  // Vertices no face uses follow once the frames have shown them (decoder.cc).
+  Result<CodingOrder> order = BuildCodingOrder(out.walk, out.walk_input_vertex, num_vertices, false);
   if (!order.ok()) return order.status();
   out.order = order.take();
   out.face_triangle.assign(out.walk.faces.size(), Connectivity::kNoTriangle);

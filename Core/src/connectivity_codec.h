@@ -46,6 +46,9 @@ struct Connectivity {
 Result<Connectivity> EncodeConnectivity(const Mesh& mesh, std::vector<uint8_t>* payload,
                                         std::optional<MapLayout> layout = std::nullopt);
 
+// The coding order it gives stops after the vertices faces use: those no
+// face uses are a bare claim of the header until the frames show them
+// (AppendUnusedVertices).
 Result<Connectivity> DecodeConnectivity(const uint8_t* data, size_t size, uint32_t num_vertices,
                                         uint32_t num_triangles, MapLayout layout);
 

@@ -350,19 +350,29 @@ Status ReadChunkPayload(ByteSource& source, const ChunkRef& c, std::vector<uint8
   return Status::Ok();
 }
 
-std::optional<uint64_t> FindIndexOffset(ByteSource& source) {
-  if (source.size() < format::kPreambleBytes + format::kTrailerChunkBytes) return std::nullopt;
-  Result<ChunkRef> c = ReadChunkHeader(source, source.size() - format::kTrailerChunkBytes);
-  if (!c.ok() || c.value().tag != format::kTagTrailer ||
-      c.value().size != format::kTrailerPayloadBytes)
-    return std::nullopt;
-  std::vector<uint8_t> payload;
-  if (!ReadChunkPayload(source, c.value(), &payload).ok()) return std::nullopt;
-  if (std::memcmp(payload.data() + 8, format::kTrailerMarker, 8) != 0) return std::nullopt;
-  ByteReader r(payload.data(), payload.size());
+Trailer ReadTrailer(ByteSource& source) {
+  Trailer t;
+  if (source.size() < format::kPreambleBytes + format::kTrailerChunkBytes) return t;
+  const uint64_t at = source.size() - format::kTrailerChunkBytes;
+  uint8_t bytes[format::kTrailerChunkBytes];
+  if (!source.Read(at, sizeof bytes, bytes)) return t;
+  ByteReader r(bytes, sizeof bytes);
+  uint32_t tag = 0, size = 0;
   uint64_t offset = 0;
-  if (!r.U64(&offset)) return std::nullopt;
-  return offset;
+  r.U32(&tag);
+  r.U32(&size);
+  r.U64(&offset);
+  const uint8_t* marker = bytes + 16;
+  if (tag != format::kTagTrailer && std::memcmp(marker, format::kTrailerMarker, 8) != 0) return t;
+  std::vector<uint8_t> payload;
+  Result<ChunkRef> c = ReadChunkHeader(source, at);
+  const bool valid = c.ok() && c.value().tag == format::kTagTrailer &&
+                     c.value().size == format::kTrailerPayloadBytes &&
+                     ReadChunkPayload(source, c.value(), &payload).ok() &&
+                     std::memcmp(marker, format::kTrailerMarker, 8) == 0;
+  t.state = valid ? Trailer::State::kPresent : Trailer::State::kDamaged;
+  t.index_offset = offset;
+  return t;
 }
 
 }  // namespace dynapack

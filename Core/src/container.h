@@ -104,8 +104,14 @@ struct ChunkRef {
 Result<ChunkRef> ReadChunkHeader(ByteSource& source, uint64_t offset);
 // Reads the payload and checks the CRC.
 Status ReadChunkPayload(ByteSource& source, const ChunkRef& chunk, std::vector<uint8_t>* payload);
-// The INDX offset from a trailer at the very end, if there is a valid one.
-std::optional<uint64_t> FindIndexOffset(ByteSource& source);
+// The trailer at the very end: a finished writer's, pointing at the INDX
+// chunk; absent when the writer stopped early; damaged when its tag or its
+// marker is there but the chunk fails its checks (the file was finished).
+struct Trailer {
+  enum class State { kAbsent, kDamaged, kPresent } state = State::kAbsent;
+  uint64_t index_offset = 0;
+};
+Trailer ReadTrailer(ByteSource& source);
 
 std::string TagName(uint32_t tag);
 

@@ -1,6 +1,7 @@
 #include <cstring>
 #include <map>
 #include <new>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -15,6 +16,7 @@
 #include "frame_codec.h"
 #include "frame_ring.h"
 #include "quantizer.h"
+#include "symbol_bounds.h"
 #include "value_mapping.h"
 
 namespace dynapack {
@@ -29,6 +31,7 @@ struct DecodedAttributeState : AttributeStream {
 
 struct Decoder::Impl {
   std::unique_ptr<ByteSource> source;
+  DecoderOptions options;
   FileHeader header;
   FileInfo info;
   Connectivity connectivity;
@@ -108,7 +111,7 @@ struct Decoder::Impl {
       coding = FrameCoding::kRangeCoded;
     }
     if (first_frame_offset == 0) first_frame_offset = offset;
-    if (!ReadIndex(first_frame_offset)) RecoverFrames(first_frame_offset);
+    if (!(s = FindFrames(first_frame_offset)).ok()) return s;
     if (!(s = CheckClaims()).ok()) return s;
     Result<Connectivity> conn = DecodeConnectivity(
         connectivity_bytes.data(), connectivity_bytes.size(), header.num_vertices, header.num_triangles,
@@ -118,6 +121,8 @@ struct Decoder::Impl {
     if (!conn.ok()) return conn.status();
     connectivity = conn.take();
     connectivity_bytes = {};
+    if (!(s = ShowUnusedVertices()).ok()) return s;
+    AppendUnusedVertices(header.num_vertices, &connectivity.order);
 
     if (!(s = OpenCellsAndAttributes()).ok()) return s;
     quantizer.step = header.step;
@@ -194,10 +199,37 @@ struct Decoder::Impl {
       if (!order.ok()) return order.status();
       cell_order = order.take();
     }
+    Status s = CheckAttributeClaims();
+    if (!s.ok()) return s;
     for (const AttributeInfo& a : attribute_infos) {
       const bool point = a.spec.association == Association::kPoint;
       AddCoded(a, point ? &connectivity.order.input_vertex : &cell_order.input_cell,
                point ? &connectivity.order.records : &cell_order.records, window);
+    }
+    return Status::Ok();
+  }
+
+  // An attribute's components are a bare claim of the ATTR chunk: frame 0,
+  // a keyframe, must have the bytes to code every value (symbol_bounds.h)
+  // before its state is sized by elements x components.
+  Status CheckAttributeClaims() {
+    if (frames.empty()) return Status::Ok();
+    Result<FrameChunk> f = LoadFrame(0);
+    if (!f.ok()) return Status(f.status().code(), "frame 0: " + f.status().message());
+    Result<AttributeSection> section = ParseAttributeSection(f.value().attributes, 0);
+    if (!section.ok()) return Status(section.status().code(), "frame 0: " + section.status().message());
+    const size_t first = in_section ? 1 : 0;
+    if (section.value().coded.size() != first + attribute_infos.size())
+      return Status(StatusCode::kCorruptData, "frame 0 holds the wrong number of attributes");
+    for (size_t i = 0; i < attribute_infos.size(); ++i) {
+      const AttributeSpec& spec = attribute_infos[i].spec;
+      const uint64_t elements =
+          spec.association == Association::kPoint ? connectivity.order.records.size() : cell_order.records.size();
+      const std::vector<ByteSpan>& streams = section.value().coded[first + i].streams;
+      uint64_t most = 0;
+      for (const ByteSpan& stream : streams) most += MaxSymbolsIn(stream.size);
+      if (streams.size() != AttributeStreams(spec.components) || elements * spec.components > most)
+        return Status(StatusCode::kCorruptData, "array '" + spec.name + "': more values than frame 0 can hold");
     }
     return Status::Ok();
   }
@@ -222,80 +254,163 @@ struct Decoder::Impl {
   }
 
   // Counts in the header are checked against the bytes that must back them
-  // before anything is sized by them. A coded symbol costs at least
-  // -log2(1 - 15/32768) bits: a triangle takes one or more in CONN; a vertex
-  // three in every frame (vertices no face uses cost nothing in CONN, so a
-  // file without frames may not claim more of them than its faces could use).
+  // before anything is sized by them (symbol_bounds.h): a triangle takes a
+  // symbol or more in CONN; a vertex one in each of the three position
+  // streams of frame 0, a keyframe (vertices no face uses cost nothing in
+  // CONN, so a file without frames may not claim more of them than its
+  // faces could use).
   Status CheckClaims() const {
-    constexpr uint64_t kSymbolsPerByte = 8 * 1500;
-    const uint64_t conn = connectivity_bytes.size() + 8;
-    if (header.num_triangles > conn * kSymbolsPerByte)
+    if (header.num_triangles > MaxSymbolsIn(connectivity_bytes.size()))
       return Status(StatusCode::kCorruptData, "more triangles than the connectivity can hold");
     const uint64_t vertex_limit =
-        frames.empty() ? 3ull * header.num_triangles + 65536
-                       : (uint64_t(frames[0].size) + 64) * kSymbolsPerByte / 3;
+        frames.empty() ? 3ull * header.num_triangles + 65536 : MaxSymbolsIn(frames[0].size / 3);
     if (header.num_vertices > vertex_limit)
       return Status(StatusCode::kCorruptData, "more vertices than the frames can hold");
     return Status::Ok();
   }
 
-  // The normal path: the trailer points at the index. Any inconsistency
-  // sends the reader to the recovery scan instead.
-  bool ReadIndex(uint64_t first_frame_offset) {
-    const std::optional<uint64_t> at = FindIndexOffset(*source);
-    if (!at) return false;
-    Result<ChunkRef> c = ReadChunkHeader(*source, *at);
+  // A finished file's frames come from its index; any damage in them is an
+  // error naming the first damaged frame, or, when salvaging, ends the
+  // frames there. A file whose writer stopped early (no trailer) keeps
+  // every frame that is whole, as the recovery scan finds them.
+  Status FindFrames(uint64_t first_frame_offset) {
+    const Trailer trailer = ReadTrailer(*source);
+    info.complete = trailer.state != Trailer::State::kAbsent;
+    std::string why;
+    if (!info.complete) {
+      RecoverFrames(first_frame_offset, &why);
+      return Status::Ok();
+    }
+    std::optional<uint32_t> indexed;
+    if (trailer.state == Trailer::State::kPresent) {
+      if (ReadIndex(first_frame_offset, trailer.index_offset, &indexed, &why))
+        return options.salvage ? Verify() : Status::Ok();
+    } else {
+      why = "the trailer is damaged";
+    }
+    const std::string index_damage = why;
+    const bool every_frame = RecoverFrames(first_frame_offset, &why);
+    const uint32_t kept = uint32_t(frames.size());
+    if (every_frame) return Damaged(index_damage + "; every frame is whole", kept, kept);
+    return Damaged("frame " + std::to_string(kept) + (indexed ? " of " + std::to_string(*indexed) : "") +
+                       " is damaged (" + why + ")",
+                   kept, indexed);
+  }
+
+  // A finished file found damaged at frame `kept`: an error, or when
+  // salvaging the frames before it, and what was lost in info.damage.
+  Status Damaged(const std::string& damage, uint32_t kept, std::optional<uint32_t> indexed) {
+    if (!options.salvage) return Status(StatusCode::kCorruptData, damage);
+    frames.resize(kept);
+    times.resize(kept);
+    copy_of.resize(kept);
+    info.damage = damage;
+    if (!indexed)
+      info.damage += "; the frames from " + std::to_string(kept) + " on are lost";
+    else if (kept < *indexed)
+      info.damage += "; frames " + std::to_string(kept) + ".." + std::to_string(*indexed - 1) + " are lost";
+    return Status::Ok();
+  }
+
+  // Every frame chunk read and checked against the index, in order.
+  Status Verify() {
     std::vector<uint8_t> bytes;
-    if (!c.ok() || c.value().tag != format::kTagIndex ||
-        !ReadChunkPayload(*source, c.value(), &bytes).ok())
+    const uint32_t count = uint32_t(frames.size());
+    for (uint32_t g = 0; g < count; ++g) {
+      std::string why;
+      Status s = ReadChunkPayload(*source, frames[g], &bytes);
+      if (s.ok()) {
+        Result<FrameChunk> f = FrameChunk::Parse(bytes, Sectioned());
+        if (!f.ok()) why = f.status().message();
+        else if (f.value().index != g || f.value().copy_of != copy_of[g] || !(f.value().time == times[g]))
+          why = "it does not match the index";
+      } else {
+        why = s.message();
+      }
+      if (!why.empty())
+        return Damaged("frame " + std::to_string(g) + " of " + std::to_string(count) + " is damaged (" + why + ")",
+                       g, count);
+    }
+    return Status::Ok();
+  }
+
+  // The index the trailer points at, which must agree with every frame
+  // chunk header it names. `indexed` gets its frame count when the index
+  // itself reads; `why` says what disagreed.
+  bool ReadIndex(uint64_t first_frame_offset, uint64_t at, std::optional<uint32_t>* indexed, std::string* why) {
+    Result<ChunkRef> c = ReadChunkHeader(*source, at);
+    std::vector<uint8_t> bytes;
+    if (!c.ok() || c.value().tag != format::kTagIndex || !ReadChunkPayload(*source, c.value(), &bytes).ok()) {
+      *why = "the index chunk is damaged";
       return false;
+    }
     Result<std::vector<IndexEntry>> entries = ParseIndex(bytes, first_frame_offset);
-    if (!entries.ok()) return false;
+    if (!entries.ok()) {
+      *why = "the index is damaged: " + entries.status().message();
+      return false;
+    }
+    *indexed = uint32_t(entries.value().size());
     std::vector<ChunkRef> refs;
     uint64_t expected = first_frame_offset;
     for (const IndexEntry& e : entries.value()) {
       // Frames are contiguous; checking each header here keeps seeks honest.
-      if (e.offset != expected) return false;
       Result<ChunkRef> f = ReadChunkHeader(*source, e.offset);
-      if (!f.ok() || f.value().tag != format::kTagFrame) return false;
+      if (e.offset != expected || !f.ok() || f.value().tag != format::kTagFrame ||
+          (!times.empty() && !(e.time > times.back())) || !ValidCopy(e.copy_of, uint32_t(times.size()))) {
+        *why = "frame " + std::to_string(refs.size()) + "'s chunk does not match the index";
+        break;
+      }
       refs.push_back(f.value());
       expected = f.value().end();
-      if (!times.empty() && !(e.time > times.back())) return false;
-      if (!ValidCopy(e.copy_of, uint32_t(times.size()))) return false;
       times.push_back(e.time);
       copy_of.push_back(e.copy_of);
     }
-    if (expected != *at) {
+    if (refs.size() == entries.value().size() && expected != at) *why = "the index does not follow the last frame";
+    if (!why->empty()) {
       times.clear();
       copy_of.clear();
       return false;
     }
     frames = std::move(refs);
-    info.complete = true;
     return true;
   }
 
-  // A file whose writer died: every frame chunk that is whole and passes its
-  // CRC, up to the first one that does not.
-  void RecoverFrames(uint64_t offset) {
+  // Every frame chunk that is whole and passes its checks, up to the first
+  // one that does not (`why` then says what failed). True when the scan
+  // ended at the index, every frame whole.
+  bool RecoverFrames(uint64_t offset, std::string* why) {
     frames.clear();
     times.clear();
     copy_of.clear();
     std::vector<uint8_t> bytes;
     while (offset < source->size()) {
       Result<ChunkRef> c = ReadChunkHeader(*source, offset);
-      if (!c.ok() || c.value().tag != format::kTagFrame) break;
-      if (!ReadChunkPayload(*source, c.value(), &bytes).ok()) break;
-      Result<FrameChunk> f = FrameChunk::Parse(bytes, Sectioned());
-      if (!f.ok() || f.value().index != frames.size()) break;
-      if (!times.empty() && !(f.value().time > times.back())) break;
-      if (!ValidCopy(f.value().copy_of, uint32_t(times.size()))) break;
+      if (!c.ok()) {
+        *why = c.status().message();
+        return false;
+      }
+      if (c.value().tag != format::kTagFrame) {
+        *why = "a chunk that is not a frame stands in its place";
+        return c.value().tag == format::kTagIndex;
+      }
+      Status s = ReadChunkPayload(*source, c.value(), &bytes);
+      Result<FrameChunk> f = s.ok() ? FrameChunk::Parse(bytes, Sectioned()) : Result<FrameChunk>(s);
+      if (!f.ok()) {
+        *why = f.status().message();
+        return false;
+      }
+      if (f.value().index != frames.size() || (!times.empty() && !(f.value().time > times.back())) ||
+          !ValidCopy(f.value().copy_of, uint32_t(times.size()))) {
+        *why = "out of place";
+        return false;
+      }
       frames.push_back(c.value());
       times.push_back(f.value().time);
       copy_of.push_back(f.value().copy_of);
       offset = c.value().end();
     }
-    info.complete = false;
+    *why = "the file ends";
+    return false;
   }
 
   bool Sectioned() const { return header.required_features & format::kFeatureAttributes; }
@@ -324,14 +439,41 @@ struct Decoder::Impl {
     return f;
   }
 
-  // A coded symbol costs at least -log2(1 - 7/32768) bits, so an arithmetic
-  // stream of n bytes holds at most (n + 8) * 26000 residuals: a header that
-  // claims more vertices than the frames can hold fails here, at once,
-  // instead of decoding zeros for minutes.
-  bool StreamsCanHold(const FrameChunk& c) const {
-    const uint64_t n = connectivity.order.records.size();
+  // Vertices no face uses cost nothing in CONN, so the header's count of
+  // them is a bare claim until frame 0 (a keyframe) is shown to hold them:
+  // their residuals are read without being kept before anything is sized
+  // by that count. A few are taken as they are.
+  Status ShowUnusedVertices() {
+    constexpr uint64_t kTakenAsClaimed = 1 << 16;
+    const uint64_t unused = header.num_vertices - std::min<uint64_t>(header.num_vertices, connectivity.order.records.size());
+    if (unused <= kTakenAsClaimed || frames.empty()) return Status::Ok();
+    in_section = header.required_features & (format::kFeatureLosslessPositions | format::kFeatureAutoPositions);
+    Result<FrameChunk> f = LoadFrame(0);
+    if (!f.ok()) return Status(f.status().code(), "frame 0: " + f.status().message());
+    const FrameChunk& c = f.value();
+    if (!in_section) {
+      if (c.streams.size() != size_t(StreamsPerFrame(coding)) || !StreamsCanHold(c, header.num_vertices))
+        return Status(StatusCode::kCorruptData, "more vertices than the frames can hold");
+      const uint8_t* data[kStreamsPerRangeCodedFrame];
+      size_t sizes[kStreamsPerRangeCodedFrame];
+      for (int k = 0; k < StreamsPerFrame(coding); ++k) data[k] = c.streams[k].data, sizes[k] = c.streams[k].size;
+      return FrameCodec(&connectivity.order.records, Predictor::kSpace).ShowKeyframeTail(data, sizes, unused, coding);
+    }
+    Result<AttributeSection> section = ParseAttributeSection(c.attributes, 0);
+    if (!section.ok()) return section.status();
+    if (section.value().coded.empty() || section.value().coded[0].storage != AttributeStorage::kCoded)
+      return Status(StatusCode::kCorruptData, "frame 0 holds no points");
+    const CodedAttribute& points = section.value().coded[0];
+    return AttributeCodec(&connectivity.order.records, 3)
+        .ShowKeyframeTail(points.streams.data(), points.streams.size(),
+                          ValueRule{ValuePredictor(points.predictor), points.weights[0], points.weights[1]}, unused);
+  }
+
+  // A header that claims more vertices than a frame's streams can hold
+  // (symbol_bounds.h) fails here, at once, instead of decoding zeros.
+  bool StreamsCanHold(const FrameChunk& c, uint64_t n) const {
     for (int k = 0; k < 3; ++k)
-      if ((uint64_t(c.streams[k].size) + 8) * 26000 < n) return false;
+      if (MaxSymbolsIn(c.streams[k].size) < n) return false;
     return true;
   }
 
@@ -403,7 +545,7 @@ struct Decoder::Impl {
     const FrameChunk& c = f.value();
     if (c.streams.size() != (in_section ? 0 : size_t(StreamsPerFrame(coding))))
       return Status(StatusCode::kCorruptData, "wrong number of streams");
-    if (!in_section && !StreamsCanHold(c))
+    if (!in_section && !StreamsCanHold(c, connectivity.order.records.size()))
       return Status(StatusCode::kCorruptData, "frame too short for its vertex count");
     const bool keyframe = header.IsKeyframe(g);
     if (c.reference + 1 != g && (Fresh(g) || c.reference < restart || g - c.reference > held.window()))
@@ -582,25 +724,30 @@ Status Guarded(F&& f) {
   }
 }
 
-Result<std::unique_ptr<Decoder>> Decoder::OpenFile(const std::string& path) {
+Result<std::unique_ptr<Decoder>> Decoder::OpenFile(const std::string& path, const DecoderOptions& options) {
   Result<std::unique_ptr<ByteSource>> source = OpenFileSource(path);
   if (!source.ok()) return source.status();
   std::unique_ptr<Decoder> d(new Decoder());
   d->impl_->source = source.take();
+  d->impl_->options = options;
   Status s = Guarded([&] { return d->impl_->Open(); });
   if (!s.ok()) return Status(s.code(), "'" + path + "': " + s.message());
   return d;
 }
 
-Result<std::unique_ptr<Decoder>> Decoder::OpenBuffer(std::vector<uint8_t> bytes) {
+Result<std::unique_ptr<Decoder>> Decoder::OpenBuffer(std::vector<uint8_t> bytes, const DecoderOptions& options) {
   std::unique_ptr<Decoder> d(new Decoder());
   d->impl_->source = MakeBufferSource(std::move(bytes));
+  d->impl_->options = options;
   Status s = Guarded([&] { return d->impl_->Open(); });
   if (!s.ok()) return s;
   return d;
 }
 
 const FileInfo& Decoder::info() const { return impl_->info; }
+Status Decoder::Verify() {
+  return Guarded([&] { return impl_->Verify(); });
+}
 const std::vector<uint32_t>& Decoder::triangles() const { return impl_->connectivity.triangles; }
 const std::vector<double>& Decoder::times() const { return impl_->times; }
 

@@ -268,7 +268,8 @@ struct Encoder::Impl {
       converted_floats[i] = float(xyz[i]);
       if (!(double(converted_floats[i]) == double(xyz[i])) && !std::isnan(double(xyz[i])))
         return Status(StatusCode::kInvalidArgument,
-                      "frame " + std::to_string(frame) + ": point " + std::to_string(i / 3) +
+                      "frame " + std::to_string(frame) + ", vertex " + std::to_string(i / 3) +
+                          ": coordinate " + NumberText(xyz[i]) +
                           " is not a float32 value, as the first frame's points were");
     }
     *values = converted_floats.data();

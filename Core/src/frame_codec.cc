@@ -118,10 +118,36 @@ std::vector<std::vector<uint8_t>> FrameCodec::Encode(const int32_t* cur, const i
   return streams;
 }
 
-Status FrameCodec::Decode(const uint8_t* const* streams, const size_t* sizes, const int32_t* prev,
-                          bool keyframe, bool fresh, int32_t* cur, FrameCoding coding) {
-  if (keyframe || fresh) Reset();
-  const Predictor predictor = keyframe ? Predictor::kSpace : predictor_;
+namespace {
+bool Overran(const RansDecoder& d) { return d.overran(); }
+bool Overran(const RangeCodedAxis& a) { return a.symbols.overran() || a.bits.overran(); }
+}  // namespace
+
+template <typename Coder>
+bool FrameCodec::DecodeKeyframeTail(Coder* coder, uint64_t unused) {
+  std::vector<int32_t> cur(3 * (loop_.size() + 1));
+  bool ok = Dispatch<false>(Predictor::kSpace, coder, cur.data(), nullptr);
+  // Unused vertices have no neighbours: the sentinel's class (0) and their
+  // own last frame's, which a keyframe resets.
+  const uint32_t within = ContextWithin(0, 0, 0);
+  bool corrupt = false;
+  uint8_t class_and_sign;
+  for (uint64_t i = 0; i < unused; ++i) {
+    if (i % 4096 == 0 && (Overran(coder[0]) || Overran(coder[1]) || Overran(coder[2]))) return false;
+    for (uint32_t k = 0; k < 3; ++k) {
+      const uint32_t context = 3 * kAxisContexts + k * kAxisContexts + within;
+      DecodeResidual(coder[k], low_models_[context], high_models_[context], &class_and_sign, &corrupt);
+    }
+  }
+  return ok && !corrupt;
+}
+
+namespace {
+
+// Runs `decode` (a generic callable taking the three axes' decoders) on the
+// frame's streams, then checks that it read them whole.
+template <typename F>
+bool DecodeStreams(const uint8_t* const* streams, const size_t* sizes, FrameCoding coding, F&& decode) {
   bool ok;
   if (coding == FrameCoding::kRangeCoded) {
     std::vector<uint8_t> padded[3];
@@ -129,14 +155,33 @@ Status FrameCodec::Decode(const uint8_t* const* streams, const size_t* sizes, co
     RangeCodedAxis axes[3] = {{{streams[0], sizes[0]}, {padded[0].data(), sizes[3]}},
                               {{streams[1], sizes[1]}, {padded[1].data(), sizes[4]}},
                               {{streams[2], sizes[2]}, {padded[2].data(), sizes[5]}}};
-    ok = Dispatch<false>(predictor, axes, cur, prev);
+    ok = decode(axes);
     for (const RangeCodedAxis& a : axes) ok = ok && !a.symbols.overran() && !a.bits.overran();
   } else {
     RansDecoder decoders[3] = {{streams[0], sizes[0]}, {streams[1], sizes[1]}, {streams[2], sizes[2]}};
-    ok = Dispatch<false>(predictor, decoders, cur, prev);
+    ok = decode(decoders);
     for (const RansDecoder& d : decoders) ok = ok && d.Finished();
   }
-  if (!ok) return Status(StatusCode::kCorruptData, "frame data damaged");
+  return ok;
+}
+
+}  // namespace
+
+Status FrameCodec::ShowKeyframeTail(const uint8_t* const* streams, const size_t* sizes, uint64_t unused,
+                                    FrameCoding coding) {
+  Reset();
+  if (!DecodeStreams(streams, sizes, coding, [&](auto* coders) { return DecodeKeyframeTail(coders, unused); }))
+    return Status(StatusCode::kCorruptData, "frame 0 does not hold the vertices the header claims");
+  return Status::Ok();
+}
+
+Status FrameCodec::Decode(const uint8_t* const* streams, const size_t* sizes, const int32_t* prev,
+                          bool keyframe, bool fresh, int32_t* cur, FrameCoding coding) {
+  if (keyframe || fresh) Reset();
+  const Predictor predictor = keyframe ? Predictor::kSpace : predictor_;
+  if (!DecodeStreams(streams, sizes, coding,
+                     [&](auto* coders) { return Dispatch<false>(predictor, coders, cur, prev); }))
+    return Status(StatusCode::kCorruptData, "frame data damaged");
   return Status::Ok();
 }
 

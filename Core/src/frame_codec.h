@@ -51,10 +51,20 @@ class FrameCodec {
   Status Decode(const uint8_t* const* streams, const size_t* sizes, const int32_t* prev,
                 bool keyframe, bool fresh, int32_t* cur, FrameCoding coding = FrameCoding::kRans);
 
+  // A keyframe whose vertices go on past the records with `unused` ones no
+  // face uses: decodes the records' vertices, then reads the others'
+  // residuals without keeping them (in a keyframe their contexts are all
+  // one). Shows that the streams hold every vertex a header claims before
+  // the decoder sizes anything by the claim.
+  Status ShowKeyframeTail(const uint8_t* const* streams, const size_t* sizes, uint64_t unused,
+                          FrameCoding coding);
+
   // Full neighbourhood or not, per axis (residual_contexts.h).
   static constexpr int kContexts = 2 * 3 * kComponentContexts;
 
  private:
+  template <typename Coder>
+  bool DecodeKeyframeTail(Coder* coder, uint64_t unused);
   // Per vertex, its neighbours as the loop reads them. A lone neighbour
   // stands as a, b and o: a + a - a = a and max(a, a) = a give the
   // one-neighbour predictions and contexts without a branch. A missing

@@ -7,6 +7,28 @@
 #include "rounding.h"
 
 namespace dynapack {
+namespace {
+
+// Rounded up to 3 significant digits: advice that still holds as printed.
+double RoundedUp(double v) {
+  if (!(v > 0) || !std::isfinite(v)) return v;
+  const double unit = std::pow(10.0, std::floor(std::log10(v)) - 2);
+  return std::ceil(v / unit) * unit;
+}
+
+// The smallest step that keeps every finite coordinate of the frame within
+// the quantization range (|q| < kMaxQuantized) of the origin.
+template <typename T>
+double SmallestStep(const T* xyz, size_t num_vertices, const std::array<double, 3>& origin) {
+  double farthest = 0;
+  for (size_t i = 0; i < 3 * num_vertices; ++i) {
+    const double distance = std::fabs(double(xyz[i]) - origin[i % 3]);
+    if (std::isfinite(distance) && distance > farthest) farthest = distance;
+  }
+  return farthest / double(format::kMaxQuantized - 1);
+}
+
+}  // namespace
 
 template <typename T>
 Result<Quantizer> Quantizer::Choose(const EncoderOptions& options, const T* first,
@@ -14,13 +36,16 @@ Result<Quantizer> Quantizer::Choose(const EncoderOptions& options, const T* firs
   Bounds box;
   if (options.bounds) {
     box = *options.bounds;
-  } else if (num_vertices > 0) {
-    for (int k = 0; k < 3; ++k) box.min[k] = box.max[k] = double(first[k]);
-    for (uint32_t i = 1; i < num_vertices; ++i)
+  } else {
+    // The box of the finite coordinates: Quantize names a non-finite one.
+    std::array<bool, 3> started{};
+    for (uint32_t i = 0; i < num_vertices; ++i)
       for (int k = 0; k < 3; ++k) {
         const double x = double(first[3 * i + k]);
-        if (x < box.min[k]) box.min[k] = x;
-        if (x > box.max[k]) box.max[k] = x;
+        if (!std::isfinite(x)) continue;
+        if (!started[k] || x < box.min[k]) box.min[k] = x;
+        if (!started[k] || x > box.max[k]) box.max[k] = x;
+        started[k] = true;
       }
   }
   Quantizer q;
@@ -53,12 +78,16 @@ Status Quantizer::Quantize(const T* xyz, const std::vector<uint32_t>& coding_to_
     for (int k = 0; k < 3; ++k) {
       const double v = (double(p[k]) - origin[k]) * inverse + 0.5;
       if (!(v > -limit && v < limit)) {  // also catches NaN
+        const std::string at = "frame " + std::to_string(frame) + ", vertex " +
+                               std::to_string(coding_to_input[i]) + ": coordinate " + NumberText(double(p[k]));
+        if (!std::isfinite(double(p[k]))) return Status(StatusCode::kInvalidArgument, at + " is not finite");
+        const double smallest = SmallestStep(xyz, n, origin);
         return Status(StatusCode::kInvalidArgument,
-                      "frame " + std::to_string(frame) + ", vertex " +
-                          std::to_string(coding_to_input[i]) + ": coordinate " +
-                          std::to_string(double(p[k])) +
-                          (std::isfinite(double(p[k])) ? " is too far from the first frame for the step"
-                                                       : " is not finite"));
+                      at + " is " + NumberText(std::fabs(v - 0.5)) + " steps of " + NumberText(step) +
+                          " from the origin " + NumberText(origin[k]) +
+                          ", beyond the quantization range of 2^30 steps: a step of at least " +
+                          NumberText(RoundedUp(smallest)) + " (max error " + NumberText(RoundedUp(smallest / 2)) +
+                          ") would hold this frame");
       }
       out[3 * i + k] = int32_t(FloorToInt64(v));
     }

@@ -54,14 +54,14 @@ class alignas(32) AdaptiveModel {
   // Without the floors, cumulative values would range over [0, kTop].
   static constexpr int kTop = int(kProbabilityOne) - N;
 
-  AdaptiveModel() { Reset(); }
-  void Reset() {
+  constexpr AdaptiveModel() { Reset(); }
+  constexpr void Reset() {
     for (int i = 0; i <= N; ++i) low_[i] = int16_t(uint16_t(kTop * i / N + i));
     count_ = 0;
   }
   // Cumulative frequency of the symbols below s; low_[N] holds 32768, which
   // wraps to -32768 in int16 and unwraps here.
-  uint32_t Low(int s) const { return uint16_t(low_[s]); }
+  constexpr uint32_t Low(int s) const { return uint16_t(low_[s]); }
 
   // The symbol s with Low(s) <= target < Low(s + 1).
   int Find(uint32_t target) const {
@@ -85,7 +85,7 @@ class alignas(32) AdaptiveModel {
   // Moves the distribution toward s: c += (target - c) >> rate on the
   // unfloored values, written on low_ directly (the floor i cancels). Lane N
   // wraps to itself. Branch-free so it compiles to a few SIMD operations.
-  void Update(int s) {
+  constexpr void Update(int s) {
     const int rate = kRates[count_];
 #if defined(__SSE2__)
     if constexpr (N % 8 == 0) {
@@ -124,7 +124,7 @@ class alignas(32) AdaptiveModel {
       5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5,  //
       5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5,  //
       5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5};
-  int16_t low_[N + 1];
+  int16_t low_[N + 1] = {};
   uint16_t count_ = 0;  // not a character type: its stores alias no lanes, no coder state
 };
 

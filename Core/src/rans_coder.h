@@ -106,6 +106,8 @@ class RansDecoder {
   // True when the stream was whole: every byte read, the encoder's initial
   // state reached.
   bool Finished() const { return x_ == kRansLowerBound && next_ == size_; }
+  // True once a read went past the stream's end: the data was corrupt.
+  bool overran() const { return next_ > size_; }
 
  private:
   uint32_t NextWord() {

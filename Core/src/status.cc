@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <sstream>
 
@@ -66,6 +67,12 @@ std::optional<Tolerance> ParseTolerance(const std::string& text) {
                       : relative ? Tolerance::Mode::kRelative : Tolerance::Mode::kAbsolute;
   t.value = value;
   return t;
+}
+
+std::string NumberText(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.9g", v);
+  return text;
 }
 
 std::string ToleranceText(const Tolerance& tolerance) {

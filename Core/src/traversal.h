@@ -37,10 +37,15 @@ struct CodingOrder {
 constexpr uint32_t kDummyVertex = 0xffffffffu;
 
 // walk_input_vertex: per walk vertex, the input vertex (kDummyVertex for a
-// dummy). Fails when the map is inconsistent (decoder input).
+// dummy). Fails when the map is inconsistent (decoder input). Without
+// `with_unused`, the order stops after the vertices faces use, and nothing
+// is sized by num_input_vertices: a decoder appends the others once the
+// first frame has shown it holds them.
 Result<CodingOrder> BuildCodingOrder(const Walk& walk,
                                      const std::vector<uint32_t>& walk_input_vertex,
-                                     uint32_t num_input_vertices);
+                                     uint32_t num_input_vertices, bool with_unused = true);
+// Appends the vertices no face uses, in input order.
+void AppendUnusedVertices(uint32_t num_input_vertices, CodingOrder* order);
 
 }  // namespace dynapack
 

@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <cstring>
-#include <cstdio>
 #include <string>
 
 #include "rounding.h"
@@ -38,12 +37,6 @@ void UnmapExact(const int64_t* codes, const std::vector<uint32_t>& order, uint32
 }
 
 }  // namespace
-
-std::string NumberText(double v) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.9g", v);
-  return text;
-}
 
 double ValueMapping::Dequantized(int64_t q) const {
   const double v = double(q) * step;

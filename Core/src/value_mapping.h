@@ -35,9 +35,6 @@ inline uint64_t Float64BitsFromOrdered(int64_t code) {
   return code >= 0 ? u : u ^ 0x7fffffffffffffffull;
 }
 
-// A number in messages: 9 significant digits, 1e+30 rather than thirty.
-std::string NumberText(double v);
-
 struct ValueMapping {
   ValueType type = ValueType::kFloat32;
   double step = 0;       // > 0: quantized floats; 0: exact

@@ -5,10 +5,13 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <optional>
 #include <random>
 
 #include "cell_structure.h"
+#include "chunk_file.h"
 #include "crc32.h"
+#include "format.h"
 #include "value_mapping.h"
 
 namespace dynapack {
@@ -364,6 +367,33 @@ TEST(Attributes, BadInputsAreRefusedWithAMessage) {
   EXPECT_FALSE(ParseTolerance("rel:").has_value());
   EXPECT_FALSE(ParseTolerance("abc").has_value());
   EXPECT_FALSE(ParseTolerance("-1").has_value());
+}
+
+// ATTR's components are a bare claim until frame 0 shows the bytes to code
+// every value: raising one to 4096 is refused at open, not sized.
+TEST(Attributes, ComponentsClaimedBeyondFrameZerosBytesAreRefused) {
+  const Field f = MakeField(6, 5, 2);
+  EncoderOptions options;
+  const std::vector<uint8_t> file = EncodeField(f, FieldSpecs(), options);
+  std::optional<fuzz::ChunkFile> chunks = fuzz::SplitChunks(file.data(), file.size());
+  ASSERT_TRUE(chunks);
+  bool raised = false;
+  for (fuzz::Chunk& c : chunks->chunks) {
+    if (c.tag != format::kTagAttributes) continue;
+    // The first attribute: count, name length, name, association, type, then
+    // its components (1, one byte) become 4096 (two).
+    const size_t at = 2 + c.payload[1] + 2;
+    ASSERT_EQ(c.payload[at], 1);
+    c.payload[at] = 0x80;
+    c.payload.insert(c.payload.begin() + at + 1, 0x20);
+    raised = true;
+  }
+  ASSERT_TRUE(raised);
+  const std::vector<uint8_t> claiming = fuzz::JoinChunks(*chunks);
+  Result<std::unique_ptr<Decoder>> d = Decoder::OpenBuffer(claiming);
+  ASSERT_FALSE(d.ok());
+  EXPECT_NE(d.status().message().find("array 'temperature': more values than frame 0 can hold"), std::string::npos)
+      << d.status().message();
 }
 
 TEST(Attributes, OrderPreservingMapIsABijection) {

@@ -225,6 +225,65 @@ TEST(Codec, BadInputIsRefusedWithAMessage) {
   EXPECT_EQ(d.value()->DecodeFrame(2, out.data()).code(), StatusCode::kOutOfRange);
 }
 
+// The first frame pushed to a fresh encoder with `options`.
+Status PushFirstFrame(const testing::TestMesh& m, const std::vector<double>& frame,
+                      const EncoderOptions& options) {
+  MemorySink sink;
+  Result<std::unique_ptr<Encoder>> e = Encoder::Open(&sink, m.mesh, options);
+  if (!e.ok()) return e.status();
+  return e.value()->PushFrame(frame.data(), 0.0);
+}
+
+TEST(Codec, AStepBeyondTheQuantizationRangeNamesTheStepThatWouldDo) {
+  const testing::TestMesh m = testing::Grid(2, 2);
+  std::vector<double> huge = m.positions;
+  huge[3] = 1e30;
+  // A unit grid with a step of 2e-12, and 1e+30 with a step of 0.002.
+  for (const auto& [frame, step] : {std::make_pair(m.positions, 2e-12), std::make_pair(huge, 0.002)}) {
+    EncoderOptions options;
+    options.step = step;
+    const Status s = PushFirstFrame(m, frame, options);
+    ASSERT_FALSE(s.ok());
+    EXPECT_NE(s.message().find("quantization range of 2^30 steps"), std::string::npos) << s.message();
+    EXPECT_EQ(s.message().find("000000"), std::string::npos) << "a number in thirty digits: " << s.message();
+    if (frame[3] == 1e30) EXPECT_NE(s.message().find("coordinate 1e+30"), std::string::npos) << s.message();
+    // The step it names works, as printed.
+    const std::string named = "a step of at least ";
+    const size_t at = s.message().find(named);
+    ASSERT_NE(at, std::string::npos) << s.message();
+    options.step = std::stod(s.message().substr(at + named.size()));
+    EXPECT_TRUE(PushFirstFrame(m, frame, options).ok()) << "step " << options.step;
+  }
+}
+
+TEST(Codec, NonFiniteCoordinatesAreNamedByFrameAndVertexFromZero) {
+  const testing::TestMesh m = testing::Grid(2, 2);
+  std::vector<double> frame = m.positions;
+  frame[0] = std::nan("");
+  // Bits over the first frame's box, or a step: the same words.
+  EncoderOptions by_step;
+  by_step.step = 0.01;
+  for (const EncoderOptions& options : {EncoderOptions{}, by_step}) {
+    const Status s = PushFirstFrame(m, frame, options);
+    EXPECT_NE(s.message().find("frame 0, vertex 0: coordinate nan is not finite"), std::string::npos)
+        << s.message();
+  }
+  // Lossless float32 points: a later frame's value float32 cannot hold.
+  EncoderOptions lossless;
+  lossless.lossless = true;
+  lossless.point_type = PointType::kFloat32;
+  MemorySink sink;
+  Result<std::unique_ptr<Encoder>> e = Encoder::Open(&sink, m.mesh, lossless);
+  ASSERT_TRUE(e.ok());
+  const std::vector<float> first(m.positions.begin(), m.positions.end());
+  ASSERT_TRUE(e.value()->PushFrame(first.data(), 0.0).ok());
+  std::vector<double> second(first.begin(), first.end());
+  second[3 * 2 + 1] = 0.1;
+  const Status s = e.value()->PushFrame(second.data(), 1.0);
+  EXPECT_NE(s.message().find("frame 1, vertex 2: coordinate 0.1 is not a float32 value"), std::string::npos)
+      << s.message();
+}
+
 TEST(Codec, ChickenRoundTripsWithinHalfAStep) {
   const std::string archive = std::string(DYNAPACK_SHARED_DATA_DIR) + "/chicken-crossing-obj.tar.xz";
   if (!std::filesystem::exists(archive)) GTEST_SKIP() << "no " << archive;

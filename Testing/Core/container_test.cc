@@ -1,7 +1,11 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <random>
+#include <thread>
 
 #include "codec_helpers.h"
 #include "container.h"
@@ -219,6 +223,63 @@ TEST(Container, AtomicFileSinkLeavesNothingBehindUnlessCommitted) {
   ASSERT_TRUE(d.ok()) << d.status().message();
   EXPECT_EQ(d.value()->info().num_frames, 1u);
   std::remove(path.c_str());
+}
+
+// The names in `directory`, sorted.
+std::vector<std::string> NamesIn(const std::string& directory) {
+  std::vector<std::string> names;
+  for (const auto& entry : std::filesystem::directory_iterator(directory))
+    names.push_back(entry.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+std::string MakeFile(const std::string& path, const char* text) {
+  std::FILE* f = std::fopen(path.c_str(), "wb");
+  if (f) std::fputs(text, f), std::fclose(f);
+  return path;
+}
+
+TEST(Container, AtomicCommitRemovesTheStalePartialsOfItsTargetOnly) {
+  const std::string directory = ::testing::TempDir() + "/stale_partials";
+  std::filesystem::remove_all(directory);
+  std::filesystem::create_directories(directory);
+  const std::string path = directory + "/out.dpk";
+  // Left by killed writers (last written an hour ago), and names that only
+  // look like a partial of out.dpk.
+  const auto an_hour_ago = std::filesystem::file_time_type::clock::now() - std::chrono::hours(1);
+  for (const char* name : {"out.dpk.0badf00d.partial", "out.dpk.DEADBEEF.partial", "out.dpk.0badf00d.partial.keep",
+                           "out.dpk.0badf00.partial", "out.dpk.0badf00g.partial", "other.dpk.0badf00d.partial"})
+    std::filesystem::last_write_time(MakeFile(directory + "/" + name, "old"), an_hour_ago);
+  // A writer still running, begun before the one that commits: its lock keeps it.
+  Result<std::unique_ptr<FileSink>> running = FileSink::Open(path, true);
+  ASSERT_TRUE(running.ok());
+  ASSERT_TRUE(running.value()->Write("running", 7).ok());
+  std::vector<std::string> before = NamesIn(directory);
+  // Past the file clock's tick: the running writer's file is older, so only
+  // its lock keeps it.
+  std::this_thread::sleep_for(std::chrono::milliseconds(30));
+  Result<std::unique_ptr<FileSink>> sink = FileSink::Open(path, true);
+  ASSERT_TRUE(sink.ok());
+  // Unlocked but written after this writer began: kept too.
+  MakeFile(directory + "/out.dpk.fa11ed00.partial", "newer");
+  ASSERT_TRUE(sink.value()->Write("new", 3).ok());
+  ASSERT_TRUE(sink.value()->Commit().ok());
+  before.push_back("out.dpk");
+  before.push_back("out.dpk.fa11ed00.partial");
+  before.erase(std::find(before.begin(), before.end(), "out.dpk.0badf00d.partial"));
+  before.erase(std::find(before.begin(), before.end(), "out.dpk.DEADBEEF.partial"));
+  std::sort(before.begin(), before.end());
+  EXPECT_EQ(NamesIn(directory), before);
+  // The running writer still commits, and its file replaces the other.
+  ASSERT_TRUE(running.value()->Commit().ok());
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  ASSERT_NE(f, nullptr);
+  char text[8] = {};
+  EXPECT_EQ(std::fread(text, 1, sizeof text, f), 7u);
+  std::fclose(f);
+  EXPECT_STREQ(text, "running");
+  std::filesystem::remove_all(directory);
 }
 
 }  // namespace

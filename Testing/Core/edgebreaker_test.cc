@@ -31,7 +31,8 @@ void ExpectRoundTrip(const TestMesh& m, MapLayout layout) {
   // Encoder and decoder must agree on the coding order and the predictors'
   // neighbours, or the geometry would decode wrong.
   const CodingOrder& a = encoded.value().order;
-  const CodingOrder& b = decoded.value().order;
+  CodingOrder& b = decoded.value().order;
+  AppendUnusedVertices(m.mesh.num_vertices, &b);
   ASSERT_EQ(a.input_vertex, b.input_vertex) << m.name;
   ASSERT_EQ(a.records.size(), b.records.size());
   for (size_t i = 0; i < a.records.size(); ++i) {

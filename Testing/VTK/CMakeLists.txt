@@ -7,7 +7,8 @@ target_link_libraries(TestDynapackReaderWriter PRIVATE
   Dynapack::IOReader Dynapack::IOWriter
   VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::vtksys)
 add_test(NAME vtk_reader_writer
-  COMMAND TestDynapackReaderWriter "${CMAKE_CURRENT_BINARY_DIR}/reader_writer")
+  COMMAND TestDynapackReaderWriter "${CMAKE_CURRENT_BINARY_DIR}/reader_writer"
+          "${PROJECT_SOURCE_DIR}/Testing/Data/damaged/frame3-length-flipped.dpk")
 
 add_executable(TestVtkFrameFiles TestVtkFrameFiles.cxx)
 target_link_libraries(TestVtkFrameFiles PRIVATE

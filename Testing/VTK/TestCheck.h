@@ -18,9 +18,9 @@ inline int Failures = 0;
 // printing the usage) when it is missing.
 inline bool FreshWorkDirectory(int argc, char* argv[], std::string* directory)
 {
-  if (argc != 2)
+  if (argc < 2)
   {
-    std::cerr << "usage: " << argv[0] << " WORK_DIRECTORY\n";
+    std::cerr << "usage: " << argv[0] << " WORK_DIRECTORY [INPUT...]\n";
     return false;
   }
   *directory = argv[1];

@@ -770,6 +770,23 @@ void CompositeInput(const std::string& directory)
 }
 } // namespace
 
+// A finished file damaged at frame 3 of 8: the reader reports it as an
+// error and keeps the 3 frames before it.
+void DamagedFile(const std::string& path)
+{
+  vtkNew<vtkDynapackReader> reader;
+  MessageLog log(reader);
+  reader->SetFileName(path.c_str());
+  reader->UpdateInformation();
+  CHECK(log.Errors.find("frame 3 of 8 is damaged") != std::string::npos &&
+      log.Errors.find("frames 3..7 are lost") != std::string::npos,
+    "damaged file: error '" << log.Errors << "'");
+  vtkInformation* outInfo = reader->GetOutputInformation(0);
+  CHECK(outInfo->Length(vtkStreamingDemandDrivenPipeline::TIME_STEPS()) == 3, "damaged file: steps");
+  reader->UpdateTimeStep(outInfo->Get(vtkStreamingDemandDrivenPipeline::TIME_STEPS())[2]);
+  CHECK(reader->GetOutput()->GetNumberOfPoints() > 0, "damaged file: last intact step");
+}
+
 int main(int argc, char* argv[])
 {
   std::string directory;
@@ -789,6 +806,10 @@ int main(int argc, char* argv[])
   const std::string changing = directory + "/changing";
   vtksys::SystemTools::MakeDirectory(changing);
   ChangedConnectivity(changing);
+  if (argc > 2)
+  {
+    DamagedFile(argv[2]);
+  }
 
   return dynapack_test::Verdict();
 }

@@ -104,11 +104,36 @@ Result<MeshFrame> ReadFrame(const std::string& path, bool want_triangles) {
   );
 }
 
+Result<MeshFrame> ReadLaterFrame(const std::string& path,
+                                 const std::vector<uint32_t>& first_triangles) {
+  if (Lower(fs::path(path).extension().string()) == ".obj") return ReadObj(path, false, &first_triangles);
+#ifdef DYNAPACK_HAVE_VTK_IO
+  if (IsVtkFrameFile(path)) {
+    // VTK's readers parse every cell anyway: compare the triangles once read.
+    Result<MeshFrame> frame = ReadVtkFrame(path, true);
+    if (!frame.ok()) return frame;
+    const std::vector<uint32_t>& triangles = frame.value().triangles;
+    if (triangles != first_triangles) {
+      const size_t differing = size_t(
+          std::mismatch(triangles.begin(), triangles.end(), first_triangles.begin(), first_triangles.end()).first -
+          triangles.begin()) / 3;
+      return Status(StatusCode::kInvalidArgument,
+                    "'" + path + "': triangle " + std::to_string(differing) +
+                        " differs from the first frame's (" + std::to_string(triangles.size() / 3) +
+                        " triangles here, " + std::to_string(first_triangles.size() / 3) +
+                        " there): every frame must have the first frame's faces");
+    }
+    return frame;
+  }
+#endif
+  return ReadFrame(path, false);
+}
+
 Result<Animation> ReadAnimation(const std::vector<FrameSource>& frames,
                                 void (*progress)(size_t, size_t)) {
   Animation a;
   for (size_t i = 0; i < frames.size(); ++i) {
-    Result<MeshFrame> f = ReadFrame(frames[i].path, i == 0);
+    Result<MeshFrame> f = i == 0 ? ReadFrame(frames[i].path, true) : ReadLaterFrame(frames[i].path, a.triangles);
     if (!f.ok()) return f.status();
     if (i == 0) {
       a.num_vertices = f.value().num_vertices();

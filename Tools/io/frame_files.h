@@ -40,6 +40,11 @@ Result<std::vector<FrameSource>> ListFrames(const std::vector<std::string>& inpu
 // cells) are read only when want_triangles (the first frame); polygons are
 // fanned. Arrays are read from VTK files only.
 Result<MeshFrame> ReadFrame(const std::string& path, bool want_triangles);
+// A frame after the first: its faces must be `first_triangles` (the first
+// frame's, as ReadFrame gave them), for the file codes one connectivity.
+// Names the file and the first face that differs.
+Result<MeshFrame> ReadLaterFrame(const std::string& path,
+                                 const std::vector<uint32_t>& first_triangles);
 
 // Whole animation in memory (tests and benchmarks only; the CLI streams).
 struct Animation {

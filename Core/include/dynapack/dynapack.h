@@ -192,6 +192,9 @@ struct Tolerance {
 // Parses "lossless", "ABS" or "rel:REL".
 std::optional<Tolerance> ParseTolerance(const std::string& text);
 std::string ToleranceText(const Tolerance& tolerance);
+// A number as the library's messages (and the CLI's) write it: 9
+// significant digits, 1e+30 rather than thirty digits.
+std::string NumberText(double v);
 
 // What every array is: name, association, type, components, and two codes
 // the application gives and gets back as they are.
@@ -280,6 +283,10 @@ class MemorySink : public Sink {
 // leaves a partial file in place of a good one. With atomic = false the file
 // is written in place and flushed after every frame: a writer that dies
 // leaves a file readable up to its last complete frame (live capture).
+// Commit syncs the file to the disk before the rename and the directory
+// after it; an atomic commit then removes the temporary files of `path` that
+// earlier writers left (killed ones): those no running writer holds locked
+// and last written before this one began (POSIX; none on Windows).
 class FileSink : public Sink {
  public:
   static Result<std::unique_ptr<FileSink>> Open(const std::string& path,
@@ -294,6 +301,7 @@ class FileSink : public Sink {
   std::string final_path_, write_path_;
   std::FILE* file_ = nullptr;
   bool atomic_ = false, committed_ = false;
+  int64_t opened_at_ = 0;  // the temporary file's creation, ns of the file clock
 };
 
 // ---------------------------------------------------------------------------
@@ -361,7 +369,12 @@ struct FileInfo {
   uint32_t reference_window = 1;  // frames a decoder holds: this + 1
   uint64_t file_bytes = 0;
   uint64_t connectivity_bytes = 0;
-  bool complete = false;  // false: no index, recovered up to the last frame
+  // True when the writer finished (the file has its trailer). False: it
+  // stopped early, and the frames are those recovered up to the last whole one.
+  bool complete = false;
+  // Only when opened with DecoderOptions::salvage: what in a finished file
+  // was damaged and which frames were lost with it; empty when intact.
+  std::string damage;
   bool lossless = false;  // positions bit-exact (max_error 0)
   uint64_t num_cells = 0;
   // bits per coordinate = 8 x file bytes / (3 x vertices x frames)
@@ -375,10 +388,20 @@ struct AttributeInfo {
   double max_error = 0;  // bound on every value: step / 2, or 0
 };
 
+struct DecoderOptions {
+  // A finished file (it has its trailer) that is damaged fails to open,
+  // naming the first damaged frame. With salvage it opens with the frames
+  // before that one, every frame's CRC checked, and FileInfo::damage says
+  // what was lost. A file whose writer stopped early opens either way with
+  // the frames that are whole (FileInfo::complete false).
+  bool salvage = false;
+};
+
 class Decoder {
  public:
-  static Result<std::unique_ptr<Decoder>> OpenFile(const std::string& path);
-  static Result<std::unique_ptr<Decoder>> OpenBuffer(std::vector<uint8_t> bytes);
+  static Result<std::unique_ptr<Decoder>> OpenFile(const std::string& path, const DecoderOptions& options = {});
+  static Result<std::unique_ptr<Decoder>> OpenBuffer(std::vector<uint8_t> bytes,
+                                                     const DecoderOptions& options = {});
   ~Decoder();
 
   const FileInfo& info() const;
@@ -411,6 +434,10 @@ class Decoder {
   Status DecodeFrameQuantized(uint32_t frame, int32_t* xyz);
   // The per-frame bytes given to PushFrame.
   Result<std::vector<uint8_t>> FrameExtra(uint32_t frame);
+
+  // Reads every frame chunk and checks its CRC and place: the first damaged
+  // frame is an error naming it.
+  Status Verify();
 
   // Frames actually run through the entropy decoder so far (for tests of the
   // seek bound).

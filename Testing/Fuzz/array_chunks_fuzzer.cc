@@ -1,0 +1,81 @@
+// The array parsers (Core/src/array_chunks.h), by the first byte:
+//   0: the ATTR table;
+//   1: a frame's attribute section (the second byte: the frame's number);
+//   2: format 2.0's VTK arrays: frame 0's, then a later frame's that may
+//      refer to them (the second and third bytes: frame 0's length).
+// Each gives an error, or arrays of consistent sizes that serialize to
+// bytes which parse and serialize to the same bytes again.
+#include <vector>
+
+#include "array_chunks.h"
+#include "fuzz_check.h"
+#include "fuzz_input.h"
+#include "fuzz_loose_arrays.h"
+
+namespace dynapack::fuzz {
+namespace {
+
+void AttributeTable(FuzzInput& in) {
+  const std::vector<uint8_t> bytes = in.Rest();
+  Result<std::vector<AttributeInfo>> table = ParseAttributeTable(bytes.data(), bytes.size());
+  if (!table.ok()) return;
+  const std::vector<uint8_t> once = SerializeAttributeTable(table.value());
+  Result<std::vector<AttributeInfo>> again = ParseAttributeTable(once.data(), once.size());
+  FUZZ_CHECK(again.ok(), "a parsed table serializes to one that does not parse: %s",
+             again.status().message().c_str());
+  FUZZ_CHECK(SerializeAttributeTable(again.value()) == once);
+}
+
+std::vector<uint8_t> Reserialize(const AttributeSection& section) {
+  std::vector<std::vector<std::vector<uint8_t>>> streams;
+  for (const CodedAttribute& c : section.coded) {
+    streams.emplace_back();
+    for (const ByteSpan& s : c.streams) streams.back().emplace_back(s.data, s.data + s.size);
+  }
+  std::vector<uint8_t> out;
+  SerializeAttributeSection(section.coded, streams, section.loose, &out);
+  return out;
+}
+
+void CheckSection(const AttributeSection& section) {
+  std::vector<LooseArray> stored;
+  for (const LooseEntry& e : section.loose)
+    if (e.stored_here) stored.push_back(e.array);
+  CheckLooseArrays(stored);
+}
+
+void Section(FuzzInput& in) {
+  const uint32_t frame = in.Byte();
+  const std::vector<uint8_t> bytes = in.Rest();
+  Result<AttributeSection> section = ParseAttributeSection(ByteSpan{bytes.data(), bytes.size()}, frame);
+  if (!section.ok()) return;
+  CheckSection(section.value());
+  const std::vector<uint8_t> once = Reserialize(section.value());
+  Result<AttributeSection> again = ParseAttributeSection(ByteSpan{once.data(), once.size()}, frame);
+  FUZZ_CHECK(again.ok(), "a parsed section serializes to one that does not parse: %s",
+             again.status().message().c_str());
+  FUZZ_CHECK(Reserialize(again.value()) == once);
+}
+
+void LegacyArrays(FuzzInput& in) {
+  const size_t first_size = size_t(in.Byte() | in.Byte() << 8);
+  const std::vector<uint8_t> first = in.Bytes(first_size), later = in.Rest();
+  Result<std::vector<LooseArray>> zero = ParseLegacyArrays(ByteSpan{first.data(), first.size()}, nullptr);
+  if (!zero.ok()) return;
+  CheckLooseArrays(zero.value());
+  Result<std::vector<LooseArray>> next = ParseLegacyArrays(ByteSpan{later.data(), later.size()}, &zero.value());
+  if (next.ok()) CheckLooseArrays(next.value());
+}
+
+}  // namespace
+}  // namespace dynapack::fuzz
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  dynapack::fuzz::FuzzInput in(data, size);
+  switch (in.Byte() % 3) {
+    case 0: dynapack::fuzz::AttributeTable(in); break;
+    case 1: dynapack::fuzz::Section(in); break;
+    default: dynapack::fuzz::LegacyArrays(in); break;
+  }
+  return 0;
+}
