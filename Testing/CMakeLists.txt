@@ -47,3 +47,16 @@ add_test(NAME cli_bad_input
   COMMAND ${CMAKE_COMMAND} -DDYNAPACK=$<TARGET_FILE:dynapack>
           -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_bad_input
           -P ${CMAKE_CURRENT_SOURCE_DIR}/Core/cli_input_test.cmake)
+
+# The decoder written from docs/FORMAT.md alone (Testing/Python) against the
+# C++ decoder, on the golden files and on looped clips the CLI encodes here.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME reference_decoder_python
+    COMMAND "${Python3_EXECUTABLE}" "${PROJECT_SOURCE_DIR}/Testing/Python/test_reference_decoder.py"
+            --dump-tool "$<TARGET_FILE:dynapack-dump-integers>"
+            --dynapack "$<TARGET_FILE:dynapack>"
+            --data "${PROJECT_SOURCE_DIR}/Testing/Data"
+            --work "${CMAKE_CURRENT_BINARY_DIR}/reference_decoder")
+  set_tests_properties(reference_decoder_python PROPERTIES TIMEOUT 120)
+endif()

@@ -28,3 +28,9 @@ target_link_libraries(dynapack-speed PRIVATE dynapack_io)
 if(DYNAPACK_BUILD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
   add_subdirectory(bench)
 endif()
+
+# The C++ decoder's integers as JSON (public API only), for
+# Testing/Python/test_reference_decoder.py to compare with the decoder
+# written from docs/FORMAT.md alone.
+add_executable(dynapack-dump-integers dump_integers.cc)
+target_link_libraries(dynapack-dump-integers PRIVATE dynapack::core)

@@ -1,0 +1,368 @@
+#!/usr/bin/env python3
+"""The decoder written from docs/FORMAT.md alone against the C++ decoder.
+
+For every golden file (Testing/Data, v1.0/ and v2.0/), and for files made
+here, the integers of dpk_reference_decoder.py (the quantized positions of
+every frame, or the lossless positions' codes; every attribute's integers
+and values' bits), the triangles, the cells, the times and the loose arrays
+must equal what dynapack-dump-integers (Tools/dump_integers.cc, the C++
+decoder through its public API) prints.
+
+    test_reference_decoder.py --dump-tool PATH [--dynapack PATH] [--data DIR] [--work DIR]
+
+With --dynapack (the CLI) it also encodes small OBJ animations, looped so
+that copy frames and the frames after them are covered (no golden file has
+a copy frame), with every predictor, lossless and auto positions, a
+reference window and keyframes; and it always builds a file as format 2.0's
+VTK writer did (a CELL chunk, arrays in the frames' application bytes) from
+v2.0/golden-elp.dpk.
+"""
+
+import argparse
+import json
+import math
+import os
+import struct
+import subprocess
+import sys
+import tempfile
+import time
+import zlib
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+import dpk_reference_decoder as ref  # noqa: E402
+
+GOLDEN = [
+    "golden-space.dpk", "golden-time.dpk", "golden-elp.dpk", "golden-elp-w4.dpk",
+    "golden-replica-k4.dpk", "golden-fields.dpk", "golden-fields-lossless.dpk",
+    "v1.0/golden-space.dpk", "v1.0/golden-time.dpk", "v1.0/golden-elp.dpk", "v1.0/golden-replica-k4.dpk",
+    "v2.0/golden-space.dpk", "v2.0/golden-time.dpk", "v2.0/golden-elp.dpk", "v2.0/golden-elp-w4.dpk",
+    "v2.0/golden-replica-k4.dpk",
+]
+
+
+def cpp_dump(tool, path):
+    out = subprocess.run([tool, path], check=True, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    return json.loads(out.stdout)
+
+
+def compare(name, mine, theirs):
+    """A list of what differs (empty when the decoders agree)."""
+    bad = []
+
+    def same(what, a, b):
+        if a != b:
+            where = ""
+            if isinstance(a, list) and isinstance(b, list) and len(a) == len(b):
+                i = next(i for i in range(len(a)) if a[i] != b[i])
+                where = " (first at %d: %r != %r)" % (i, a[i], b[i])
+            elif isinstance(a, list) and isinstance(b, list):
+                where = " (%d values != %d)" % (len(a), len(b))
+            bad.append("%s: %s differs%s" % (name, what, where))
+
+    same("version", mine["version"], theirs["version"])
+    same("lossless", mine["lossless"], theirs["lossless"])
+    same("triangles", mine["triangles"], theirs["triangles"])
+    same("times", mine["times"], theirs["times"])
+    for kind in ("verts", "lines", "polys", "strips"):
+        same("cells." + kind, mine["cells"][kind], theirs["cells"][kind])
+    attrs = [{k: a[k] for k in ("name", "association", "type", "components", "step")} for a in mine["attributes"]]
+    same("attributes", attrs, theirs["attributes"])
+    same("frame count", len(mine["frames"]), len(theirs["frames"]))
+    for g, (a, b) in enumerate(zip(mine["frames"], theirs["frames"])):
+        same("frame %d positions" % g, a["positions"], b["positions"])
+        same("frame %d attribute count" % g, len(a["attributes"]), len(b["attributes"]))
+        for i, (x, y) in enumerate(zip(a["attributes"], b["attributes"])):
+            same("frame %d attribute %d integers" % (g, i), x, y)
+        for i, (x, y) in enumerate(zip(a["attribute_bits"], b["attribute_bits"])):
+            same("frame %d attribute %d values" % (g, i), x, y)
+        same("frame %d loose arrays" % g, a["loose"], b["loose"])
+    return bad
+
+
+# ---------------------------------------------------------------------------
+# Files made here
+
+def write_obj_frames(directory, vertices, triangles, frames):
+    os.makedirs(directory, exist_ok=True)
+    for n, xyz in enumerate(frames):
+        with open(os.path.join(directory, "f%03d.obj" % n), "w") as f:
+            for i in range(vertices):
+                f.write("v %.9g %.9g %.9g\n" % tuple(xyz[3 * i:3 * i + 3]))
+            for t in triangles:
+                f.write("f %d %d %d\n" % (t[0] + 1, t[1] + 1, t[2] + 1))
+
+
+def grid_mesh(nx, ny, shuffle=False):
+    """A grid with a hole, a second component, a degenerate triangle, a
+    non-manifold fan and a vertex no triangle uses."""
+    pts = [(float(i), float(j)) for j in range(ny) for i in range(nx)]
+    tris = []
+    for j in range(ny - 1):
+        for i in range(nx - 1):
+            if (i, j) == (nx // 2, ny // 2):
+                continue  # a hole: a border loop
+            a = j * nx + i
+            tris += [(a, a + 1, a + 1 + nx), (a, a + 1 + nx, a + nx)]
+    base = len(pts)
+    pts += [(nx + 2.0, 0.0), (nx + 3.0, 0.0), (nx + 2.0, 1.0)]  # a second component
+    tris.append((base, base + 1, base + 2))
+    tris.append((0, 0, nx + 1))  # degenerate
+    tris.append((nx - 1, base, base + 2))  # touches the grid at a corner: a split vertex
+    pts.append((50.0, 50.0))  # unused
+    n = len(pts)
+    if shuffle:  # a numbering unrelated to the triangles: walk-order maps win
+        perm = list(range(n))
+        seed = 12345
+        for i in range(n - 1, 0, -1):
+            seed = (seed * 1103515245 + 12345) & 0x7FFFFFFF
+            k = seed % (i + 1)
+            perm[i], perm[k] = perm[k], perm[i]
+        inv = [0] * n
+        for old, new in enumerate(perm):
+            inv[new] = old
+        pts = [pts[inv[v]] for v in range(n)]
+        tris = [tuple(perm[v] for v in t) for t in tris]
+    return n, pts, tris
+
+
+def frames_of(pts, phases):
+    out = []
+    for t in phases:
+        xyz = []
+        for (x, y) in pts:
+            xyz += [x + 0.05 * math.cos(y + t), y, 0.3 * math.sin(0.8 * x + 0.7 * t) + 0.01 * t]
+        out.append(xyz)
+    return out
+
+
+def noisy_frames(pts, count):
+    out = []
+    seed = 99
+    for f in range(count):
+        xyz = []
+        for (x, y) in pts:
+            for k, base in enumerate((x, y, 0.0)):
+                seed = (seed * 1103515245 + 12345) & 0x7FFFFFFF
+                xyz.append(base + (0.5, 0.3, 0.2)[k] * f + 0.2 * (seed / 2.0 ** 31 - 0.5))
+        out.append(xyz)
+    return out
+
+
+def generated_cases(dynapack, work):
+    """(name, path) of files encoded by the CLI."""
+    loop = [0, 1, 2, 3, 0, 1, 2, 3, 1, 5, 6]  # copies 4..8, frame 9 fresh after a copy
+    cases = [
+        ("elp-loop", False, loop, []),
+        ("space-loop", False, loop, ["--predictor", "space"]),
+        ("time-k4", False, loop, ["--predictor", "time", "--keyframe-interval", "4"]),
+        ("replica-shuffled", True, loop, ["--predictor", "replica"]),
+        ("auto-loop", False, loop, ["--predictor", "auto"]),
+        ("auto-shuffled-k3", True, loop, ["--predictor", "auto", "--keyframe-interval", "3"]),
+        ("lossless-loop", False, loop, ["--lossless"]),
+        ("elp-w4", False, [0, 1, 2, 3, 0.01, 1.01, 2.01, 3.01, 4], ["--reference-window", "4"]),
+        ("lossless-w4", True, [0, 1, 2, 3, 0.01, 1.01, 2.01, 3.01, 4], ["--lossless", "--reference-window", "4"]),
+        ("elp-bits20", True, [0, 0.5, 1, 7, 7.5], ["--bits", "20"]),
+    ]
+    # Auto positions on a noisy translation: the mean of the neighbours'
+    # motion wins (attribute predictor 3).
+    cases.append(("auto-noisy", False, "noisy", ["--predictor", "auto"]))
+    # 10^4 vertices numbered at random: vertex deltas above 8192 take CONN's
+    # Elias-gamma escape (walk-order maps).
+    cases.append(("big-shuffled", True, "big", []))
+    out = []
+    for name, shuffle, phases, options in cases:
+        n, pts, tris = grid_mesh(100, 100, shuffle) if phases == "big" else grid_mesh(7, 5, shuffle)
+        if phases == "noisy":
+            frames = noisy_frames(pts, 6)
+        else:
+            frames = frames_of(pts, [0, 1] if phases == "big" else phases)
+        directory = os.path.join(work, name)
+        write_obj_frames(directory, n, tris, frames)
+        path = os.path.join(work, name + ".dpk")
+        subprocess.run([dynapack, "encode", directory, "-o", path, "-q"] + options, check=True,
+                       stdout=subprocess.DEVNULL)
+        out.append((name, path))
+    return out
+
+
+def chunk(tag, payload):
+    head = tag.encode() + struct.pack("<I", len(payload))
+    return head + payload + struct.pack("<I", zlib.crc32(head + payload) & 0xFFFFFFFF)
+
+
+def varint(v):
+    out = bytearray()
+    while v >= 0x80:
+        out.append((v & 0x7F) | 0x80)
+        v >>= 7
+    out.append(v)
+    return bytes(out)
+
+
+def legacy_file(source, path):
+    """source (a 2.0 file of triangles) rewritten as 2.0's VTK writer would
+    have: a CELL chunk (quads where two triangles make a fan, a two-point
+    polygon, vertex and line cells; plain ids) and arrays in each frame's
+    application bytes (a point float32 array in every frame, a field int32
+    array stored in frame 0 and "the same" after)."""
+    data = open(source, "rb").read()
+    decoded = ref.decode(data)
+    tris = [decoded["triangles"][3 * t:3 * t + 3] for t in range(len(decoded["triangles"]) // 3)]
+    nv = decoded["header"]["vertices"]
+    sizes = []
+    t = 0
+    while t < len(tris):
+        if t + 1 < len(tris) and tris[t + 1][0] == tris[t][0] and tris[t + 1][1] == tris[t][2] and len(sizes) % 3:
+            sizes.append(4)
+            t += 2
+        else:
+            sizes.append(3)
+            t += 1
+    sizes.insert(5, 2)  # a polygon of two points, listed apart
+    runs = []
+    for s in sizes:
+        if runs and runs[-1][0] == s:
+            runs[-1][1] += 1
+        else:
+            runs.append([s, 1])
+
+    def plain_list(cells):
+        out = varint(len(cells))
+        for c in cells:
+            out += varint(len(c)) + b"".join(varint(v) for v in c)
+        return out
+
+    cell = b"\x01" + varint(len(runs)) + b"".join(varint(s) + varint(c) for s, c in runs)
+    cell += plain_list([[3, 4]])  # the small polygon
+    cell += plain_list([[0], [5, 9]])  # verts
+    cell += plain_list([[1, 2, 3]])  # lines
+    cell += plain_list([])  # strips
+
+    def arrays(frame):
+        out = b"\x01" + varint(2)
+        values = b"".join(struct.pack("<f", 0.5 * frame + 0.25 * p) for p in range(nv))
+        out += b"\x00\x00" + varint(4) + b"temp" + b"\x01" + varint(10) + varint(1) + varint(nv) + values
+        if frame == 0:
+            out += b"\x02\x00" + varint(3) + b"ids" + b"\x00" + varint(6) + varint(2) + varint(3)
+            out += b"".join(struct.pack("<i", v) for v in (7, -8, 9, 10, -11, 12))
+        else:
+            out += b"\x02\x01" + varint(3) + b"ids" + b"\x00" + varint(6) + varint(2) + varint(3)
+        return out
+
+    out = bytearray(data[:16])
+    offset = 16
+    frames = []
+    while True:
+        tag, payload, nxt = ref.read_chunk(data, offset)
+        if tag == "FRAM":
+            break
+        out += data[offset:nxt]
+        offset = nxt
+    out += chunk("CELL", cell)
+    first = len(out)
+    lengths = []
+    while True:
+        tag, payload, nxt = ref.read_chunk(data, offset)
+        if tag != "FRAM":
+            break
+        r = ref.Bytes(payload)
+        index, time_, flags = r.u32(), r.f64(), r.u8()
+        head = payload[:13]
+        if flags & 4:
+            head = payload[:17]
+            r.u32()
+        r.take(r.u32())  # the old application bytes
+        rest = payload[r.pos:]
+        extra = arrays(index)
+        new = chunk("FRAM", head + struct.pack("<I", len(extra)) + extra + rest)
+        lengths.append(len(new))
+        out += new
+        offset = nxt
+    # INDX: the times and copies as they were, the new lengths.
+    r = ref.Bytes(payload)
+    count, mode = r.u32(), r.u8()
+    times = r.take(16 if mode == 1 else 8 * count)
+    for _ in range(count):
+        r.varint()
+    copies = payload[r.pos:]
+    index_at = len(out)
+    out += chunk("INDX", struct.pack("<IB", count, mode) + times + b"".join(varint(n) for n in lengths) + copies)
+    out += chunk("TAIL", struct.pack("<Q", index_at) + b"DPKINDEX")
+    with open(path, "wb") as f:
+        f.write(out)
+    return path
+
+
+# ---------------------------------------------------------------------------
+
+def main():
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--dump-tool", required=True, help="dynapack-dump-integers")
+    parser.add_argument("--dynapack", help="the CLI, to encode the files with copy frames")
+    parser.add_argument("--data", default=os.path.join(HERE, "..", "Data"))
+    parser.add_argument("--work", help="directory for the files made here (default: a temporary one)")
+    args = parser.parse_args()
+    if args.work:
+        os.makedirs(args.work, exist_ok=True)
+        return run(args, args.work)
+    with tempfile.TemporaryDirectory(prefix="dpk_reference_") as work:
+        return run(args, work)
+
+
+def run(args, work):
+
+    cases = [(name, os.path.join(args.data, name)) for name in GOLDEN]
+    cases.append(("legacy-vtk-2.0 (made from v2.0/golden-elp.dpk)",
+                  legacy_file(os.path.join(args.data, "v2.0", "golden-elp.dpk"), os.path.join(work, "legacy.dpk"))))
+    if args.dynapack:
+        cases += generated_cases(args.dynapack, work)
+    else:
+        print("note: no --dynapack: copy frames are not covered (no golden file has one)")
+
+    failures = []
+    covered = {"copy frames": [], "frames after a copy": [], "reference frames": [], "layouts": set(),
+               "predictors": set(), "features": set(), "attributes": 0, "loose arrays": 0}
+    started = time.time()
+    for name, path in cases:
+        t0 = time.time()
+        try:
+            mine = ref.decode(open(path, "rb").read())
+        except ref.FormatError as e:
+            failures.append("%s: the reference decoder refuses it: %s" % (name, e))
+            continue
+        theirs = cpp_dump(args.dump_tool, path)
+        bad = compare(name, mine, theirs)
+        failures += bad
+        h = mine["header"]
+        copies = mine["copies"]
+        if copies:
+            covered["copy frames"].append(name)
+        if any(str(int(g) + 1) not in copies and int(g) + 1 < len(mine["frames"]) for g in copies):
+            covered["frames after a copy"].append(name)
+        if mine["references"]:
+            covered["reference frames"].append(name)
+        f = h["features"]
+        covered["layouts"].add("adjacent" if f & 32 else "input" if f & 2 else "walk")
+        covered["predictors"].add(h["predictor"])
+        covered["features"] |= {b for b in range(7) if f >> b & 1}
+        covered["attributes"] += len(mine["attributes"])
+        covered["loose arrays"] += sum(len(fr["loose"]) for fr in mine["frames"])
+        print("%-50s %s  %2d frames, copies %-24s %.1f s" % (
+            name, "ok  " if not bad else "FAIL", len(mine["frames"]),
+            ",".join("%s<-%s" % (g, s) for g, s in copies.items()) or "none", time.time() - t0))
+    print("covered: layouts %s; predictors %s; feature bits %s; %d attributes; %d loose arrays" % (
+        sorted(covered["layouts"]), sorted(covered["predictors"]), sorted(covered["features"]),
+        covered["attributes"], covered["loose arrays"]))
+    print("copy frames in: %s" % (", ".join(covered["copy frames"]) or "none"))
+    print("coded frames after a copy in: %s" % (", ".join(covered["frames after a copy"]) or "none"))
+    print("reference frames in: %s" % (", ".join(covered["reference frames"]) or "none"))
+    print("%.1f s in all" % (time.time() - started))
+    for line in failures:
+        print(line, file=sys.stderr)
+    return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
