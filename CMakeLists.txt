@@ -16,7 +16,19 @@ option(DYNAPACK_BUILD_BENCH "Build dynapack-bench (peers are optional)" ON)
 option(DYNAPACK_BUILD_FUZZERS "Build the libFuzzer targets of Testing/Fuzz (clang, ASan and UBSan)" OFF)
 set(DYNAPACK_SANITIZERS "" CACHE STRING "Sanitizers for every target, e.g. address,undefined")
 
+# Test and benchmark data kept outside the repository (the animations of
+# ../shared/data): the tests and benchmarks that need it are skipped, with
+# a message, where it is not.
+set(DYNAPACK_EXTERNAL_DATA "${PROJECT_SOURCE_DIR}/../shared/data"
+  CACHE PATH "Folder of the external test animations (chicken-crossing-obj.tar.xz, ...)")
+get_filename_component(DYNAPACK_EXTERNAL_DATA_DIR "${DYNAPACK_EXTERNAL_DATA}" ABSOLUTE)
+if(NOT IS_DIRECTORY "${DYNAPACK_EXTERNAL_DATA_DIR}")
+  message(STATUS "Dynapack: no external data at ${DYNAPACK_EXTERNAL_DATA_DIR}: "
+                 "the tests and benchmarks on it are skipped")
+endif()
+
 include(GNUInstallDirs)
+include(cmake/dynapack-limits.cmake)
 include(cmake/dynapack-sanitizers.cmake)
 if(DYNAPACK_BUILD_TESTS)
   enable_testing()
@@ -28,6 +40,7 @@ if(DYNAPACK_WITH_PARAVIEW OR DYNAPACK_WITH_VTK)
 endif()
 
 add_subdirectory(Core)
+include(cmake/dynapack-install.cmake)
 add_subdirectory(Tools)
 if(DYNAPACK_BUILD_TESTS)
   add_subdirectory(Testing)

@@ -22,8 +22,15 @@ add_library(dynapack_core
   src/decoder.cc
 )
 add_library(dynapack::core ALIAS dynapack_core)
+# Installed as libdynapack (static, or shared with BUILD_SHARED_LIBS), found
+# as dynapack::core (cmake/dynapack-install.cmake).
+set_target_properties(dynapack_core PROPERTIES OUTPUT_NAME dynapack EXPORT_NAME core
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+# dynapack/version.h from project(VERSION).
+configure_file(include/dynapack/version.h.in "${CMAKE_CURRENT_BINARY_DIR}/include/dynapack/version.h" @ONLY)
 target_include_directories(dynapack_core
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+         $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>
          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE src)
 target_compile_features(dynapack_core PUBLIC cxx_std_17)
@@ -32,3 +39,10 @@ set_target_properties(dynapack_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # decoder on every build: no contraction into FMA, no fast-math.
 target_compile_options(dynapack_core PRIVATE
   $<$<CXX_COMPILER_ID:GNU,Clang>:-ffp-contract=off -fno-fast-math -Wall -Wextra>)
+
+install(TARGETS dynapack_core EXPORT dynapackTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES include/dynapack/dynapack.h "${CMAKE_CURRENT_BINARY_DIR}/include/dynapack/version.h"
+  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/dynapack)

@@ -232,13 +232,12 @@ struct vtkDynapackReader::vtkInternals
   }
 
   // The frame: cached, or decoded from the nearest place the decoder can
-  // start from (the frame after the last one decoded, or the keyframe
-  // before `frame`). Every frame decoded on the way is cached, so stepping
+  // start from (the frame after the last one decoded, or where the Decoder
+  // says decoding `frame` starts). Every frame decoded on the way is cached, so stepping
   // back through them later costs nothing.
   dynapack::Status Get(uint32_t frame, size_t cacheBytes, const Frame** out)
   {
     this->ApplySelection();
-    const dynapack::FileInfo& info = this->Decoder->info();
     const size_t maxFrames = std::max<size_t>(1, cacheBytes / std::max<size_t>(this->FrameBytes(), 1));
     this->Evict(frame, maxFrames);  // the cache size may have been lowered
     auto cached = this->Frames.find(frame);
@@ -247,8 +246,7 @@ struct vtkDynapackReader::vtkInternals
       *out = &cached->second;
       return dynapack::Status::Ok();
     }
-    const uint32_t interval = info.keyframe_interval;
-    uint32_t from = interval ? frame - frame % interval : 0;
+    uint32_t from = this->Decoder->DecodeStart(frame);
     if (this->LastDecoded >= long(from) && this->LastDecoded < long(frame))
     {
       from = uint32_t(this->LastDecoded + 1);

@@ -23,7 +23,7 @@ target_include_directories(dynapack_core_tests PRIVATE
 target_link_libraries(dynapack_core_tests PRIVATE dynapack_io dynapack_fuzz_support GTest::gtest_main)
 target_compile_definitions(dynapack_core_tests PRIVATE
   DYNAPACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  DYNAPACK_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+  DYNAPACK_SHARED_DATA_DIR="${DYNAPACK_EXTERNAL_DATA_DIR}")
 gtest_discover_tests(dynapack_core_tests DISCOVERY_TIMEOUT 60
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 
@@ -60,3 +60,16 @@ if(Python3_Interpreter_FOUND)
             --work "${CMAKE_CURRENT_BINARY_DIR}/reference_decoder")
   set_tests_properties(reference_decoder_python PROPERTIES TIMEOUT 120)
 endif()
+
+# The installed library, headers, CLI and CMake package, used by a project
+# outside the tree (find_package and pkg-config).
+set(_install_test_vtk)
+if(DYNAPACK_WITH_VTK AND NOT DYNAPACK_WITH_PARAVIEW)
+  set(_install_test_vtk -DVTK_DIR=${VTK_DIR})
+endif()
+add_test(NAME install_and_use_downstream
+  COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DSOURCE=${PROJECT_SOURCE_DIR}
+          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/install_test -DPARAVIEW=${DYNAPACK_WITH_PARAVIEW}
+          ${_install_test_vtk}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/Install/install_test.cmake)
+set_tests_properties(install_and_use_downstream PROPERTIES TIMEOUT 600)

@@ -13,17 +13,41 @@ if(DYNAPACK_VTK_IO_SOURCES)
   target_link_libraries(dynapack_io PRIVATE ${DYNAPACK_VTK_IO_LIBRARIES})
 endif()
 
-add_executable(dynapack dynapack_cli.cc)
-target_link_libraries(dynapack PRIVATE dynapack_io)
+# CLI11 (header-only, Debian's libcli11-dev) parses the tools' arguments;
+# the Core does without it.
+find_package(CLI11 CONFIG REQUIRED)
+
+add_executable(dynapack dynapack_cli.cc progress.cc)
+target_link_libraries(dynapack PRIVATE dynapack_io CLI11::CLI11)
 install(TARGETS dynapack RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # The paper's chicken table, ours beside the paper's.
 add_executable(dynapack-paper paper_table.cc)
-target_link_libraries(dynapack-paper PRIVATE dynapack_io)
+target_link_libraries(dynapack-paper PRIVATE dynapack_io CLI11::CLI11)
 
 # Core codec speed (encode and decode million vertices per second).
 add_executable(dynapack-speed speed_bench.cc)
-target_link_libraries(dynapack-speed PRIVATE dynapack_io)
+target_link_libraries(dynapack-speed PRIVATE dynapack_io CLI11::CLI11)
+
+if(DYNAPACK_BUILD_TESTS)
+  # The CLI's --help per command, CLI11's errors, progress in a log and on a
+  # terminal.
+  add_test(NAME cli_usage
+    COMMAND ${CMAKE_COMMAND} -DDYNAPACK=$<TARGET_FILE:dynapack>
+            -DSAMPLE=${PROJECT_SOURCE_DIR}/Data/chicken-40.tar.xz
+            -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_usage
+            -P ${PROJECT_SOURCE_DIR}/Testing/Core/cli_usage_test.cmake)
+  # dynapack-speed and dynapack-paper leave no unpacked frames behind.
+  set(_chicken "${DYNAPACK_EXTERNAL_DATA_DIR}/chicken-crossing-obj.tar.xz")
+  if(EXISTS "${_chicken}")
+    add_test(NAME tools_leave_no_scratch
+      COMMAND ${CMAKE_COMMAND} -DSPEED=$<TARGET_FILE:dynapack-speed>
+              -DPAPER=$<TARGET_FILE:dynapack-paper> -DCHICKEN=${_chicken}
+              -DWORK=${CMAKE_CURRENT_BINARY_DIR}/tools_scratch
+              -P ${PROJECT_SOURCE_DIR}/Testing/Core/cli_scratch_test.cmake)
+    set_tests_properties(tools_leave_no_scratch PROPERTIES TIMEOUT 300)
+  endif()
+endif()
 
 if(DYNAPACK_BUILD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
   add_subdirectory(bench)

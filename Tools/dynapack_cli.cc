@@ -2,6 +2,8 @@
 // compare files. Run `dynapack help` for the commands.
 #include <dynapack/dynapack.h>
 
+#include <CLI/CLI.hpp>
+
 #include <algorithm>
 #include <chrono>
 #include <cinttypes>
@@ -9,108 +11,30 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <iostream>
 #include <map>
-#include <optional>
 #include <new>
+#include <optional>
 #include <string>
-#include <unistd.h>
 #include <vector>
 
 #include "error_metrics.h"
 #include "frame_files.h"
+#include "progress.h"
+#include "tool_options.h"
 
 namespace fs = std::filesystem;
 using namespace dynapack;
+using tools::Progress;
 
 namespace {
 
-const char kUsage[] =
-    "usage:\n"
-    "  dynapack encode INPUT... -o OUT.dpk [--bits B | --max-error E | --lossless]\n"
-    "                  [--array-tolerance NAME=ABS|NAME=rel:REL|NAME=lossless]...\n"
-    "                  [--predictor space|time|elp|replica|auto] [--keyframe-interval K]\n"
-    "                  [--reference-window W] [-q]\n"
-    "      INPUT: frame files, or one directory of them (ordered by the number in\n"
-    "      the name). Defaults: --bits 12 over the whole sequence's bounding box,\n"
-    "      --predictor elp, --keyframe-interval 0 (only the first frame),\n"
-    "      --reference-window 1 (each frame predicted from the one before; up to\n"
-    "      255 lets looped motion refer to its last cycle, holding W + 1 frames).\n"
-    "      --lossless keeps the points bit-exact. Point and cell arrays of VTK\n"
-    "      inputs are kept losslessly unless --array-tolerance (repeatable; NAME *\n"
-    "      for every array not named) bounds their error; field data and string\n"
-    "      arrays are kept as they are.\n"
-    "  dynapack decode IN.dpk -o OUTDIR [--format obj|vtp] [--frames A:B] [--salvage] [-q]\n"
-    "      A finished file that is damaged is an error naming the first damaged\n"
-    "      frame; --salvage writes the frames that are intact and says what is lost.\n"
-    "  dynapack info IN.dpk [--json] [--verify]\n"
-    "      --verify reads every frame and checks its CRC.\n"
-    "  dynapack compare ORIGINAL... DECODED.dpk [--json]\n";
-
 int Fail(const std::string& message) {
+  Progress::BreakLine();
   std::fprintf(stderr, "dynapack: %s\n", message.c_str());
   return 1;
 }
 int Fail(const Status& s) { return Fail(s.message()); }
-
-// Arguments after the command: flags with values, switches, positionals.
-struct Args {
-  std::vector<std::string> positional;
-  std::vector<std::pair<std::string, std::string>> options;
-  std::vector<std::string> switches;
-
-  const std::string* Get(const std::string& name) const {
-    for (const auto& [k, v] : options)
-      if (k == name) return &v;
-    return nullptr;
-  }
-  std::vector<std::string> GetAll(const std::string& name) const {
-    std::vector<std::string> all;
-    for (const auto& [k, v] : options)
-      if (k == name) all.push_back(v);
-    return all;
-  }
-  bool Has(const std::string& name) const {
-    for (const auto& s : switches)
-      if (s == name) return true;
-    return false;
-  }
-};
-
-// `valued` lists the options that take a value; anything else starting with
-// '-' must be in `flags`.
-bool Parse(int argc, char** argv, const std::vector<std::string>& valued,
-           const std::vector<std::string>& flags, Args* args, std::string* error) {
-  for (int i = 0; i < argc; ++i) {
-    std::string a = argv[i];
-    if (a.size() > 1 && a[0] == '-') {
-      std::string value;
-      const size_t eq = a.find('=');
-      bool inline_value = a.rfind("--", 0) == 0 && eq != std::string::npos;
-      if (inline_value) {
-        value = a.substr(eq + 1);
-        a = a.substr(0, eq);
-      }
-      if (std::find(valued.begin(), valued.end(), a) != valued.end()) {
-        if (!inline_value) {
-          if (i + 1 >= argc) {
-            *error = "option " + a + " needs a value";
-            return false;
-          }
-          value = argv[++i];
-        }
-        args->options.emplace_back(a, value);
-      } else if (std::find(flags.begin(), flags.end(), a) != flags.end()) {
-        args->switches.push_back(a);
-      } else {
-        *error = "unknown option " + a;
-        return false;
-      }
-    } else {
-      args->positional.push_back(a);
-    }
-  }
-  return true;
-}
 
 bool ParseNumber(const std::string& s, double* out) {
   char* end = nullptr;
@@ -118,88 +42,42 @@ bool ParseNumber(const std::string& s, double* out) {
   return !s.empty() && end && *end == '\0' && std::isfinite(*out);
 }
 
-// Progress on stderr: a line rewritten in place on a terminal, a line every
-// tenth of the work otherwise.
-class Progress {
- public:
-  Progress(const char* what, size_t total, bool quiet)
-      : what_(what), total_(total), quiet_(quiet), tty_(isatty(2)),
-        start_(std::chrono::steady_clock::now()) {}
-  void Update(size_t done) {
-    if (quiet_ || total_ < 2) return;
-    const auto now = std::chrono::steady_clock::now();
-    const double seconds = std::chrono::duration<double>(now - start_).count();
-    const bool step = tty_ ? std::chrono::duration<double>(now - last_).count() > 0.2
-                           : done * 10 / total_ != (done - 1) * 10 / total_;
-    if (!step && done != total_) return;
-    last_ = now;
-    std::fprintf(stderr, "%s%s: %zu/%zu frames, %.1f frames/s%s", tty_ ? "\r" : "", what_, done,
-                 total_, seconds > 0 ? done / seconds : 0.0, tty_ ? "" : "\n");
-    if (tty_ && done == total_) std::fputc('\n', stderr);
-  }
-
- private:
-  const char* what_;
-  size_t total_;
-  bool quiet_, tty_;
-  std::chrono::steady_clock::time_point start_, last_;
+// What each command is given, filled in by CLI11 (AddEncode and the others
+// below).
+struct EncodeArgs {
+  std::vector<std::string> inputs;
+  std::string output;
+  EncoderOptions options;  // --bits, --predictor, --lossless, --keyframe-interval, --reference-window
+  double max_error = 0;    // > 0 when given
+  std::vector<std::string> array_tolerances;
+  bool quiet = false;
+};
+struct DecodeArgs {
+  std::string input, output, format = "obj", frames;
+  bool salvage = false, quiet = false;
+};
+struct InfoArgs {
+  std::string input;
+  bool json = false, verify = false;
+};
+struct CompareArgs {
+  std::vector<std::string> files;  // the originals, then the .dpk
+  bool json = false, quiet = false;
 };
 
-int Encode(int argc, char** argv) {
-  Args args;
-  std::string error;
-  if (!Parse(argc, argv, {"-o", "--output", "--bits", "--max-error", "--predictor",
-                          "--keyframe-interval", "--reference-window", "--array-tolerance"},
-             {"-q", "--quiet", "--lossless"}, &args, &error))
-    return Fail(error);
-  const std::string* out = args.Get("-o");
-  if (!out) out = args.Get("--output");
-  if (!out) return Fail("encode needs -o OUT.dpk");
-  if (args.positional.empty()) return Fail("encode needs input frames");
-  const bool quiet = args.Has("-q") || args.Has("--quiet");
-
-  EncoderOptions options;
-  double value;
-  if (const std::string* p = args.Get("--predictor")) {
-    std::optional<Predictor> predictor = ParsePredictor(*p);
-    if (!predictor) return Fail("unknown predictor '" + *p + "' (space, time, elp, replica, auto)");
-    options.predictor = *predictor;
-  }
-  if (args.Get("--bits") && args.Get("--max-error")) return Fail("give --bits or --max-error, not both");
-  options.lossless = args.Has("--lossless");
-  if (options.lossless && (args.Get("--bits") || args.Get("--max-error")))
-    return Fail("--lossless keeps the points exact: give no --bits or --max-error");
+int Encode(const EncodeArgs& args) {
+  EncoderOptions options = args.options;
+  if (args.max_error > 0) options.step = 2 * args.max_error;
   std::map<std::string, Tolerance> tolerances;
-  for (const std::string& entry : args.GetAll("--array-tolerance")) {
+  for (const std::string& entry : args.array_tolerances) {
     const size_t equals = entry.rfind('=');
     const std::optional<Tolerance> t =
         equals == std::string::npos || equals == 0 ? std::nullopt : ParseTolerance(entry.substr(equals + 1));
     if (!t) return Fail("--array-tolerance '" + entry + "': expected NAME=ABS, NAME=rel:REL or NAME=lossless");
     tolerances[entry.substr(0, equals)] = *t;
   }
-  if (const std::string* b = args.Get("--bits")) {
-    if (!ParseNumber(*b, &value) || value != std::floor(value) || value < 1 || value > 30)
-      return Fail("--bits must be an integer from 1 to 30");
-    options.bits = int(value);
-  }
-  if (const std::string* e = args.Get("--max-error")) {
-    if (!ParseNumber(*e, &value) || !(value > 0)) return Fail("--max-error must be a positive number");
-    options.step = 2 * value;
-  }
-  if (const std::string* k = args.Get("--keyframe-interval")) {
-    if (!ParseNumber(*k, &value) || value != std::floor(value) || value < 0 || value > 1e9)
-      return Fail("--keyframe-interval must be a non-negative integer");
-    options.keyframe_interval = uint32_t(value);
-  }
-  if (const std::string* w = args.Get("--reference-window")) {
-    if (!ParseNumber(*w, &value) || value != std::floor(value) || value < 1 ||
-        value > kMaxReferenceWindow)
-      return Fail("--reference-window must be an integer from 1 to " +
-                  std::to_string(kMaxReferenceWindow));
-    options.reference_window = uint32_t(value);
-  }
 
-  Result<std::vector<io::FrameSource>> listed = io::ListFrames(args.positional);
+  Result<std::vector<io::FrameSource>> listed = io::ListFrames(args.inputs);
   if (!listed.ok()) return Fail(listed.status());
   const std::vector<io::FrameSource>& frames = listed.value();
 
@@ -265,7 +143,7 @@ int Encode(int argc, char** argv) {
   if (need_box || need_ranges) {
     Bounds box;
     std::array<bool, 3> box_started{};
-    Progress scan("scan", frames.size(), quiet);
+    Progress scan("scan", frames.size(), args.quiet);
     for (size_t f = 0; f < frames.size(); ++f) {
       Result<io::MeshFrame> frame = read_frame(f);
       if (!frame.ok()) return Fail(frame.status());
@@ -306,13 +184,13 @@ int Encode(int argc, char** argv) {
     if (need_box) options.bounds = box;
   }
 
-  Result<std::unique_ptr<FileSink>> sink = FileSink::Open(*out, /*atomic=*/true);
+  Result<std::unique_ptr<FileSink>> sink = FileSink::Open(args.output, /*atomic=*/true);
   if (!sink.ok()) return Fail(sink.status());
   Result<std::unique_ptr<Encoder>> encoder = with_arrays
                                                  ? Encoder::Open(sink.value().get(), poly, specs, options)
                                                  : Encoder::Open(sink.value().get(), mesh, options);
   if (!encoder.ok()) return Fail("'" + frames[0].path + "': " + encoder.status().message());
-  Progress progress("encode", frames.size(), quiet);
+  Progress progress("encode", frames.size(), args.quiet);
   const auto start = std::chrono::steady_clock::now();
   for (size_t f = 0; f < frames.size(); ++f) {
     Result<io::MeshFrame> frame = read_frame(f);
@@ -341,12 +219,12 @@ int Encode(int argc, char** argv) {
   Status s = encoder.value()->Finish();
   if (!s.ok()) return Fail(s);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (!quiet) {
+  if (!args.quiet) {
     const uint64_t bytes = encoder.value()->bytes_written();
     const double bpc = 8.0 * double(bytes) / (3.0 * mesh.num_vertices * frames.size());
     std::printf("%s: %zu frames, %u vertices, %u triangles, %zu arrays, %s, %s, "
                 "%" PRIu64 " bytes, %.3f bpc, %.3f bpvf, %.2fs\n",
-                out->c_str(), frames.size(), mesh.num_vertices, mesh.num_triangles(), specs.size(),
+                args.output.c_str(), frames.size(), mesh.num_vertices, mesh.num_triangles(), specs.size(),
                 PredictorName(options.predictor),
                 options.lossless ? "lossless points"
                                  : ("step " + NumberText(encoder.value()->step()) + " (max error " +
@@ -380,24 +258,13 @@ bool Allocate(std::vector<double>* values, uint64_t n) {
   }
 }
 
-int Decode(int argc, char** argv) {
-  Args args;
-  std::string error;
-  if (!Parse(argc, argv, {"-o", "--output", "--format", "--frames"}, {"-q", "--quiet", "--salvage"}, &args,
-             &error))
-    return Fail(error);
-  if (args.positional.size() != 1) return Fail("decode needs one IN.dpk");
-  const std::string* out = args.Get("-o");
-  if (!out) out = args.Get("--output");
-  if (!out) return Fail("decode needs -o OUTDIR");
-  const std::string format = args.Get("--format") ? *args.Get("--format") : "obj";
-  if (format != "obj" && format != "vtp") return Fail("--format must be obj or vtp");
+int Decode(const DecodeArgs& args) {
 #ifndef DYNAPACK_HAVE_VTK_IO
-  if (format == "vtp") return Fail("--format vtp needs a build with VTK");
+  if (args.format == "vtp") return Fail("--format vtp needs a build with VTK");
 #endif
   DecoderOptions options;
-  options.salvage = args.Has("--salvage");
-  Result<std::unique_ptr<Decoder>> opened = Decoder::OpenFile(args.positional[0], options);
+  options.salvage = args.salvage;
+  Result<std::unique_ptr<Decoder>> opened = Decoder::OpenFile(args.input, options);
   if (!opened.ok()) {
     if (opened.status().code() != StatusCode::kCorruptData || options.salvage) return Fail(opened.status());
     return Fail(opened.status().message() + " (decode --salvage keeps what is intact)");
@@ -406,36 +273,35 @@ int Decode(int argc, char** argv) {
   const FileInfo& info = decoder.info();
   // Said even with -q: the user asked to salvage and must know what is lost.
   if (!info.damage.empty())
-    std::fprintf(stderr, "dynapack: warning: '%s' salvaged: %s\n", args.positional[0].c_str(), info.damage.c_str());
+    std::fprintf(stderr, "dynapack: warning: '%s' salvaged: %s\n", args.input.c_str(), info.damage.c_str());
   uint32_t a = 0, b = info.num_frames;
-  if (const std::string* r = args.Get("--frames"))
-    if (!ParseRange(*r, info.num_frames, &a, &b))
-      return Fail("--frames must be A:B with 0 <= A < B <= " + std::to_string(info.num_frames));
+  if (!args.frames.empty() && !ParseRange(args.frames, info.num_frames, &a, &b))
+    return Fail("--frames must be A:B with 0 <= A < B <= " + std::to_string(info.num_frames));
   std::error_code ec;
-  fs::create_directories(*out, ec);
-  if (ec) return Fail("cannot create '" + *out + "': " + ec.message());
-  const bool quiet = args.Has("-q") || args.Has("--quiet");
-  if (!info.complete && !quiet)
+  fs::create_directories(args.output, ec);
+  if (ec) return Fail("cannot create '" + args.output + "': " + ec.message());
+  if (!info.complete && !args.quiet)
     std::fprintf(stderr, "dynapack: warning: '%s' has no index (its writer stopped early); "
-                 "%u complete frames recovered\n", args.positional[0].c_str(), info.num_frames);
+                 "%u complete frames recovered\n", args.input.c_str(), info.num_frames);
   std::vector<double> xyz;
-  if (!Allocate(&xyz, 3ull * info.num_vertices)) return Fail("not enough memory for a frame of " + args.positional[0]);
+  if (!Allocate(&xyz, 3ull * info.num_vertices)) return Fail("not enough memory for a frame of " + args.input);
   const int width = std::max<int>(4, int(std::to_string(info.num_frames).size()));
-  Progress progress("decode", b - a, quiet);
+  Progress progress("decode", b - a, args.quiet);
   for (uint32_t f = a; f < b; ++f) {
     Status s = decoder.DecodeFrame(f, xyz.data());
     if (!s.ok() && options.salvage) {
+      Progress::BreakLine();
       std::fprintf(stderr, "dynapack: warning: '%s' salvaged: %s; frames %u..%u are lost\n",
-                   args.positional[0].c_str(), s.message().c_str(), f, b - 1);
+                   args.input.c_str(), s.message().c_str(), f, b - 1);
       b = f;
       break;
     }
-    if (!s.ok()) return Fail(args.positional[0] + ": " + s.message());
+    if (!s.ok()) return Fail(args.input + ": " + s.message());
     char name[64];
-    std::snprintf(name, sizeof name, "frame_%0*u.%s", width, f, format.c_str());
-    const std::string path = (fs::path(*out) / name).string();
+    std::snprintf(name, sizeof name, "frame_%0*u.%s", width, f, args.format.c_str());
+    const std::string path = (fs::path(args.output) / name).string();
 #ifdef DYNAPACK_HAVE_VTK_IO
-    if (format == "vtp") {
+    if (args.format == "vtp") {
       // The coded arrays, then the loose ones, as VTK arrays.
       std::vector<LooseArray> arrays;
       for (size_t i = 0; i < decoder.attributes().size(); ++i) {
@@ -445,11 +311,11 @@ int Decode(int argc, char** argv) {
         a.tuples = spec.association == Association::kPoint ? info.num_vertices : info.num_cells;
         a.values.resize(size_t(a.tuples) * a.components * ValueTypeSize(a.type));
         if (!(s = decoder.DecodeAttribute(f, i, a.values.data())).ok())
-          return Fail(args.positional[0] + ": " + s.message());
+          return Fail(args.input + ": " + s.message());
         arrays.push_back(std::move(a));
       }
       Result<std::vector<LooseArray>> loose = decoder.DecodeLooseArrays(f);
-      if (!loose.ok()) return Fail(args.positional[0] + ": " + loose.status().message());
+      if (!loose.ok()) return Fail(args.input + ": " + loose.status().message());
       for (LooseArray& a : loose.value()) arrays.push_back(std::move(a));
       s = io::WriteVtp(path, xyz.data(), info.num_vertices, decoder.cells(), arrays,
                        info.point_type == PointType::kFloat64);
@@ -459,7 +325,7 @@ int Decode(int argc, char** argv) {
     if (!s.ok()) return Fail(s);
     progress.Update(f - a + 1);
   }
-  if (!quiet) std::printf("%s: wrote %u frames to %s\n", args.positional[0].c_str(), b - a, out->c_str());
+  if (!args.quiet) std::printf("%s: wrote %u frames to %s\n", args.input.c_str(), b - a, args.output.c_str());
   return 0;
 }
 
@@ -478,26 +344,22 @@ std::string JsonString(const std::string& s) {
   return out + "\"";
 }
 
-int Info(int argc, char** argv) {
-  Args args;
-  std::string error;
-  if (!Parse(argc, argv, {}, {"--json", "--verify"}, &args, &error)) return Fail(error);
-  if (args.positional.size() != 1) return Fail("info needs one IN.dpk");
-  Result<std::unique_ptr<Decoder>> opened = Decoder::OpenFile(args.positional[0]);
+int Info(const InfoArgs& args) {
+  Result<std::unique_ptr<Decoder>> opened = Decoder::OpenFile(args.input);
   if (!opened.ok()) return Fail(opened.status());
   Decoder& decoder = *opened.value();
-  if (args.Has("--verify")) {
+  if (args.verify) {
     Status verified = decoder.Verify();
-    if (!verified.ok()) return Fail(args.positional[0] + ": " + verified.message());
+    if (!verified.ok()) return Fail(args.input + ": " + verified.message());
   }
   const FileInfo& i = decoder.info();
   const std::vector<double>& times = decoder.times();
   const double bpc = i.BitsPerCoordinate();
   const std::vector<AttributeInfo>& attributes = decoder.attributes();
   Result<std::vector<uint64_t>> shares = decoder.MeasureAttributeBytes();
-  if (!shares.ok()) return Fail(args.positional[0] + ": " + shares.status().message());
+  if (!shares.ok()) return Fail(args.input + ": " + shares.status().message());
   auto share = [&](size_t k) { return i.file_bytes ? 100.0 * double(shares.value()[k]) / double(i.file_bytes) : 0.0; };
-  if (args.Has("--json")) {
+  if (args.json) {
     std::string arrays = "[";
     for (size_t k = 0; k < attributes.size(); ++k) {
       const AttributeInfo& a = attributes[k];
@@ -519,7 +381,7 @@ int Info(int argc, char** argv) {
                 ", \"complete\": %s, \"first_time\": %.17g, \"last_time\": %.17g, "
                 "\"bpc\": %.6f, \"bpvf\": %.6f, \"lossless\": %s, \"cells\": %" PRIu64
                 ", \"arrays\": %s, \"loose_array_bytes\": %" PRIu64 "}\n",
-                JsonString(args.positional[0]).c_str(), i.version_major, i.version_minor,
+                JsonString(args.input).c_str(), i.version_major, i.version_minor,
                 i.num_frames, i.num_vertices, i.num_triangles, i.num_components,
                 PredictorName(i.predictor), i.bits, i.step, i.max_error, i.keyframe_interval,
                 i.reference_window,
@@ -529,7 +391,7 @@ int Info(int argc, char** argv) {
                 i.lossless ? "true" : "false", i.num_cells, arrays.c_str(), shares.value().back());
     return 0;
   }
-  std::printf("file:               %s\n", args.positional[0].c_str());
+  std::printf("file:               %s\n", args.input.c_str());
   std::printf("format version:     %u.%u%s\n", i.version_major, i.version_minor,
               i.complete ? "" : " (no index: writer stopped early, frames recovered)");
   std::printf("frames:             %u (time %.6g .. %.6g)\n", i.num_frames,
@@ -567,14 +429,10 @@ int Info(int argc, char** argv) {
   return 0;
 }
 
-int Compare(int argc, char** argv) {
-  Args args;
-  std::string error;
-  if (!Parse(argc, argv, {}, {"--json", "-q", "--quiet"}, &args, &error)) return Fail(error);
-  if (args.positional.size() < 2) return Fail("compare needs ORIGINAL... and DECODED.dpk");
-  const std::string dpk = args.positional.back();
-  args.positional.pop_back();
-  Result<std::vector<io::FrameSource>> listed = io::ListFrames(args.positional);
+int Compare(const CompareArgs& args) {
+  const std::string& dpk = args.files.back();
+  Result<std::vector<io::FrameSource>> listed =
+      io::ListFrames(std::vector<std::string>(args.files.begin(), args.files.end() - 1));
   if (!listed.ok()) return Fail(listed.status());
   Result<std::unique_ptr<Decoder>> opened = Decoder::OpenFile(dpk);
   if (!opened.ok()) return Fail(opened.status());
@@ -588,7 +446,7 @@ int Compare(int argc, char** argv) {
   std::vector<double> decoded;
   if (!Allocate(&decoded, 3ull * info.num_vertices)) return Fail("not enough memory for a frame of " + dpk);
   bool same_connectivity = true;
-  Progress progress("compare", frames.size(), args.Has("-q") || args.Has("--quiet") || args.Has("--json"));
+  Progress progress("compare", frames.size(), args.quiet || args.json);
   std::vector<uint32_t> first_triangles;  // the originals' faces, which every frame must repeat
   for (uint32_t f = 0; f < info.num_frames; ++f) {
     Result<io::MeshFrame> original =
@@ -608,7 +466,7 @@ int Compare(int argc, char** argv) {
   const double diagonal = errors.bbox_diagonal();
   const double percent = diagonal > 0 ? 100.0 * errors.max_abs_error() / diagonal : 0.0;
   const bool within = errors.max_abs_error() <= info.max_error * (1 + 1e-9) + 1e-300;
-  if (args.Has("--json")) {
+  if (args.json) {
     std::printf("{\"frames\": %u, \"vertices\": %u, \"max_error\": %.17g, \"max_error_percent_diagonal\": %.9g, "
                 "\"rms_error\": %.17g, \"kg_error\": %.9g, \"error_bound\": %.17g, \"within_bound\": %s, "
                 "\"connectivity_identical\": %s, \"bytes\": %" PRIu64 ", \"bpc\": %.6f, \"bpvf\": %.6f}\n",
@@ -626,26 +484,148 @@ int Compare(int argc, char** argv) {
   return within && same_connectivity ? 0 : 2;
 }
 
+// The commands and their options, each with the explanation that
+// `dynapack COMMAND --help` shows.
+CLI::App* AddEncode(CLI::App& app, EncodeArgs& args) {
+  CLI::App* encode = app.add_subcommand("encode", "encode frame files into one .dpk file");
+  encode
+      ->add_option("INPUT", args.inputs,
+                   "frame files, or one directory of them, ordered by the number in the name "
+                   "(10.obj after 9.obj)")
+      ->required();
+  encode->add_option("-o,--output", args.output, "the file to write")->type_name("OUT.dpk")->required();
+  CLI::Option* bits = tools::AddBitsOption(encode, &args.options.bits);
+  CLI::Option* max_error = encode
+                               ->add_option("--max-error", args.max_error,
+                                            "set the step to 2E instead of by --bits: every "
+                                            "coordinate within E")
+                               ->type_name("E")
+                               ->check(tools::kPositive)
+                               ->excludes(bits);
+  encode->add_flag("--lossless", args.options.lossless, "keep the points bit-exact")
+      ->excludes(bits)
+      ->excludes(max_error);
+  encode
+      ->add_option("--array-tolerance", args.array_tolerances,
+                   "bound the error of a point or cell array, absolutely or relative to its "
+                   "range over all frames (repeatable; NAME * for every array not named)")
+      ->type_name("NAME=ABS|NAME=rel:REL|NAME=lossless")
+      ->allow_extra_args(false);  // one value each time, so that INPUTs after it stay inputs
+  tools::AddPredictorOption(encode, &args.options.predictor);
+  encode
+      ->add_option("--keyframe-interval", args.options.keyframe_interval,
+                   "make every K-th frame independent, so that a seek decodes at most K frames "
+                   "(0: only the first frame)")
+      ->type_name("K")
+      ->capture_default_str();
+  tools::AddReferenceWindowOption(encode, &args.options.reference_window);
+  encode->add_flag("-q,--quiet", args.quiet, "no progress and no summary");
+  encode->footer(
+      "INPUT: OBJ frames, and in a build with VTK every mesh format VTK reads (vtp, vtu, ply, "
+      "stl, and a .pvd with its times). Every decoded coordinate is within step/2 of the input. "
+      "Point and cell arrays of VTK inputs are kept losslessly unless --array-tolerance bounds "
+      "their error; field data and string arrays are kept as they are.");
+  return encode;
+}
+
+CLI::App* AddDecode(CLI::App& app, DecodeArgs& args) {
+  CLI::App* decode = app.add_subcommand("decode", "decode a .dpk file into one file per frame");
+  decode->add_option("IN.dpk", args.input, "the file to decode")->required();
+  decode->add_option("-o,--output", args.output, "the folder to write frame_NNNN files into")
+      ->type_name("OUTDIR")
+      ->required();
+  decode->add_option("--format", args.format, "the frame files' format (vtp: with the arrays)")
+      ->check(CLI::IsMember({"obj", "vtp"}))
+      ->capture_default_str();
+  decode
+      ->add_option("--frames", args.frames,
+                   "only frames A to B - 1 (A or B left out: from the first, to the last)")
+      ->type_name("A:B");
+  decode->add_flag("--salvage", args.salvage,
+                   "on a damaged finished file (an error naming the first damaged frame "
+                   "without it), write the frames that are intact and say what is lost");
+  decode->add_flag("-q,--quiet", args.quiet, "no progress and no summary");
+  return decode;
+}
+
+CLI::App* AddInfo(CLI::App& app, InfoArgs& args) {
+  CLI::App* info = app.add_subcommand("info", "show what a .dpk file holds");
+  info->add_option("IN.dpk", args.input, "the file to show")->required();
+  info->add_flag("--json", args.json, "as one JSON object");
+  info->add_flag("--verify", args.verify, "read every frame and check its CRC");
+  return info;
+}
+
+CLI::App* AddCompare(CLI::App& app, CompareArgs& args) {
+  CLI::App* compare = app.add_subcommand("compare", "measure a .dpk file's error against its frames");
+  // One list, the .dpk its last: CLI11 2.1 gives a list positional the
+  // argument meant for a single one after it when options follow.
+  compare
+      ->add_option("FILES", args.files,
+                   "ORIGINAL... DECODED.dpk: the original frame files or their directory, then "
+                   "the .dpk file")
+      ->expected(-2)
+      ->required();
+  compare->add_flag("--json", args.json, "as one JSON object");
+  compare->add_flag("-q,--quiet", args.quiet, "no progress");
+  compare->footer(
+      "Reports max abs, RMS and KG error and bpc; exit status 2 when the error is above the "
+      "file's bound or the connectivity did not come back identical.");
+  return compare;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 2) {
-    std::fputs(kUsage, stderr);
+  CLI::App app("Encodes animations of triangle meshes into .dpk files, decodes, inspects and "
+               "compares them.",
+               "dynapack");
+  app.formatter(std::make_shared<tools::WrappingFormatter>());  // before the commands, which share it
+  app.set_version_flag("--version", std::string("dynapack ") + Version());
+  // At most one command; none is the usage, below (CLI11 would say "A
+  // subcommand is required" even to a misspelled one).
+  app.require_subcommand(0, 1);
+  EncodeArgs encode_args;
+  DecodeArgs decode_args;
+  InfoArgs info_args;
+  CompareArgs compare_args;
+  CLI::App* encode = AddEncode(app, encode_args);
+  CLI::App* decode = AddDecode(app, decode_args);
+  CLI::App* info = AddInfo(app, info_args);
+  CLI::App* compare = AddCompare(app, compare_args);
+  std::vector<std::string> command_names;
+  for (const CLI::App* command : {encode, decode, info, compare})
+    command_names.push_back(command->get_name());
+  std::string help_topic;
+  CLI::App* help = app.add_subcommand("help", "show this text, or a command's");
+  help->add_option("COMMAND", help_topic)->check(CLI::IsMember(command_names));
+  app.footer("Run 'dynapack COMMAND --help' for a command's options.");  // after the commands, not theirs
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);  // --help, --version, or the error in CLI11's words
+  }
+  if (app.get_subcommands().empty()) {  // the usage, as an error: there is nothing to do
+    std::cerr << app.help();
     return 1;
   }
-  const std::string command = argv[1];
-  if (command == "encode") return Encode(argc - 2, argv + 2);
-  if (command == "decode") return Decode(argc - 2, argv + 2);
-  if (command == "info") return Info(argc - 2, argv + 2);
-  if (command == "compare") return Compare(argc - 2, argv + 2);
-  if (command == "help" || command == "--help" || command == "-h") {
-    std::fputs(kUsage, stdout);
+  if (help->parsed()) {
+    // The formatter, for app.help() would show the help command's own help.
+    std::cout << (help_topic.empty()
+                      ? app.get_formatter()->make_help(&app, app.get_name(),
+                                                       CLI::AppFormatMode::Normal)
+                      : app.get_subcommand(help_topic)->help(app.get_name()));
     return 0;
   }
-  if (command == "--version") {
-    std::printf("dynapack %s\n", Version());
-    return 0;
+  // Whatever the commands do not turn into a Status (a container out of
+  // memory) is still one line and exit 1, not an abort.
+  try {
+    if (encode->parsed()) return Encode(encode_args);
+    if (decode->parsed()) return Decode(decode_args);
+    if (info->parsed()) return Info(info_args);
+    return Compare(compare_args);
+  } catch (const std::exception& e) {
+    return Fail(e.what());
   }
-  std::fprintf(stderr, "dynapack: unknown command '%s'\n%s", command.c_str(), kUsage);
-  return 1;
 }

@@ -5,27 +5,31 @@
 // paper's, checks each decode against step/2, and exits non-zero if any cell
 // is above the paper's or any error above the bound.
 //
-//   dynapack-paper [FRAMES... | ARCHIVE.tar.xz] [--scratch DIR]
+//   dynapack-paper FRAMES...|ARCHIVE.tar.xz [--scratch DIR]
+#include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 
 #include "bench_common.h"
 #include "error_metrics.h"
+#include "tool_options.h"
 
 using namespace dynapack;
 
 int main(int argc, char** argv) {
+  CLI::App app("The Dynapack paper's Chicken Crossing table: every predictor at 7, 9, 11 and 13 "
+               "bits, ours beside the paper's; exits 1 if a cell is above the paper's or a decode "
+               "above its bound.",
+               "dynapack-paper");
+  app.formatter(std::make_shared<tools::WrappingFormatter>());
   std::vector<std::string> inputs;
-  std::string scratch = "paper-scratch";
-  for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--scratch") && i + 1 < argc) scratch = argv[++i];
-    else inputs.push_back(argv[i]);
-  }
-  if (inputs.empty()) {
-    std::fprintf(stderr, "usage: dynapack-paper FRAMES...|chicken-crossing-obj.tar.xz [--scratch DIR]\n");
-    return 1;
-  }
+  std::string scratch;
+  app.add_option("INPUT", inputs,
+                 "the chicken's frame files, their directory, or chicken-crossing-obj.tar.xz")
+      ->required();
+  tools::AddScratchOption(&app, &scratch);
+  CLI11_PARSE(app, argc, argv);
+
   Result<io::Animation> loaded = bench::LoadAnimation(inputs, scratch);
   if (!loaded.ok()) {
     std::fprintf(stderr, "dynapack-paper: %s\n", loaded.status().message().c_str());

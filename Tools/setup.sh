@@ -13,7 +13,7 @@ build_dir=${BUILD_DIR:-$here/build}
 fuzz=${DYNAPACK_FUZZ:-0}
 core_only=${DYNAPACK_CORE_ONLY:-$fuzz}
 
-packages=(cmake g++ make pkg-config xz-utils libgtest-dev python3)
+packages=(cmake g++ make pkg-config xz-utils libgtest-dev libcli11-dev python3)
 # clang, libFuzzer and the sanitizers' runtimes; llvm for llvm-symbolizer,
 # which turns the reports' addresses into lines.
 if [ "$fuzz" = 1 ]; then packages+=(clang libclang-rt-14-dev llvm); fi

@@ -3,31 +3,34 @@
 //
 //   dynapack-speed FRAMES...|ARCHIVE.tar.xz [--bits B] [--predictor P]
 //                  [--reference-window W] [--runs N] [--scratch DIR]
+#include <CLI/CLI.hpp>
 #include <cstdio>
-#include <cstring>
-#include <cstdlib>
 
 #include "bench_common.h"
+#include "tool_options.h"
 
 using namespace dynapack;
 
 int main(int argc, char** argv) {
+  CLI::App app("Codec speed, single thread: encode (quantize and code) and decode (decode and "
+               "dequantize to float32) in million vertices per second, median and best of the runs.",
+               "dynapack-speed");
+  app.formatter(std::make_shared<tools::WrappingFormatter>());
   std::vector<std::string> inputs;
-  std::string scratch = "speed-scratch";
+  std::string scratch;
   EncoderOptions options;
   int runs = 7;
-  for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--bits") && i + 1 < argc) options.bits = std::atoi(argv[++i]);
-    else if (!std::strcmp(argv[i], "--reference-window") && i + 1 < argc)
-      options.reference_window = uint32_t(std::atoi(argv[++i]));
-    else if (!std::strcmp(argv[i], "--runs") && i + 1 < argc) runs = std::max(1, std::atoi(argv[++i]));
-    else if (!std::strcmp(argv[i], "--scratch") && i + 1 < argc) scratch = argv[++i];
-    else if (!std::strcmp(argv[i], "--predictor") && i + 1 < argc) {
-      auto p = ParsePredictor(argv[++i]);
-      if (!p) return std::fprintf(stderr, "unknown predictor\n"), 1;
-      options.predictor = *p;
-    } else inputs.push_back(argv[i]);
-  }
+  app.add_option("INPUT", inputs, "frame files, a directory of them, or one .tar.xz")->required();
+  tools::AddBitsOption(&app, &options.bits);
+  tools::AddPredictorOption(&app, &options.predictor);
+  tools::AddReferenceWindowOption(&app, &options.reference_window);
+  app.add_option("--runs", runs, "how many times to encode and decode")
+      ->type_name("N")
+      ->check(tools::kPositive)
+      ->capture_default_str();
+  tools::AddScratchOption(&app, &scratch);
+  CLI11_PARSE(app, argc, argv);
+
   Result<io::Animation> loaded = bench::LoadAnimation(inputs, scratch);
   if (!loaded.ok()) {
     std::fprintf(stderr, "dynapack-speed: %s\n", loaded.status().message().c_str());

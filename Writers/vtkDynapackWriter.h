@@ -39,6 +39,7 @@
 #define vtkDynapackWriter_h
 
 #include "DynapackIOWriterModule.h"  // for export macro
+#include "vtkDynapackLimits.h"  // for the ranges of QuantizationBits and ReferenceWindow
 #include "vtkSmartPointer.h"  // for vtkSmartPointer
 #include "vtkWriter.h"
 
@@ -77,7 +78,7 @@ public:
 
   ///@{
   /// Bits per coordinate over the first frame's largest extent (default 12).
-  vtkSetClampMacro(QuantizationBits, int, 1, 30);
+  vtkSetClampMacro(QuantizationBits, int, 1, DYNAPACK_VTK_MAX_BITS);
   vtkGetMacro(QuantizationBits, int);
   ///@}
 
@@ -96,11 +97,12 @@ public:
   ///@}
 
   ///@{
-  /// How many frames back a frame may be predicted from (1..255). 1, the
-  /// default, is the paper's scheme: each frame from the one before. More
-  /// lets a looped or periodic animation be coded from its last cycle; a
-  /// reader then holds up to ReferenceWindow + 1 frames.
-  vtkSetClampMacro(ReferenceWindow, int, 1, 255);
+  /// How many frames back a frame may be predicted from (1 to
+  /// DYNAPACK_VTK_MAX_REFERENCE_WINDOW, 255). 1, the default, is the
+  /// paper's scheme: each frame from the one before. More lets a looped or
+  /// periodic animation be coded from its last cycle; a reader then holds
+  /// up to ReferenceWindow + 1 frames.
+  vtkSetClampMacro(ReferenceWindow, int, 1, DYNAPACK_VTK_MAX_REFERENCE_WINDOW);
   vtkGetMacro(ReferenceWindow, int);
   ///@}
 

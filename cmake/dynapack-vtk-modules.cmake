@@ -19,7 +19,7 @@ vtk_module_build(
   PACKAGE DynapackVTK
   INSTALL_EXPORT DynapackVTK
   HEADERS_DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}/dynapack/vtk"
-  CMAKE_DESTINATION "${CMAKE_INSTALL_LIBDIR}/cmake/dynapack-vtk"
+  CMAKE_DESTINATION "${CMAKE_INSTALL_LIBDIR}/cmake/dynapack"
   VERSION "${PROJECT_VERSION}")
 
 # Python: `from dynapack_vtk import vtkDynapackReader, vtkDynapackWriter`
@@ -32,7 +32,7 @@ if(Python3_FOUND AND TARGET VTK::WrappingPythonCore)
     PYTHON_PACKAGE dynapack_vtk
     MODULE_DESTINATION "${dynapack_python_destination}"
     INSTALL_EXPORT DynapackVTKPython
-    CMAKE_DESTINATION "${CMAKE_INSTALL_LIBDIR}/cmake/dynapack-vtk"
+    CMAKE_DESTINATION "${CMAKE_INSTALL_LIBDIR}/cmake/dynapack"
     BUILD_STATIC OFF
     INSTALL_HEADERS OFF
     TARGET DynapackVTK::Python)

@@ -82,7 +82,7 @@ std::vector<uint8_t> FileHeader::Serialize() const {
   w.U32(num_triangles);
   w.U8(uint8_t(predictor));
   w.U8(uint8_t(point_type));
-  w.U8(bits);
+  w.U8(uint8_t(bits));
   w.U8(0);
   w.F64(step);
   for (double o : origin) w.F64(o);
@@ -96,13 +96,14 @@ std::vector<uint8_t> FileHeader::Serialize() const {
 Result<FileHeader> FileHeader::Parse(const std::vector<uint8_t>& payload) {
   ByteReader r(payload.data(), payload.size());
   FileHeader h;
-  uint8_t predictor, point_type, reserved;
+  uint8_t predictor, point_type, bits, reserved;
   r.U32(&h.num_vertices);
   r.U32(&h.num_triangles);
   r.U8(&predictor);
   r.U8(&point_type);
-  r.U8(&h.bits);
+  r.U8(&bits);
   r.U8(&reserved);
+  h.bits = bits;
   r.F64(&h.step);
   for (double& o : h.origin) r.F64(&o);
   r.U32(&h.keyframe_interval);
@@ -159,6 +160,12 @@ std::vector<uint8_t> FrameChunk::Serialize(uint32_t index, double time, uint8_t 
   }
   if (attributes) w.Bytes(attributes->data(), attributes->size());
   return out;
+}
+
+std::vector<std::vector<uint8_t>> FrameChunk::CopyStreams(uint32_t copy_of) {
+  std::vector<std::vector<uint8_t>> streams(1);
+  ByteWriter(&streams[0]).U32(copy_of);
+  return streams;
 }
 
 Result<FrameChunk> FrameChunk::Parse(const std::vector<uint8_t>& payload, bool with_attributes) {

@@ -24,19 +24,11 @@ Result<std::unique_ptr<ByteSource>> OpenFileSource(const std::string& path);
 std::unique_ptr<ByteSource> MakeBufferSource(std::vector<uint8_t> bytes);
 
 // The HEAD chunk.
-struct FileHeader {
-  uint32_t num_vertices = 0, num_triangles = 0;
-  Predictor predictor = Predictor::kElp;
-  PointType point_type = PointType::kFloat32;
-  uint8_t bits = 0;  // 0: an absolute step was given
-  double step = 0;
-  std::array<double, 3> origin{0, 0, 0};
-  uint32_t keyframe_interval = 0;
+// HEAD: the coding parameters (reference_window is stored only with
+// format::kFeatureReferences; 1 otherwise: the previous frame) and the
+// features a reader must know.
+struct FileHeader : CodingParameters {
   uint32_t required_features = 0;
-  uint32_t num_components = 0;
-  // With format::kFeatureReferences: how many frames back a frame may be
-  // predicted from (1 otherwise: the previous frame).
-  uint32_t reference_window = 1;
 
   std::vector<uint8_t> Serialize() const;
   static Result<FileHeader> Parse(const std::vector<uint8_t>& payload);
@@ -64,6 +56,9 @@ struct FrameChunk {
   // With format::kFeatureAttributes: what follows the streams.
   ByteSpan attributes;
 
+  // The one stream of a copy frame: the frame it repeats (Parse reads it
+  // into copy_of).
+  static std::vector<std::vector<uint8_t>> CopyStreams(uint32_t copy_of);
   // `reference` is written when flags has kFrameFlagReference.
   static std::vector<uint8_t> Serialize(uint32_t index, double time, uint8_t flags,
                                         uint32_t reference,

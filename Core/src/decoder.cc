@@ -133,18 +133,10 @@ struct Decoder::Impl {
     held = FrameRing(std::min<uint32_t>(header.reference_window, std::max<size_t>(1, frames.size())),
                      3ull * header.num_vertices);
 
-    info.num_vertices = header.num_vertices;
-    info.num_triangles = header.num_triangles;
-    info.num_components = connectivity.num_components;
+    static_cast<CodingParameters&>(info) = header;
+    info.num_components = connectivity.num_components;  // as decoded, not as claimed
     info.num_frames = uint32_t(frames.size());
-    info.predictor = header.predictor;
-    info.point_type = header.point_type;
-    info.bits = header.bits;
-    info.step = header.step;
     info.max_error = header.step / 2;
-    info.origin = header.origin;
-    info.keyframe_interval = header.keyframe_interval;
-    info.reference_window = header.reference_window;
     info.file_bytes = source->size();
     info.lossless = lossless;
     if (lossless) info.step = info.max_error = 0, info.bits = 0;
@@ -477,6 +469,19 @@ struct Decoder::Impl {
     return true;
   }
 
+  uint32_t DecodeStart(uint32_t frame) const {
+    if (frame >= frames.size()) return frame;
+    uint32_t start = frame;
+    for (;;) {
+      if (IsCopy(frame)) frame = copy_of[frame];
+      uint32_t restart = frame;
+      while (!Fresh(restart)) --restart;  // frame 0 is a keyframe
+      start = std::min(start, restart);
+      if (header.IsKeyframe(restart)) return start;
+      frame = restart - 1;  // a copy, whose source's values this run starts from
+    }
+  }
+
   // Brings `current` to `frame`: a copy brings its source; a frame still
   // held is there already; a coded frame is decoded from the nearest fresh
   // start (a keyframe, or the frame after a copy, whose previous positions
@@ -745,6 +750,7 @@ Result<std::unique_ptr<Decoder>> Decoder::OpenBuffer(std::vector<uint8_t> bytes,
 }
 
 const FileInfo& Decoder::info() const { return impl_->info; }
+uint32_t Decoder::DecodeStart(uint32_t frame) const { return impl_->DecodeStart(frame); }
 Status Decoder::Verify() {
   return Guarded([&] { return impl_->Verify(); });
 }

@@ -451,8 +451,7 @@ struct Encoder::Impl {
     uint32_t reference = frame - 1;
     if (copy_of != format::kNotACopy) {
       // An exact repeat: name the frame, code nothing.
-      streams.emplace_back(4);
-      for (int k = 0; k < 4; ++k) streams[0][k] = uint8_t(copy_of >> (8 * k));
+      streams = FrameChunk::CopyStreams(copy_of);
       flags |= format::kFrameFlagCopy;
     } else {
       if (!in_section) reference = Code(current, frame, fresh, keyframe, oldest_reference, &streams);

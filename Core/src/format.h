@@ -84,7 +84,7 @@ constexpr int kMaxCopyDepth = 256;
 constexpr uint32_t kMaxVertices = 1u << 28;
 constexpr uint32_t kMaxTriangles = 1u << 28;
 constexpr uint32_t kMaxFrames = 1u << 28;
-constexpr int kMaxBits = 30;
+constexpr int kMaxBits = dynapack::kMaxBits;
 constexpr uint32_t kMaxComponents = 4096;
 // |quantized coordinate| stays below this (FORMAT.md); 1.0's exact residuals
 // relied on it, 2.0's residuals modulo 2^32 need no bound.

@@ -84,6 +84,6 @@ std::string ToleranceText(const Tolerance& tolerance) {
   return out.str();
 }
 
-const char* Version() { return "1.0.0"; }
+const char* Version() { return DYNAPACK_VERSION_STRING; }
 
 }  // namespace dynapack

@@ -140,7 +140,9 @@ TEST(Codec, ExactRepeatsAreStoredAsCopiesAndDecodeInAnyOrder) {
     // frame starts with fresh models). With keyframes, replays are coded
     // where a copy would cost a player reading in order more than two
     // decodes, so only the decoding is checked.
-    if (!keyframes) EXPECT_LT(looped.size(), once.size() * 1.4);
+    if (!keyframes) {
+      EXPECT_LT(looped.size(), once.size() * 1.4);
+    }
     Result<std::unique_ptr<Decoder>> d = Decoder::OpenBuffer(looped);
     ASSERT_TRUE(d.ok());
     std::vector<double> out(3 * m.mesh.num_vertices);
@@ -246,7 +248,9 @@ TEST(Codec, AStepBeyondTheQuantizationRangeNamesTheStepThatWouldDo) {
     ASSERT_FALSE(s.ok());
     EXPECT_NE(s.message().find("quantization range of 2^30 steps"), std::string::npos) << s.message();
     EXPECT_EQ(s.message().find("000000"), std::string::npos) << "a number in thirty digits: " << s.message();
-    if (frame[3] == 1e30) EXPECT_NE(s.message().find("coordinate 1e+30"), std::string::npos) << s.message();
+    if (frame[3] == 1e30) {
+      EXPECT_NE(s.message().find("coordinate 1e+30"), std::string::npos) << s.message();
+    }
     // The step it names works, as printed.
     const std::string named = "a step of at least ";
     const size_t at = s.message().find(named);
@@ -287,7 +291,7 @@ TEST(Codec, NonFiniteCoordinatesAreNamedByFrameAndVertexFromZero) {
 TEST(Codec, ChickenRoundTripsWithinHalfAStep) {
   const std::string archive = std::string(DYNAPACK_SHARED_DATA_DIR) + "/chicken-crossing-obj.tar.xz";
   if (!std::filesystem::exists(archive)) GTEST_SKIP() << "no " << archive;
-  Result<io::Animation> a = bench::LoadAnimation({archive}, "chicken-scratch");
+  Result<io::Animation> a = bench::LoadAnimation({archive});
   ASSERT_TRUE(a.ok()) << a.status().message();
   const io::Animation& anim = a.value();
   ASSERT_EQ(anim.frames.size(), 400u);

@@ -62,6 +62,24 @@ if(DYNAPACK_WITH_PARAVIEW AND DYNAPACK_HAVE_CHICKEN)
     RESOURCE_LOCK dynapack_virtual_display
     ENVIRONMENT "PV_PLUGIN_PATH=$<TARGET_FILE_DIR:Dynapack>")
 
+  # The paraview GUI itself (--script, then --exit) on a golden file: File >
+  # Open's filters, its time steps, a render, Save Data and the copy read back.
+  # The GUI needs a real X server, so only with the wrapper's Xvfb.
+  if(_dynapack_display_wrapper AND TARGET ParaView::paraview)
+    add_test(NAME paraview_gui
+      COMMAND ${_dynapack_display_wrapper} ${CMAKE_COMMAND}
+              -DPARAVIEW=$<TARGET_FILE:ParaView::paraview>
+              -DSCRIPT=${CMAKE_CURRENT_SOURCE_DIR}/test_paraview_gui.py
+              -DPLUGIN_DIR=$<TARGET_FILE_DIR:Dynapack>
+              -DDYNAPACK=$<TARGET_FILE:dynapack>
+              -DINPUT=${PROJECT_SOURCE_DIR}/Testing/Data/golden-elp.dpk
+              -DWORK=${CMAKE_CURRENT_BINARY_DIR}/paraview_gui
+              -P ${CMAKE_CURRENT_SOURCE_DIR}/paraview_gui_test.cmake)
+    set_tests_properties(paraview_gui PROPERTIES
+      TIMEOUT 300
+      RESOURCE_LOCK dynapack_virtual_display)
+  endif()
+
   # pvbatch under MPI: the reader feeds process 0, the writer gathers there.
   if(MPIEXEC_EXECUTABLE)
     add_test(NAME paraview_plugin_mpi

@@ -20,7 +20,7 @@ add_test(NAME vtk_frame_files
 # The README examples (docs/examples), run as written on the chicken; the
 # pvpython tests in Testing/Python use the same frames.
 # The full 400 frames where the shared data is, else the bundled 40.
-set(_dynapack_chicken "${PROJECT_SOURCE_DIR}/../shared/data/chicken-crossing-obj.tar.xz")
+set(_dynapack_chicken "${DYNAPACK_EXTERNAL_DATA_DIR}/chicken-crossing-obj.tar.xz")
 if(NOT EXISTS "${_dynapack_chicken}")
   set(_dynapack_chicken "${PROJECT_SOURCE_DIR}/Data/chicken-40.tar.xz")
 endif()

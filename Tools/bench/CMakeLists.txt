@@ -147,7 +147,7 @@ endif()
 
 # CI's short bench on a slice of the chicken: every built-in method must run,
 # and the acceptance of issue 4 must hold on it.
-set(DYNAPACK_BENCH_CHICKEN "${PROJECT_SOURCE_DIR}/../shared/data/chicken-crossing-obj.tar.xz")
+set(DYNAPACK_BENCH_CHICKEN "${DYNAPACK_EXTERNAL_DATA_DIR}/chicken-crossing-obj.tar.xz")
 if(EXISTS "${DYNAPACK_BENCH_CHICKEN}")
   add_test(NAME bench_chicken_slice
     COMMAND dynapack-bench --frames 0:40 --runs 1 --acceptance

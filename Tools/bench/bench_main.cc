@@ -107,8 +107,8 @@ std::string ParseArguments(int argc, char** argv, Options* options) {
       if (!value(&text) || (options->runs = std::atoi(text.c_str())) < 1)
         return "--runs wants a positive count";
     } else if (arg == "--bits") {
-      if (!value(&text) || !ParseIntList(text, 1, 30, &options->plan.bits))
-        return "--bits wants a comma list of 1..30";
+      if (!value(&text) || !ParseIntList(text, 1, kMaxBits, &options->plan.bits))
+        return "--bits wants a comma list of 1.." + std::to_string(kMaxBits);
     } else if (arg == "--windows") {
       if (!value(&text) ||
           !ParseIntList(text, 1, int(kMaxReferenceWindow), &options->plan.reference_windows))
@@ -241,7 +241,7 @@ void AddDynapackDepthsForAcceptance(const BenchAnimation& animation, const Optio
                           ours.max_error <= peer.max_error && ours.bytes < peer.bytes);
     if (beaten) continue;
     int bits = 1;
-    while (bits < 30 &&
+    while (bits < kMaxBits &&
            QuantizationGrid::ForBits(animation.bounds, bits).max_error() > peer.max_error)
       ++bits;
     const auto& planned = options.plan.bits;

@@ -7,6 +7,8 @@
 #ifndef DYNAPACK_DYNAPACK_H_
 #define DYNAPACK_DYNAPACK_H_
 
+#include <dynapack/version.h>
+
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -94,6 +96,10 @@ struct Bounds {
 
 // The most frames back EncoderOptions::reference_window may reach.
 constexpr uint32_t kMaxReferenceWindow = 255;
+// The most EncoderOptions::bits (2^bits - 1 steps across the largest
+// extent); every quantized coordinate lies within 2^kMaxBits steps of the
+// origin, whatever the step.
+constexpr int kMaxBits = 30;
 
 struct EncoderOptions {
   Predictor predictor = Predictor::kElp;
@@ -353,20 +359,25 @@ class Encoder {
 // ---------------------------------------------------------------------------
 // Decoder
 
-struct FileInfo {
-  uint16_t version_major = 0, version_minor = 0;
+// How a file is coded, as its header says: the container reads and writes
+// these, FileInfo shows them (one set of fields, not a copy of each).
+struct CodingParameters {
   uint32_t num_vertices = 0;
   uint32_t num_triangles = 0;
   uint32_t num_components = 0;  // of the manifold the codec traversed
-  uint32_t num_frames = 0;      // complete frames present
   Predictor predictor = Predictor::kElp;
   PointType point_type = PointType::kFloat32;
-  int bits = 0;                 // 0 when an absolute step was asked for
-  double step = 0;
-  double max_error = 0;         // step / 2: bound on every coordinate
+  int bits = 0;                 // 0 when an absolute step was asked for (or lossless)
+  double step = 0;              // 0 when lossless
   std::array<double, 3> origin{0, 0, 0};
   uint32_t keyframe_interval = 0;
   uint32_t reference_window = 1;  // frames a decoder holds: this + 1
+};
+
+struct FileInfo : CodingParameters {
+  uint16_t version_major = 0, version_minor = 0;
+  uint32_t num_frames = 0;      // complete frames present
+  double max_error = 0;         // step / 2: bound on every coordinate
   uint64_t file_bytes = 0;
   uint64_t connectivity_bytes = 0;
   // True when the writer finished (the file has its trailer). False: it
@@ -430,6 +441,11 @@ class Decoder {
   // a jump decodes at most keyframe_interval frames.
   Status DecodeFrame(uint32_t frame, float* xyz);
   Status DecodeFrame(uint32_t frame, double* xyz);
+  // The frame where decoding `frame` starts when no frame is held: the
+  // keyframe before it, or further back where a copy frame stands in the
+  // way (a fresh start after a copy needs the copy's source). Decoding the
+  // frames from there to `frame` in order decodes each once.
+  uint32_t DecodeStart(uint32_t frame) const;
   // The quantized integers (what the codec stores losslessly).
   Status DecodeFrameQuantized(uint32_t frame, int32_t* xyz);
   // The per-frame bytes given to PushFrame.

@@ -1,0 +1,16 @@
+# The codec's limits that the VTK writer and the ParaView panel show (the
+# ranges of QuantizationBits and ReferenceWindow), read from Core's public
+# header, where they are defined once.
+file(STRINGS "${PROJECT_SOURCE_DIR}/Core/include/dynapack/dynapack.h" _dynapack_limits
+  REGEX "^constexpr [a-z0-9_]+ kMax(Bits|ReferenceWindow) = [0-9]+;")
+foreach(_line IN LISTS _dynapack_limits)
+  string(REGEX MATCH "kMax(Bits|ReferenceWindow) = ([0-9]+)" _match "${_line}")
+  if(CMAKE_MATCH_1 STREQUAL "Bits")
+    set(DYNAPACK_MAX_BITS ${CMAKE_MATCH_2})
+  else()
+    set(DYNAPACK_MAX_REFERENCE_WINDOW ${CMAKE_MATCH_2})
+  endif()
+endforeach()
+if(NOT DYNAPACK_MAX_BITS OR NOT DYNAPACK_MAX_REFERENCE_WINDOW)
+  message(FATAL_ERROR "kMaxBits or kMaxReferenceWindow not found in Core/include/dynapack/dynapack.h")
+endif()
