@@ -470,16 +470,9 @@ struct Decoder::Impl {
   }
 
   uint32_t DecodeStart(uint32_t frame) const {
-    if (frame >= frames.size()) return frame;
-    uint32_t start = frame;
-    for (;;) {
-      if (IsCopy(frame)) frame = copy_of[frame];
-      uint32_t restart = frame;
-      while (!Fresh(restart)) --restart;  // frame 0 is a keyframe
-      start = std::min(start, restart);
-      if (header.IsKeyframe(restart)) return start;
-      frame = restart - 1;  // a copy, whose source's values this run starts from
-    }
+    if (frame >= frames.size() || IsCopy(frame)) return frame;
+    while (!Fresh(frame)) --frame;  // frame 0 is a keyframe
+    return frame;
   }
 
   // Brings `current` to `frame`: a copy brings its source; a frame still

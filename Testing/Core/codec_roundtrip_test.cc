@@ -107,6 +107,7 @@ TEST(Codec, SeekOrderDoesNotChangeTheFrames) {
     ASSERT_TRUE(in_order.value()->DecodeFrameQuantized(f, expected[f].data()).ok());
   // In order, each frame is decoded once.
   EXPECT_EQ(in_order.value()->frames_decoded(), frames.size());
+  for (uint32_t f = 0; f < frames.size(); ++f) EXPECT_EQ(in_order.value()->DecodeStart(f), f - f % 8);
 
   std::vector<uint32_t> order(frames.size());
   for (uint32_t f = 0; f < order.size(); ++f) order[f] = f;
@@ -152,6 +153,23 @@ TEST(Codec, ExactRepeatsAreStoredAsCopiesAndDecodeInAnyOrder) {
       ASSERT_TRUE(player.ok());
       for (uint32_t f = 0; f < frames.size(); ++f) ASSERT_TRUE(player.value()->DecodeFrame(f, out.data()).ok());
       EXPECT_LE(player.value()->frames_decoded(), 2 * frames.size());
+    }
+    // Reading in order from where the decoder says decoding a frame starts
+    // costs what one jump to the frame does; within a run of coded frames,
+    // from one frame earlier costs more (a copy is its own start).
+    auto in_order_cost = [&](uint32_t from, uint32_t to) {
+      Result<std::unique_ptr<Decoder>> reader = Decoder::OpenBuffer(looped);
+      for (uint32_t g = from; g <= to; ++g) EXPECT_TRUE(reader.value()->DecodeFrame(g, out.data()).ok());
+      return reader.value()->frames_decoded();
+    };
+    for (uint32_t f = 0; f < frames.size(); ++f) {
+      const uint32_t start = d.value()->DecodeStart(f);
+      ASSERT_LE(start, f);
+      const uint64_t jump = in_order_cost(f, f);
+      EXPECT_EQ(in_order_cost(start, f), jump) << "frame " << f << " from " << start;
+      EXPECT_LE(MaxError(out, frames[f]), d.value()->info().max_error * (1 + 1e-9)) << "frame " << f;
+      if (start > 0 && start < f)
+        EXPECT_GT(in_order_cost(start - 1, f), jump) << "frame " << f << " from " << start - 1;
     }
     std::vector<uint32_t> order(frames.size());
     for (uint32_t f = 0; f < order.size(); ++f) order[f] = f;

@@ -441,10 +441,11 @@ class Decoder {
   // a jump decodes at most keyframe_interval frames.
   Status DecodeFrame(uint32_t frame, float* xyz);
   Status DecodeFrame(uint32_t frame, double* xyz);
-  // The frame where decoding `frame` starts when no frame is held: the
-  // keyframe before it, or further back where a copy frame stands in the
-  // way (a fresh start after a copy needs the copy's source). Decoding the
-  // frames from there to `frame` in order decodes each once.
+  // The first frame of the run that decoding `frame` goes through when no
+  // frame is held: the keyframe before it, or the frame after a copy (the
+  // decoder brings the copy's source itself); a copy is its own. Decoding
+  // from there to `frame` in order costs what one jump to `frame` does, and
+  // gives every frame on the way.
   uint32_t DecodeStart(uint32_t frame) const;
   // The quantized integers (what the codec stores losslessly).
   Status DecodeFrameQuantized(uint32_t frame, int32_t* xyz);
