@@ -62,14 +62,17 @@ if(Python3_Interpreter_FOUND)
 endif()
 
 # The installed library, headers, CLI and CMake package, used by a project
-# outside the tree (find_package and pkg-config).
-set(_install_test_vtk)
-if(DYNAPACK_WITH_VTK AND NOT DYNAPACK_WITH_PARAVIEW)
-  set(_install_test_vtk -DVTK_DIR=${VTK_DIR})
+# outside the tree (find_package and pkg-config). Not from a sanitizer
+# build: its library needs the sanitizers' runtimes, which no user links.
+if(NOT DYNAPACK_SANITIZERS AND NOT DYNAPACK_BUILD_FUZZERS)
+  set(_install_test_vtk)
+  if(DYNAPACK_WITH_VTK AND NOT DYNAPACK_WITH_PARAVIEW)
+    set(_install_test_vtk -DVTK_DIR=${VTK_DIR})
+  endif()
+  add_test(NAME install_and_use_downstream
+    COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DSOURCE=${PROJECT_SOURCE_DIR}
+            -DWORK=${CMAKE_CURRENT_BINARY_DIR}/install_test -DPARAVIEW=${DYNAPACK_WITH_PARAVIEW}
+            ${_install_test_vtk}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/Install/install_test.cmake)
+  set_tests_properties(install_and_use_downstream PROPERTIES TIMEOUT 600)
 endif()
-add_test(NAME install_and_use_downstream
-  COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DSOURCE=${PROJECT_SOURCE_DIR}
-          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/install_test -DPARAVIEW=${DYNAPACK_WITH_PARAVIEW}
-          ${_install_test_vtk}
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/Install/install_test.cmake)
-set_tests_properties(install_and_use_downstream PROPERTIES TIMEOUT 600)

@@ -814,19 +814,22 @@ Result<std::vector<LooseArray>> Decoder::DecodeLooseArrays(uint32_t frame) {
 Result<std::vector<uint64_t>> Decoder::MeasureAttributeBytes() {
   Impl& d = *impl_;
   std::vector<uint64_t> bytes(d.attribute_infos.size() + 1, 0);
+  auto damaged = [](uint32_t f, const Status& s) {
+    return Status(s.code(), "frame " + std::to_string(f) + ": " + s.message());
+  };
   if (!d.with_attributes) {
     for (uint32_t f = 0; f < d.frames.size(); ++f) {
       Result<FrameChunk> c = d.LoadFrame(f);
-      if (!c.ok()) return c.status();
+      if (!c.ok()) return damaged(f, c.status());
       bytes.back() += c.value().extra.size;
     }
     return bytes;
   }
   for (uint32_t f = 0; f < d.frames.size(); ++f) {
     Result<FrameChunk> c = d.LoadFrame(f);
-    if (!c.ok()) return c.status();
+    if (!c.ok()) return damaged(f, c.status());
     Result<AttributeSection> section = ParseAttributeSection(c.value().attributes, f);
-    if (!section.ok()) return section.status();
+    if (!section.ok()) return damaged(f, section.status());
     uint64_t coded_bytes = 0;
     for (size_t i = 0; i < section.value().coded.size(); ++i) {
       uint64_t n = 2;

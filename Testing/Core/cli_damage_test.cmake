@@ -26,6 +26,7 @@ refused("frame 3 of 8 is damaged" ${DYNAPACK} info ${length})
 salvaged(${length} ${WORK}/length "salvaged: frame 3 of 8 is damaged.*frames 3\\.\\.7 are lost" 3)
 
 refused("frame 5 of 8 is damaged" ${DYNAPACK} info --verify ${payload})
+refused("frame 5: chunk 'FRAM' at byte [0-9]+ fails its CRC check" ${DYNAPACK} info ${payload})
 # Found when decoding reaches it (opening reads no frame payload): an error.
 execute_process(COMMAND ${DYNAPACK} decode ${payload} -o ${WORK}/payload -q RESULT_VARIABLE rc ERROR_VARIABLE err)
 if(NOT rc OR NOT err MATCHES "frame 5: chunk 'FRAM' at byte [0-9]+ fails its CRC check")
