@@ -284,9 +284,11 @@ struct Decoder::Impl {
     const bool every_frame = RecoverFrames(first_frame_offset, &why);
     const uint32_t kept = uint32_t(frames.size());
     if (every_frame) return Damaged(index_damage + "; every frame is whole", kept, kept);
-    return Damaged("frame " + std::to_string(kept) + (indexed ? " of " + std::to_string(*indexed) : "") +
-                       " is damaged (" + why + ")",
-                   kept, indexed);
+    return Damaged(FrameDamage(kept, indexed, why), kept, indexed);
+  }
+
+  static std::string FrameDamage(uint32_t frame, std::optional<uint32_t> of, const std::string& why) {
+    return "frame " + std::to_string(frame) + (of ? " of " + std::to_string(*of) : "") + " is damaged (" + why + ")";
   }
 
   // A finished file found damaged at frame `kept`: an error, or when
@@ -319,9 +321,7 @@ struct Decoder::Impl {
       } else {
         why = s.message();
       }
-      if (!why.empty())
-        return Damaged("frame " + std::to_string(g) + " of " + std::to_string(count) + " is damaged (" + why + ")",
-                       g, count);
+      if (!why.empty()) return Damaged(FrameDamage(g, count, why), g, count);
     }
     return Status::Ok();
   }
@@ -437,13 +437,15 @@ struct Decoder::Impl {
   // by that count. A few are taken as they are.
   Status ShowUnusedVertices() {
     constexpr uint64_t kTakenAsClaimed = 1 << 16;
-    const uint64_t unused = header.num_vertices - std::min<uint64_t>(header.num_vertices, connectivity.order.records.size());
+    const uint64_t used = connectivity.order.records.size();
+    const uint64_t unused = header.num_vertices - std::min<uint64_t>(header.num_vertices, used);
     if (unused <= kTakenAsClaimed || frames.empty()) return Status::Ok();
-    in_section = header.required_features & (format::kFeatureLosslessPositions | format::kFeatureAutoPositions);
+    const bool points_in_section =
+        header.required_features & (format::kFeatureLosslessPositions | format::kFeatureAutoPositions);
     Result<FrameChunk> f = LoadFrame(0);
     if (!f.ok()) return Status(f.status().code(), "frame 0: " + f.status().message());
     const FrameChunk& c = f.value();
-    if (!in_section) {
+    if (!points_in_section) {
       if (c.streams.size() != size_t(StreamsPerFrame(coding)) || !StreamsCanHold(c, header.num_vertices))
         return Status(StatusCode::kCorruptData, "more vertices than the frames can hold");
       const uint8_t* data[kStreamsPerRangeCodedFrame];

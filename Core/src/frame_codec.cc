@@ -10,6 +10,8 @@
 namespace dynapack {
 namespace {
 constexpr int kAxisContexts = kComponentContexts;
+// The contexts of vertices without the full neighbourhood: the second half.
+constexpr uint16_t kPartialNeighbourhood = 3 * kAxisContexts;
 }  // namespace
 
 FrameCodec::FrameCodec(const std::vector<VertexRecord>* records, Predictor predictor)
@@ -19,7 +21,7 @@ FrameCodec::FrameCodec(const std::vector<VertexRecord>* records, Predictor predi
   for (uint32_t i = 0; i < n; ++i) {
     const VertexRecord& r = (*records)[i];
     LoopVertex& v = loop_[i];
-    v.context_group = r.level == Neighbourhood::kTriangle ? 0 : 3 * kAxisContexts;
+    v.context_group = r.level == Neighbourhood::kTriangle ? 0 : kPartialNeighbourhood;
     v.parallelogram = r.level == Neighbourhood::kTriangle || r.level == Neighbourhood::kOne;
     switch (r.level) {
       case Neighbourhood::kTriangle: v.a = r.a, v.b = r.b, v.o = r.o; break;
@@ -135,7 +137,7 @@ bool FrameCodec::DecodeKeyframeTail(Coder* coder, uint64_t unused) {
   for (uint64_t i = 0; i < unused; ++i) {
     if (i % 4096 == 0 && (Overran(coder[0]) || Overran(coder[1]) || Overran(coder[2]))) return false;
     for (uint32_t k = 0; k < 3; ++k) {
-      const uint32_t context = 3 * kAxisContexts + k * kAxisContexts + within;
+      const uint32_t context = kPartialNeighbourhood + k * kAxisContexts + within;
       DecodeResidual(coder[k], low_models_[context], high_models_[context], &class_and_sign, &corrupt);
     }
   }

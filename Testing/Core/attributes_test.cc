@@ -10,6 +10,7 @@
 
 #include "cell_structure.h"
 #include "chunk_file.h"
+#include "codec_helpers.h"
 #include "crc32.h"
 #include "format.h"
 #include "value_mapping.h"
@@ -607,20 +608,9 @@ TEST(Attributes, DamageBehindValidCrcsIsAnErrorNotACrash) {
     const std::vector<uint8_t> full((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     ASSERT_FALSE(full.empty()) << name;
     ASSERT_TRUE(DecodeEverything(full).ok()) << name;
-    std::mt19937 rng(23);
-    int errors = 0, tries = 0;
-    for (size_t chunk = 16; chunk + 12 <= full.size();) {
-      uint32_t length = 0;
-      std::memcpy(&length, &full[chunk + 4], 4);
-      for (int t = 0; t < 40 && length; ++t, ++tries) {
-        std::vector<uint8_t> bad = full;
-        bad[chunk + 8 + rng() % length] ^= uint8_t(1 + rng() % 255);
-        const uint32_t crc = Crc32(&bad[chunk], 8 + length);
-        std::memcpy(&bad[chunk + 8 + length], &crc, 4);
-        errors += !DecodeEverything(bad).ok();
-      }
-      chunk += 12 + length;
-    }
+    int tries = 0;
+    const int errors = testing::CountDamageBehindCrcs(
+        full, 40, 23, [](const std::vector<uint8_t>& bad) { return DecodeEverything(bad).ok(); }, &tries);
     EXPECT_GT(errors, tries / 4) << name;
   }
 }

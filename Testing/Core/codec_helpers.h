@@ -6,7 +6,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
+#include <random>
 #include <vector>
+
+#include "crc32.h"
 
 namespace dynapack::testing {
 
@@ -30,6 +34,31 @@ inline double MaxError(const std::vector<double>& a, const std::vector<double>& 
   double worst = 0;
   for (size_t i = 0; i < a.size(); ++i) worst = std::max(worst, std::fabs(a[i] - b[i]));
   return worst;
+}
+
+// Damage that a CRC cannot see: `per_chunk` copies of `file` per chunk, each
+// with one byte of that chunk's payload changed and its CRC recomputed,
+// given to `decodes` (true when the copy decoded). Returns how many did
+// not decode; `tries` gets how many were made.
+template <typename Decodes>
+int CountDamageBehindCrcs(const std::vector<uint8_t>& file, int per_chunk, uint32_t seed, Decodes decodes,
+                          int* tries) {
+  std::mt19937 rng(seed);
+  int errors = 0;
+  *tries = 0;
+  for (size_t chunk = 16; chunk + 12 <= file.size();) {
+    uint32_t length = 0;
+    std::memcpy(&length, &file[chunk + 4], 4);
+    for (int t = 0; t < per_chunk && length; ++t, ++*tries) {
+      std::vector<uint8_t> bad = file;
+      bad[chunk + 8 + rng() % length] ^= uint8_t(1 + rng() % 255);
+      const uint32_t crc = Crc32(&bad[chunk], 8 + length);
+      std::memcpy(&bad[chunk + 8 + length], &crc, 4);
+      errors += !decodes(bad);
+    }
+    chunk += 12 + size_t(length);
+  }
+  return errors;
 }
 
 }  // namespace dynapack::testing

@@ -168,8 +168,9 @@ TEST(Codec, ExactRepeatsAreStoredAsCopiesAndDecodeInAnyOrder) {
       const uint64_t jump = in_order_cost(f, f);
       EXPECT_EQ(in_order_cost(start, f), jump) << "frame " << f << " from " << start;
       EXPECT_LE(MaxError(out, frames[f]), d.value()->info().max_error * (1 + 1e-9)) << "frame " << f;
-      if (start > 0 && start < f)
+      if (start > 0 && start < f) {
         EXPECT_GT(in_order_cost(start - 1, f), jump) << "frame " << f << " from " << start - 1;
+      }
     }
     std::vector<uint32_t> order(frames.size());
     for (uint32_t f = 0; f < order.size(); ++f) order[f] = f;

@@ -94,21 +94,14 @@ TEST(Container, DamageBehindValidCrcsIsAnErrorNotACrash) {
   options.reference_window = 8;
   options.keyframe_interval = 7;
   const std::vector<uint8_t> full = testing::EncodeFrames(m.mesh, frames, options);
-  std::mt19937 rng(11);
-  int errors = 0, tries = 0;
-  for (size_t chunk = 16; chunk + 12 <= full.size();) {
-    uint32_t length = 0;
-    std::memcpy(&length, &full[chunk + 4], 4);
-    for (int t = 0; t < 24 && length; ++t, ++tries) {
-      std::vector<uint8_t> bad = full;
-      bad[chunk + 8 + rng() % length] ^= uint8_t(1 + rng() % 255);
-      const uint32_t crc = Crc32(&bad[chunk], 8 + length);
-      std::memcpy(&bad[chunk + 8 + length], &crc, 4);
-      uint32_t decoded;
-      errors += !DecodeAll(bad, &decoded).ok();
-    }
-    chunk += 12 + length;
-  }
+  int tries = 0;
+  const int errors = testing::CountDamageBehindCrcs(
+      full, 24, 11,
+      [](const std::vector<uint8_t>& bad) {
+        uint32_t decoded;
+        return DecodeAll(bad, &decoded).ok();
+      },
+      &tries);
   // Most damage is noticed; the rest decodes to some frames, which is fine.
   EXPECT_GT(errors, tries / 4);
 }

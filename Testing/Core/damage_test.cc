@@ -243,8 +243,9 @@ TEST(Damage, VerticesNoFaceUsesAreShownByTheFirstFrameBeforeAnythingIsSized) {
     const std::vector<uint8_t> claiming = ClaimingVertices(file, lossless);
     Result<std::unique_ptr<Decoder>> refused = Decoder::OpenBuffer(claiming);
     EXPECT_FALSE(refused.ok());
-    if (DYNAPACK_MEMORY_LIMITS_WORK)
+    if (DYNAPACK_MEMORY_LIMITS_WORK) {
       EXPECT_EQ(OpenWithMemoryBudget(claiming, 64u << 20), 0) << (lossless ? "lossless" : "quantized");
+    }
   }
 }
 
