@@ -124,7 +124,21 @@ struct EncoderOptions {
   // Positions bit-exact (float32 or float64 as pushed, NaN and infinities
   // too): the quantization options are then unused.
   bool lossless = false;
+  // Pieces (format 2.2): the mesh is split into this many spatially
+  // coherent pieces (recursive bisection of the cells' adjacency graph,
+  // whole components where possible). Each is coded on its own in every
+  // frame, positions and attributes, so a reader can decode one piece of one
+  // frame alone, and pieces code and decode on threads. Predictions never
+  // cross a piece border; a point two pieces use is coded in both (the
+  // decoder reports how many: FileInfo::shared_points). 1: one mesh.
+  // 1..kMaxPieces, and at most one piece per cell.
+  uint32_t pieces = 1;
+  // Threads coding pieces at once; 0: the machine's cores.
+  uint32_t threads = 0;
 };
+
+// The most pieces a file may have.
+constexpr uint32_t kMaxPieces = 4096;
 
 // The connectivity, given once. Triangles index vertices 0..num_vertices-1.
 // Anything an indexed triangle list can hold is accepted: several components,
@@ -388,6 +402,8 @@ struct FileInfo : CodingParameters {
   std::string damage;
   bool lossless = false;  // positions bit-exact (max_error 0)
   uint64_t num_cells = 0;
+  uint32_t num_pieces = 1;     // format 2.2 files may have more
+  uint64_t shared_points = 0;  // points coded in more than one piece (each counted once)
   // bits per coordinate = 8 x file bytes / (3 x vertices x frames)
   double BitsPerCoordinate() const;
 };
@@ -400,6 +416,8 @@ struct AttributeInfo {
 };
 
 struct DecoderOptions {
+  // Threads decoding a file's pieces at once; 0: the machine's cores.
+  uint32_t threads = 0;
   // A finished file (it has its trailer) that is damaged fails to open,
   // naming the first damaged frame. With salvage it opens with the frames
   // before that one, every frame's CRC checked, and FileInfo::damage says
@@ -460,8 +478,82 @@ class Decoder {
   // seek bound).
   uint64_t frames_decoded() const;
 
+  // Pieces (format 2.2; a file without them has one, the whole mesh).
+  // Piece k's points and cells as numbers of the whole file's, ascending.
+  // Cells are numbered verts, lines, polys, strips, as Cells are.
+  const std::vector<uint32_t>& PiecePoints(uint32_t piece) const;
+  const std::vector<uint64_t>& PieceCells(uint32_t piece) const;
+  // A decoder of piece k alone: its points are PiecePoints(k) in that order,
+  // its cells PieceCells(k) in that order, its frames and attributes those
+  // of the file. Loose arrays and per-frame extras are piece 0's only. It
+  // shares this decoder's file (reads are serialized) and must not outlive
+  // it. For a file without pieces, k = 0 gives a second decoder of it.
+  Result<std::unique_ptr<Decoder>> OpenPiece(uint32_t piece) const;
+
  private:
   Decoder();
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// ---------------------------------------------------------------------------
+// Pieces coded apart and written as one file, e.g. one per MPI rank: each
+// rank codes its pieces with a PieceEncoder and sends the bytes, frame by
+// frame, to the one PiecedFileWriter. (Encoder does both itself when
+// EncoderOptions::pieces > 1.)
+
+// Codes one piece. Every piece of a file must be opened with the same
+// options, with `bounds` set to the same box (the animation's, or its first
+// frame's) unless lossless: the pieces then share one quantization, and a
+// point two pieces hold decodes the same in both. options.pieces must be 1.
+class PieceEncoder {
+ public:
+  static Result<std::unique_ptr<PieceEncoder>> Open(const PolyMesh& mesh,
+                                                    const std::vector<AttributeSpec>& attributes,
+                                                    const EncoderOptions& options);
+  ~PieceEncoder();
+  Status PushFrame(const float* xyz, double time, const FrameAttributes& attributes);
+  Status PushFrame(const double* xyz, double time, const FrameAttributes& attributes);
+  // What the last PushFrame coded, for PiecedFileWriter::AddFrame: after
+  // frame 0, the piece's header chunks and that frame; after the others,
+  // the frame.
+  std::vector<uint8_t> TakeBytes();
+  const std::vector<AttributeSpec>& attributes() const;
+
+ private:
+  PieceEncoder();
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// Where a piece's points and cells sit in the whole file (ascending numbers
+// of the file's points, and of its cells numbered verts, lines, polys,
+// strips); the piece's own are in this order.
+struct PieceLayout {
+  std::vector<uint32_t> points;
+  std::vector<uint64_t> cells;
+};
+
+// Writes one file from pieces coded apart. Every point must be in some
+// piece and every cell in exactly one; cell_counts are the file's verts,
+// lines, polys and strips.
+class PiecedFileWriter {
+ public:
+  static Result<std::unique_ptr<PiecedFileWriter>> Open(Sink* sink, uint32_t num_points,
+                                                        const std::array<uint64_t, 4>& cell_counts,
+                                                        std::vector<PieceLayout> pieces);
+  ~PiecedFileWriter();
+  // An application chunk, before the first frame (as Encoder::AddChunk).
+  Status AddChunk(uint32_t tag, const std::vector<uint8_t>& payload);
+  // One frame: each piece's PieceEncoder::TakeBytes, in piece order.
+  Status AddFrame(double time, const std::vector<std::vector<uint8_t>>& piece_bytes);
+  // Writes the index and trailer, then commits the sink.
+  Status Finish();
+  uint32_t frames_written() const;
+  uint64_t bytes_written() const;
+
+ private:
+  PiecedFileWriter();
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
