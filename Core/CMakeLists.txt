@@ -18,6 +18,11 @@ add_library(dynapack_core
   src/cell_structure.cc
   src/cell_order.cc
   src/array_chunks.cc
+  src/partition.cc
+  src/pieces.cc
+  src/pieced_writer.cc
+  src/pieced_decoder.cc
+  src/thread_pool.cc
   src/encoder.cc
   src/decoder.cc
 )
@@ -34,6 +39,9 @@ target_include_directories(dynapack_core
          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE src)
 target_compile_features(dynapack_core PUBLIC cxx_std_17)
+# Pieces code and decode on std::thread.
+find_package(Threads REQUIRED)
+target_link_libraries(dynapack_core PUBLIC Threads::Threads)
 set_target_properties(dynapack_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # Replica's floating-point maths must round identically in encoder and
 # decoder on every build: no contraction into FMA, no fast-math.

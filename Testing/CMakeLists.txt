@@ -3,6 +3,8 @@ include(GoogleTest)
 
 add_executable(dynapack_core_tests
   Core/test_meshes.cc
+  Core/field_case.cc
+  Core/pieces_test.cc
   Core/corner_table_test.cc
   Core/edgebreaker_test.cc
   Core/predictor_test.cc

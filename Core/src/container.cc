@@ -66,6 +66,14 @@ std::unique_ptr<ByteSource> MakeBufferSource(std::vector<uint8_t> bytes) {
   return std::unique_ptr<ByteSource>(new BufferSource(std::move(bytes)));
 }
 
+bool IsCodecChunkTag(uint32_t tag) {
+  for (uint32_t own : {format::kTagHeader, format::kTagConnectivity, format::kTagFrame, format::kTagIndex,
+                       format::kTagTrailer, format::kTagAttributes, format::kTagCells, format::kTagLegacyCells,
+                       format::kTagPieces, format::kTagPieceHeader, format::kTagPieceIndex})
+    if (tag == own) return true;
+  return false;
+}
+
 std::string TagName(uint32_t tag) {
   std::string s;
   for (int i = 0; i < 4; ++i) {
@@ -212,27 +220,47 @@ namespace {
 constexpr uint8_t kTimesExplicit = 0, kTimesEven = 1;
 
 // True when every time is t0 + i * dt, bit for bit.
-bool EvenlySpaced(const std::vector<IndexEntry>& e) {
-  if (e.size() < 2) return false;
-  const double t0 = e[0].time, dt = e[1].time - e[0].time;
-  for (size_t i = 0; i < e.size(); ++i)
-    if (t0 + double(i) * dt != e[i].time) return false;
+bool EvenlySpaced(const std::vector<double>& t) {
+  if (t.size() < 2) return false;
+  const double t0 = t[0], dt = t[1] - t[0];
+  for (size_t i = 0; i < t.size(); ++i)
+    if (t0 + double(i) * dt != t[i]) return false;
   return true;
 }
 }  // namespace
+
+void WriteTimes(const std::vector<double>& times, ByteWriter* w) {
+  if (EvenlySpaced(times)) {
+    w->U8(kTimesEven);
+    w->F64(times[0]);
+    w->F64(times[1] - times[0]);
+  } else {
+    w->U8(kTimesExplicit);
+    for (double t : times) w->F64(t);
+  }
+}
+
+bool ReadTimes(ByteReader* r, std::vector<double>* times) {
+  uint8_t mode = 0;
+  if (!r->U8(&mode) || mode > kTimesEven) return false;
+  if (mode == kTimesEven) {
+    double t0 = 0, dt = 0;
+    r->F64(&t0);
+    r->F64(&dt);
+    for (size_t i = 0; i < times->size(); ++i) (*times)[i] = t0 + double(i) * dt;
+  } else {
+    for (double& t : *times) r->F64(&t);
+  }
+  return !r->failed();
+}
 
 std::vector<uint8_t> SerializeIndex(const std::vector<IndexEntry>& entries, uint64_t end) {
   std::vector<uint8_t> out;
   ByteWriter w(&out);
   w.U32(uint32_t(entries.size()));
-  if (EvenlySpaced(entries)) {
-    w.U8(kTimesEven);
-    w.F64(entries[0].time);
-    w.F64(entries[1].time - entries[0].time);
-  } else {
-    w.U8(kTimesExplicit);
-    for (const IndexEntry& e : entries) w.F64(e.time);
-  }
+  std::vector<double> times;
+  for (const IndexEntry& e : entries) times.push_back(e.time);
+  WriteTimes(times, &w);
   for (size_t i = 0; i < entries.size(); ++i)
     w.VarU64((i + 1 < entries.size() ? entries[i + 1].offset : end) - entries[i].offset);
   uint32_t copies = 0;
@@ -250,20 +278,13 @@ Result<std::vector<IndexEntry>> ParseIndex(const std::vector<uint8_t>& payload,
                                            uint64_t first_frame_offset) {
   ByteReader r(payload.data(), payload.size());
   uint32_t count = 0;
-  uint8_t mode = 0;
   r.U32(&count);
-  r.U8(&mode);
   // Each frame takes at least one byte of length here: bound before sizing.
-  if (r.failed() || count > r.remaining() || mode > kTimesEven) return Corrupt("index malformed");
+  if (r.failed() || count > r.remaining()) return Corrupt("index malformed");
   std::vector<IndexEntry> entries(count, IndexEntry{0, 0, format::kNotACopy});
-  if (mode == kTimesEven) {
-    double t0 = 0, dt = 0;
-    r.F64(&t0);
-    r.F64(&dt);
-    for (uint32_t i = 0; i < count; ++i) entries[i].time = t0 + double(i) * dt;
-  } else {
-    for (IndexEntry& e : entries) r.F64(&e.time);
-  }
+  std::vector<double> times(count);
+  if (!ReadTimes(&r, &times)) return Corrupt("index malformed");
+  for (uint32_t i = 0; i < count; ++i) entries[i].time = times[i];
   uint64_t offset = first_frame_offset;
   for (IndexEntry& e : entries) {
     uint64_t length = 0;
@@ -285,11 +306,11 @@ Result<std::vector<IndexEntry>> ParseIndex(const std::vector<uint8_t>& payload,
   return entries;
 }
 
-std::vector<uint8_t> Preamble() {
+std::vector<uint8_t> Preamble(uint16_t minor) {
   std::vector<uint8_t> out(format::kMagic, format::kMagic + 8);
   ByteWriter w(&out);
   w.U16(format::kVersionMajor);
-  w.U16(format::kVersionMinor);
+  w.U16(minor);
   w.U32(0);  // reserved
   return out;
 }
@@ -315,6 +336,14 @@ void AppendChunk(uint32_t tag, const std::vector<uint8_t>& payload, std::vector<
   w.U32(uint32_t(payload.size()));
   w.Bytes(payload.data(), payload.size());
   w.U32(Crc32(out->data() + start, out->size() - start));
+}
+
+std::vector<uint8_t> FileTail(uint32_t tag, const std::vector<uint8_t>& index_payload, uint64_t index_offset) {
+  std::vector<uint8_t> tail;
+  AppendChunk(tag, index_payload, &tail);
+  const std::vector<uint8_t> trailer = TrailerChunk(index_offset);
+  tail.insert(tail.end(), trailer.begin(), trailer.end());
+  return tail;
 }
 
 std::vector<uint8_t> TrailerChunk(uint64_t index_offset) {

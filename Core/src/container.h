@@ -5,6 +5,9 @@
 
 #include <dynapack/dynapack.h>
 
+#include "bytes.h"
+#include "format.h"
+
 #include <array>
 #include <cstdio>
 #include <memory>
@@ -77,17 +80,25 @@ struct IndexEntry {
 // The INDX payload, compact: times (two numbers when they are evenly
 // spaced), chunk lengths as varints (frames are contiguous from the first),
 // and the copies only. `end` is the offset just past the last frame.
+// Frame times as INDX (and PIDX) hold them: a mode byte, then t0 and dt
+// when they are evenly spaced, else every time. ReadTimes fills `times`,
+// sized by the caller.
+void WriteTimes(const std::vector<double>& times, ByteWriter* w);
+bool ReadTimes(ByteReader* r, std::vector<double>* times);
 std::vector<uint8_t> SerializeIndex(const std::vector<IndexEntry>& entries, uint64_t end);
 Result<std::vector<IndexEntry>> ParseIndex(const std::vector<uint8_t>& payload,
                                            uint64_t first_frame_offset);
 
-std::vector<uint8_t> Preamble();
+std::vector<uint8_t> Preamble(uint16_t minor = format::kVersionMinorWithoutPieces);
 // Checks magic and major version (one this reader knows); gives both.
 Status CheckPreamble(ByteSource& source, uint16_t* major, uint16_t* minor);
 
 // Appends tag, length, payload and CRC to `out`.
 void AppendChunk(uint32_t tag, const std::vector<uint8_t>& payload, std::vector<uint8_t>* out);
 std::vector<uint8_t> TrailerChunk(uint64_t index_offset);
+// A finished file's last bytes: its index chunk (`tag`, INDX or PIDX) at
+// `index_offset`, then the trailer pointing at it.
+std::vector<uint8_t> FileTail(uint32_t tag, const std::vector<uint8_t>& index_payload, uint64_t index_offset);
 
 struct ChunkRef {
   uint32_t tag = 0;
@@ -109,6 +120,8 @@ struct Trailer {
 Trailer ReadTrailer(ByteSource& source);
 
 std::string TagName(uint32_t tag);
+// The tags the codec writes or reads itself (applications choose others).
+bool IsCodecChunkTag(uint32_t tag);
 
 }  // namespace dynapack
 

@@ -12,6 +12,7 @@
 #include "cell_structure.h"
 #include "connectivity_codec.h"
 #include "container.h"
+#include "pieced_decoder.h"
 #include "format.h"
 #include "frame_codec.h"
 #include "frame_ring.h"
@@ -30,7 +31,14 @@ struct DecodedAttributeState : AttributeStream {
 };
 
 struct Decoder::Impl {
-  std::unique_ptr<ByteSource> source;
+  // The file, shared with the decoders of its pieces (OpenPiece).
+  std::shared_ptr<ByteSource> file;
+  std::unique_ptr<ByteSource> source;  // reads `file`
+  std::unique_ptr<PiecedDecoder> pieced;  // a file of pieces (2.2)
+  std::vector<uint8_t> piece_table;
+  std::vector<std::vector<uint8_t>> piece_headers;
+  mutable std::vector<uint32_t> all_points;  // PiecePoints(0) of a file without pieces
+  mutable std::vector<uint64_t> all_cells;
   DecoderOptions options;
   FileHeader header;
   FileInfo info;
@@ -99,18 +107,23 @@ struct Decoder::Impl {
       } else if (chunk.tag == format::kTagCells) {
         cells_bytes = std::move(bytes);
         have_cells = true;
+      } else if (chunk.tag == format::kTagPieces) {
+        piece_table = std::move(bytes);
+      } else if (chunk.tag == format::kTagPieceHeader) {
+        piece_headers.push_back(std::move(bytes));
       } else {
         extra_chunks[chunk.tag] = std::move(bytes);  // unknown chunks are skipped, kept
       }
       offset = chunk.end();
     }
+    if (first_frame_offset == 0) first_frame_offset = offset;
+    if (have_header && (header.required_features & format::kFeaturePieces)) return OpenPieced(first_frame_offset);
     if (!have_header || !have_connectivity)
       return Status(StatusCode::kCorruptData, "header or connectivity missing");
     if (info.version_major == format::kVersionMajorRangeCodedFrames) {
       if (header.required_features) return Status(StatusCode::kCorruptData, "1.0 file with 2.0 features");
       coding = FrameCoding::kRangeCoded;
     }
-    if (first_frame_offset == 0) first_frame_offset = offset;
     if (!(s = FindFrames(first_frame_offset)).ok()) return s;
     if (!(s = CheckClaims()).ok()) return s;
     Result<Connectivity> conn = DecodeConnectivity(
@@ -141,6 +154,20 @@ struct Decoder::Impl {
     info.lossless = lossless;
     if (lossless) info.step = info.max_error = 0, info.bits = 0;
     info.num_cells = cells.num_cells();
+    return Status::Ok();
+  }
+
+  Status OpenPieced(uint64_t first_frame_offset) {
+    if (piece_table.empty()) return Status(StatusCode::kCorruptData, "piece table missing");
+    Result<std::unique_ptr<PiecedDecoder>> p =
+        PiecedDecoder::Open(file, header, piece_table, std::move(piece_headers), first_frame_offset, options,
+                            [](std::unique_ptr<ByteSource> source, const DecoderOptions& o) {
+                              return Decoder::OpenSource(std::move(source), o);
+                            });
+    if (!p.ok()) return p.status();
+    pieced = p.take();
+    piece_table = {};
+    info = pieced->info();
     return Status::Ok();
   }
 
@@ -724,33 +751,88 @@ Status Guarded(F&& f) {
   }
 }
 
-Result<std::unique_ptr<Decoder>> Decoder::OpenFile(const std::string& path, const DecoderOptions& options) {
-  Result<std::unique_ptr<ByteSource>> source = OpenFileSource(path);
-  if (!source.ok()) return source.status();
-  std::unique_ptr<Decoder> d(new Decoder());
-  d->impl_->source = source.take();
-  d->impl_->options = options;
-  Status s = Guarded([&] { return d->impl_->Open(); });
-  if (!s.ok()) return Status(s.code(), "'" + path + "': " + s.message());
-  return d;
+namespace {
+// A decoder's file, which the decoders of its pieces read too.
+std::shared_ptr<ByteSource> Shared(std::unique_ptr<ByteSource> source) {
+  return std::make_shared<SharedSource>(std::move(source));
+}
+}  // namespace
+
+Result<std::unique_ptr<Decoder>> Decoder::OpenSource(std::unique_ptr<ByteSource> source,
+                                                     const DecoderOptions& options) {
+  return OpenShared(Shared(std::move(source)), options);
 }
 
-Result<std::unique_ptr<Decoder>> Decoder::OpenBuffer(std::vector<uint8_t> bytes, const DecoderOptions& options) {
+Result<std::unique_ptr<Decoder>> Decoder::OpenShared(std::shared_ptr<ByteSource> file, const DecoderOptions& options) {
   std::unique_ptr<Decoder> d(new Decoder());
-  d->impl_->source = MakeBufferSource(std::move(bytes));
+  d->impl_->file = file;
+  d->impl_->source = ViewOf(file);
   d->impl_->options = options;
   Status s = Guarded([&] { return d->impl_->Open(); });
   if (!s.ok()) return s;
   return d;
 }
 
-const FileInfo& Decoder::info() const { return impl_->info; }
-uint32_t Decoder::DecodeStart(uint32_t frame) const { return impl_->DecodeStart(frame); }
-Status Decoder::Verify() {
-  return Guarded([&] { return impl_->Verify(); });
+Result<std::unique_ptr<Decoder>> Decoder::OpenFile(const std::string& path, const DecoderOptions& options) {
+  Result<std::unique_ptr<ByteSource>> source = OpenFileSource(path);
+  if (!source.ok()) return source.status();
+  Result<std::unique_ptr<Decoder>> d = OpenShared(Shared(source.take()), options);
+  if (!d.ok()) return Status(d.status().code(), "'" + path + "': " + d.status().message());
+  return d;
 }
-const std::vector<uint32_t>& Decoder::triangles() const { return impl_->connectivity.triangles; }
-const std::vector<double>& Decoder::times() const { return impl_->times; }
+
+Result<std::unique_ptr<Decoder>> Decoder::OpenBuffer(std::vector<uint8_t> bytes, const DecoderOptions& options) {
+  return OpenShared(Shared(MakeBufferSource(std::move(bytes))), options);
+}
+
+const std::vector<uint32_t>& Decoder::PiecePoints(uint32_t piece) const {
+  static const std::vector<uint32_t> none;
+  if (impl_->pieced) {
+    const auto& pieces = impl_->pieced->table().pieces;
+    return piece < pieces.size() ? pieces[piece].points : none;
+  }
+  if (piece != 0) return none;
+  if (impl_->all_points.size() != impl_->info.num_vertices) {
+    impl_->all_points.resize(impl_->info.num_vertices);
+    for (uint32_t v = 0; v < impl_->info.num_vertices; ++v) impl_->all_points[v] = v;
+  }
+  return impl_->all_points;
+}
+
+const std::vector<uint64_t>& Decoder::PieceCells(uint32_t piece) const {
+  static const std::vector<uint64_t> none;
+  if (impl_->pieced) {
+    const auto& pieces = impl_->pieced->table().pieces;
+    return piece < pieces.size() ? pieces[piece].cells : none;
+  }
+  if (piece != 0) return none;
+  if (impl_->all_cells.size() != impl_->cells.num_cells()) {
+    impl_->all_cells.resize(impl_->cells.num_cells());
+    for (uint64_t c = 0; c < impl_->all_cells.size(); ++c) impl_->all_cells[c] = c;
+  }
+  return impl_->all_cells;
+}
+
+Result<std::unique_ptr<Decoder>> Decoder::OpenPiece(uint32_t piece) const {
+  if (impl_->pieced) return impl_->pieced->OpenPiece(piece);
+  if (piece != 0) return Status(StatusCode::kOutOfRange, "piece " + std::to_string(piece) + " of 1");
+  if (!impl_->file) return Status(StatusCode::kUnsupported, "this decoder's file cannot be shared");
+  return OpenShared(impl_->file, impl_->options);
+}
+
+const FileInfo& Decoder::info() const { return impl_->info; }
+uint32_t Decoder::DecodeStart(uint32_t frame) const {
+  return impl_->pieced ? impl_->pieced->DecodeStart(frame) : impl_->DecodeStart(frame);
+}
+Status Decoder::Verify() {
+  return Guarded([&] { return impl_->pieced ? impl_->pieced->Verify() : impl_->Verify(); });
+}
+const std::vector<uint32_t>& Decoder::triangles() const {
+  return impl_->pieced ? impl_->pieced->triangles() : impl_->connectivity.triangles;
+}
+const std::vector<double>& Decoder::times() const {
+  return impl_->pieced ? impl_->pieced->times() : impl_->times;
+}
 
 const std::vector<uint8_t>* Decoder::Chunk(uint32_t tag) const {
   auto it = impl_->extra_chunks.find(tag);
@@ -758,13 +840,14 @@ const std::vector<uint8_t>* Decoder::Chunk(uint32_t tag) const {
 }
 
 Status Decoder::DecodeFrame(uint32_t frame, float* xyz) {
-  return Guarded([&] { return impl_->Decode(frame, xyz); });
+  return Guarded([&] { return impl_->pieced ? impl_->pieced->DecodeFrame(frame, xyz) : impl_->Decode(frame, xyz); });
 }
 Status Decoder::DecodeFrame(uint32_t frame, double* xyz) {
-  return Guarded([&] { return impl_->Decode(frame, xyz); });
+  return Guarded([&] { return impl_->pieced ? impl_->pieced->DecodeFrame(frame, xyz) : impl_->Decode(frame, xyz); });
 }
 
 Status Decoder::DecodeFrameQuantized(uint32_t frame, int32_t* xyz) {
+  if (impl_->pieced) return Guarded([&] { return impl_->pieced->DecodeFrameQuantized(frame, xyz); });
   Status s = Guarded([&] { return impl_->Seek(frame); });
   if (!s.ok()) return s;
   const std::vector<uint32_t>& order = impl_->connectivity.order.input_vertex;
@@ -776,6 +859,7 @@ Status Decoder::DecodeFrameQuantized(uint32_t frame, int32_t* xyz) {
 }
 
 Result<std::vector<uint8_t>> Decoder::FrameExtra(uint32_t frame) {
+  if (impl_->pieced) return impl_->pieced->FrameExtra(frame);
   if (frame >= impl_->frames.size())
     return Status(StatusCode::kOutOfRange, "frame " + std::to_string(frame) + " of " +
                                                std::to_string(impl_->frames.size()));
@@ -784,12 +868,17 @@ Result<std::vector<uint8_t>> Decoder::FrameExtra(uint32_t frame) {
   return std::vector<uint8_t>(f.value().extra.data, f.value().extra.data + f.value().extra.size);
 }
 
-uint64_t Decoder::frames_decoded() const { return impl_->frames_decoded; }
+uint64_t Decoder::frames_decoded() const {
+  return impl_->pieced ? impl_->pieced->frames_decoded() : impl_->frames_decoded;
+}
 
-const Cells& Decoder::cells() const { return impl_->cells; }
-const std::vector<AttributeInfo>& Decoder::attributes() const { return impl_->attribute_infos; }
+const Cells& Decoder::cells() const { return impl_->pieced ? impl_->pieced->cells() : impl_->cells; }
+const std::vector<AttributeInfo>& Decoder::attributes() const {
+  return impl_->pieced ? impl_->pieced->attributes() : impl_->attribute_infos;
+}
 
 void Decoder::SetAttributeEnabled(size_t attribute, bool enabled) {
+  if (impl_->pieced) return impl_->pieced->SetAttributeEnabled(attribute, enabled);
   Impl& d = *impl_;
   if (attribute >= d.attribute_infos.size()) return;
   DecodedAttributeState& a = d.coded[d.FirstAttribute() + attribute];
@@ -800,13 +889,16 @@ void Decoder::SetAttributeEnabled(size_t attribute, bool enabled) {
 }
 
 Status Decoder::DecodeAttribute(uint32_t frame, size_t attribute, void* values) {
-  return Guarded([&] { return impl_->DecodeAttribute(frame, attribute, values); });
+  return Guarded([&] {
+    return impl_->pieced ? impl_->pieced->DecodeAttribute(frame, attribute, values)
+                         : impl_->DecodeAttribute(frame, attribute, values);
+  });
 }
 
 Result<std::vector<LooseArray>> Decoder::DecodeLooseArrays(uint32_t frame) {
   Result<std::vector<LooseArray>> out = Status(StatusCode::kCorruptData, "file claims more data than memory can hold");
   Status s = Guarded([&] {
-    out = impl_->DecodeLooseArrays(frame);
+    out = impl_->pieced ? impl_->pieced->DecodeLooseArrays(frame) : impl_->DecodeLooseArrays(frame);
     return out.status();
   });
   if (!s.ok()) return s;
@@ -814,6 +906,7 @@ Result<std::vector<LooseArray>> Decoder::DecodeLooseArrays(uint32_t frame) {
 }
 
 Result<std::vector<uint64_t>> Decoder::MeasureAttributeBytes() {
+  if (impl_->pieced) return impl_->pieced->MeasureAttributeBytes();
   Impl& d = *impl_;
   std::vector<uint64_t> bytes(d.attribute_infos.size() + 1, 0);
   auto damaged = [](uint32_t f, const Status& s) {

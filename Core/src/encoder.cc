@@ -17,7 +17,9 @@
 #include "format.h"
 #include "frame_codec.h"
 #include "frame_ring.h"
+#include "partition.h"
 #include "quantizer.h"
+#include "thread_pool.h"
 #include "value_mapping.h"
 
 namespace dynapack {
@@ -108,11 +110,138 @@ Result<double> StepFor(AttributeSpec* spec) {
   return 2 * t.value * (1 - 1.0 / 1024);
 }
 
+// A frame's attributes against the declared ones and the mesh's counts.
+Status CheckFrameAttributes(uint32_t frame, const std::vector<AttributeSpec>& specs, uint32_t num_vertices,
+                          uint64_t num_cells, const FrameAttributes* attributes) {
+  const std::string at = "frame " + std::to_string(frame) + ": ";
+  const size_t declared = specs.size();
+  const size_t given = attributes ? attributes->values.size() : 0;
+  if (given != declared)
+    return Status(StatusCode::kInvalidArgument, at + std::to_string(given) + " attribute arrays given, " +
+                                                    std::to_string(declared) + " declared");
+  for (size_t i = 0; i < declared; ++i) {
+    const ArrayValues& v = attributes->values[i];
+    const uint64_t expected = specs[i].association == Association::kPoint ? num_vertices : num_cells;
+    if (v.tuples != expected)
+      return Status(StatusCode::kInvalidArgument,
+                    at + "array '" + specs[i].name + "' has " + std::to_string(v.tuples) + " tuples, not " +
+                        std::to_string(expected));
+    if (!v.data && expected) return Status(StatusCode::kInvalidArgument, at + "array '" + specs[i].name + "' has no values");
+  }
+  if (attributes)
+    for (const LooseArray& a : attributes->loose) {
+      const uint64_t values = a.tuples * a.components;
+      const bool fits = a.type == ValueType::kString ? a.strings.size() == values
+                                                     : a.values.size() == values * ValueTypeSize(a.type);
+      if (a.components == 0 || a.components > format::kMaxComponents || !fits || a.type > ValueType::kString)
+        return Status(StatusCode::kInvalidArgument, at + "loose array '" + a.name + "' does not hold tuples x components values");
+    }
+  return Status::Ok();
+}
+
 size_t StreamBytes(const std::vector<std::vector<uint8_t>>& streams) {
   size_t n = 0;
   for (const auto& s : streams) n += s.size();
   return n;
 }
+
+Status CheckOptions(const EncoderOptions& options) {
+  if (options.step <= 0 && (options.bits < 1 || options.bits > format::kMaxBits))
+    return Status(StatusCode::kInvalidArgument,
+                  "bits must be 1.." + std::to_string(format::kMaxBits));
+  if (options.step < 0 || !std::isfinite(options.step))
+    return Status(StatusCode::kInvalidArgument, "step must be finite and positive");
+  if (int(options.predictor) > int(Predictor::kAuto))
+    return Status(StatusCode::kInvalidArgument, "unknown predictor");
+  if (options.reference_window < 1 || options.reference_window > format::kMaxReferenceWindow)
+    return Status(StatusCode::kInvalidArgument,
+                  "reference window must be 1.." + std::to_string(format::kMaxReferenceWindow));
+  if (options.pieces < 1 || options.pieces > kMaxPieces)
+    return Status(StatusCode::kInvalidArgument, "pieces must be 1.." + std::to_string(kMaxPieces));
+  return Status::Ok();
+}
+
+// EncoderOptions::pieces > 1: the mesh split, each piece coded by a
+// PieceEncoder on the pool, the bytes put together by a PiecedFileWriter.
+// The pieces open at the first frame, when the box they share is known.
+struct PiecedEncoding {
+  EncoderOptions options;
+  std::vector<AttributeSpec> specs;   // as given
+  std::vector<PieceLayout> layouts;
+  std::vector<PolyMesh> meshes;       // until the pieces open
+  std::vector<std::unique_ptr<PieceEncoder>> pieces;
+  std::unique_ptr<PiecedFileWriter> writer;
+  std::unique_ptr<ThreadPool> pool;
+  double step = 0;
+  // Per piece: its share of this frame (positions, then each attribute).
+  std::vector<std::vector<std::vector<uint8_t>>> buffers;
+  std::vector<std::vector<uint8_t>> bytes;
+
+  Status OpenPieces(const Bounds& box) {
+    EncoderOptions piece_options = options;
+    piece_options.pieces = 1;
+    if (!options.lossless) piece_options.bounds = box;
+    const size_t n = meshes.size();
+    pieces.resize(n);
+    std::vector<Status> status(n);
+    pool->Run(n, [&](size_t k) {
+      Result<std::unique_ptr<PieceEncoder>> e = PieceEncoder::Open(meshes[k], specs, piece_options);
+      if (e.ok()) pieces[k] = e.take();
+      else status[k] = e.status();
+      meshes[k] = PolyMesh();
+    });
+    for (size_t k = 0; k < n; ++k)
+      if (!status[k].ok()) return Status(status[k].code(), "piece " + std::to_string(k) + ": " + status[k].message());
+    return Status::Ok();
+  }
+
+  template <typename T>
+  Status Push(const T* xyz, uint32_t num_points, double time, const FrameAttributes& attributes) {
+    if (pieces.empty()) {
+      Bounds box = options.bounds ? *options.bounds : FiniteBounds(xyz, num_points);
+      if (!options.lossless) {
+        EncoderOptions whole = options;
+        whole.bounds = box;
+        Result<Quantizer> q = Quantizer::Choose(whole, xyz, num_points);
+        if (!q.ok()) return q.status();
+        step = q.value().step;
+      }
+      Status s = OpenPieces(box);
+      if (!s.ok()) return s;
+    }
+    const size_t n = pieces.size();
+    buffers.resize(n);
+    bytes.resize(n);
+    std::vector<Status> status(n);
+    pool->Run(n, [&](size_t k) {
+      const PieceLayout& layout = layouts[k];
+      std::vector<std::vector<uint8_t>>& buffer = buffers[k];
+      buffer.resize(1 + specs.size());
+      // Gathered in the piece's order: its points, its cells.
+      auto gather = [](const void* from, size_t element, const auto& numbers, std::vector<uint8_t>* to) {
+        to->resize(numbers.size() * element);
+        const uint8_t* source = static_cast<const uint8_t*>(from);
+        for (size_t i = 0; i < numbers.size(); ++i)
+          std::copy_n(source + size_t(numbers[i]) * element, element, to->data() + i * element);
+      };
+      gather(xyz, 3 * sizeof(T), layout.points, &buffer[0]);
+      FrameAttributes share;
+      for (size_t i = 0; i < specs.size(); ++i) {
+        const size_t element = ValueTypeSize(specs[i].type) * specs[i].components;
+        const bool point = specs[i].association == Association::kPoint;
+        if (point) gather(attributes.values[i].data, element, layout.points, &buffer[1 + i]);
+        else gather(attributes.values[i].data, element, layout.cells, &buffer[1 + i]);
+        share.values.push_back({buffer[1 + i].data(), point ? layout.points.size() : layout.cells.size()});
+      }
+      if (k == 0) share.loose = attributes.loose;  // loose arrays go whole, with piece 0
+      status[k] = pieces[k]->PushFrame(reinterpret_cast<const T*>(buffer[0].data()), time, share);
+      if (status[k].ok()) bytes[k] = pieces[k]->TakeBytes();
+    });
+    for (size_t k = 0; k < n; ++k)
+      if (!status[k].ok()) return Status(status[k].code(), "piece " + std::to_string(k) + ": " + status[k].message());
+    return writer->AddFrame(time, bytes);
+  }
+};
 
 }  // namespace
 
@@ -156,6 +285,9 @@ struct Encoder::Impl {
   std::vector<int64_t*> attribute_slots;  // this frame's, per coded attribute
   std::vector<double> converted_positions;
   std::vector<float> converted_floats;
+  std::unique_ptr<PiecedEncoding> pieced;  // options.pieces > 1
+  template <typename T>
+  Status PushPieced(const T* xyz, double time, const std::vector<uint8_t>& extra, const FrameAttributes* attributes);
 
   // Lossless or "auto" positions are attribute 0 of each frame's section.
   bool PositionsInSection() const { return options.lossless || options.predictor == Predictor::kAuto; }
@@ -343,31 +475,8 @@ struct Encoder::Impl {
     return entries;
   }
 
-  Status CheckAttributes(uint32_t frame, const FrameAttributes* attributes) {
-    const std::string at = "frame " + std::to_string(frame) + ": ";
-    const size_t declared = specs.size();
-    const size_t given = attributes ? attributes->values.size() : 0;
-    if (given != declared)
-      return Status(StatusCode::kInvalidArgument, at + std::to_string(given) + " attribute arrays given, " +
-                                                      std::to_string(declared) + " declared");
-    for (size_t i = 0; i < declared; ++i) {
-      const ArrayValues& v = attributes->values[i];
-      const uint64_t expected = specs[i].association == Association::kPoint ? num_vertices : num_cells;
-      if (v.tuples != expected)
-        return Status(StatusCode::kInvalidArgument,
-                      at + "array '" + specs[i].name + "' has " + std::to_string(v.tuples) + " tuples, not " +
-                          std::to_string(expected));
-      if (!v.data && expected) return Status(StatusCode::kInvalidArgument, at + "array '" + specs[i].name + "' has no values");
-    }
-    if (attributes)
-      for (const LooseArray& a : attributes->loose) {
-        const uint64_t values = a.tuples * a.components;
-        const bool fits = a.type == ValueType::kString ? a.strings.size() == values
-                                                       : a.values.size() == values * ValueTypeSize(a.type);
-        if (a.components == 0 || a.components > format::kMaxComponents || !fits || a.type > ValueType::kString)
-          return Status(StatusCode::kInvalidArgument, at + "loose array '" + a.name + "' does not hold tuples x components values");
-      }
-    return Status::Ok();
+  Status CheckAttributes(uint32_t frame, const FrameAttributes* attributes) const {
+    return CheckFrameAttributes(frame, specs, num_vertices, num_cells, attributes);
   }
 
   template <typename T>
@@ -492,16 +601,14 @@ Result<std::unique_ptr<Encoder>> Encoder::Open(Sink* sink, const Mesh& mesh,
   if (!sink) return Status(StatusCode::kInvalidArgument, "no sink");
   if (mesh.num_vertices > format::kMaxVertices || mesh.num_triangles() > format::kMaxTriangles)
     return Status(StatusCode::kInvalidArgument, "mesh too large for this format version");
-  if (options.step <= 0 && (options.bits < 1 || options.bits > format::kMaxBits))
-    return Status(StatusCode::kInvalidArgument,
-                  "bits must be 1.." + std::to_string(format::kMaxBits));
-  if (options.step < 0 || !std::isfinite(options.step))
-    return Status(StatusCode::kInvalidArgument, "step must be finite and positive");
-  if (int(options.predictor) > int(Predictor::kAuto))
-    return Status(StatusCode::kInvalidArgument, "unknown predictor");
-  if (options.reference_window < 1 || options.reference_window > format::kMaxReferenceWindow)
-    return Status(StatusCode::kInvalidArgument,
-                  "reference window must be 1.." + std::to_string(format::kMaxReferenceWindow));
+  Status checked = CheckOptions(options);
+  if (!checked.ok()) return checked;
+  if (options.pieces > 1) {  // pieces go through cells
+    PolyMesh poly;
+    poly.num_points = mesh.num_vertices;
+    poly.cells = CellsOfTriangles(mesh.triangles);
+    return Open(sink, poly, {}, options);
+  }
   std::unique_ptr<Encoder> encoder(new Encoder());
   Impl& d = *encoder->impl_;
   d.sink = sink;
@@ -544,6 +651,10 @@ Result<std::unique_ptr<Encoder>> Encoder::Open(Sink* sink, const PolyMesh& poly,
   }
   if (!cells.ok()) return cells.status();
   std::vector<AttributeSpec> specs = attributes;
+  if (options.pieces > 1) {
+    Status checked = CheckOptions(options);
+    if (!checked.ok()) return checked;
+  }
   std::set<std::pair<int, std::string>> names;
   bool any_cell = false;
   for (AttributeSpec& spec : specs) {
@@ -560,6 +671,7 @@ Result<std::unique_ptr<Encoder>> Encoder::Open(Sink* sink, const PolyMesh& poly,
       return Status(StatusCode::kInvalidArgument, what + "tolerance must be finite and not negative");
     any_cell = any_cell || spec.association == Association::kCell;
   }
+  if (options.pieces > 1) return OpenPieced(sink, poly, attributes, specs, options);
   Mesh mesh;
   mesh.num_vertices = poly.num_points;
   mesh.triangles = cells.value().triangles;
@@ -594,12 +706,49 @@ Result<std::unique_ptr<Encoder>> Encoder::Open(Sink* sink, const PolyMesh& poly,
   return opened;
 }
 
+Result<std::unique_ptr<Encoder>> Encoder::OpenPieced(Sink* sink, const PolyMesh& poly,
+                                                     const std::vector<AttributeSpec>& attributes,
+                                                     std::vector<AttributeSpec> specs, const EncoderOptions& options) {
+  if (!sink) return Status(StatusCode::kInvalidArgument, "no sink");
+  if (poly.num_points > format::kMaxVertices) return Status(StatusCode::kInvalidArgument, "mesh too large for this format version");
+  for (AttributeSpec& spec : specs) {  // as the pieces will code them
+    Result<double> step = StepFor(&spec);
+    if (!step.ok()) return step.status();
+  }
+  std::unique_ptr<Encoder> encoder(new Encoder());
+  Impl& d = *encoder->impl_;
+  d.options = options;
+  d.sink = sink;
+  d.num_vertices = poly.num_points;
+  d.num_cells = poly.cells.num_cells();
+  d.with_attributes = true;
+  d.specs = std::move(specs);
+  d.pieced.reset(new PiecedEncoding());
+  PiecedEncoding& p = *d.pieced;
+  p.options = options;
+  p.specs = attributes;
+  Result<std::vector<PieceLayout>> layouts = Status(StatusCode::kInvalidArgument, "mesh too large for memory");
+  try {
+    layouts = PartitionCells(poly.cells, poly.num_points, options.pieces);
+    if (layouts.ok())
+      for (const PieceLayout& layout : layouts.value()) p.meshes.push_back(ExtractPiece(poly.cells, layout));
+  } catch (const std::bad_alloc&) {
+    layouts = Status(StatusCode::kInvalidArgument, "mesh too large for memory");
+  }
+  if (!layouts.ok()) return layouts.status();
+  p.layouts = layouts.take();
+  const CellSequence sequence(poly.cells);
+  Result<std::unique_ptr<PiecedFileWriter>> writer = PiecedFileWriter::Open(sink, poly.num_points, sequence.counts(), p.layouts);
+  if (!writer.ok()) return writer.status();
+  p.writer = writer.take();
+  p.pool.reset(new ThreadPool(options.threads));
+  return encoder;
+}
+
 Status Encoder::AddChunk(uint32_t tag, const std::vector<uint8_t>& payload) {
-  for (uint32_t own : {format::kTagHeader, format::kTagConnectivity, format::kTagFrame,
-                       format::kTagIndex, format::kTagTrailer, format::kTagAttributes,
-                       format::kTagCells, format::kTagLegacyCells})
-    if (tag == own)
-      return Status(StatusCode::kInvalidArgument, "chunk tag '" + TagName(tag) + "' is the codec's own");
+  if (impl_->pieced) return impl_->pieced->writer->AddChunk(tag, payload);
+  if (IsCodecChunkTag(tag))
+    return Status(StatusCode::kInvalidArgument, "chunk tag '" + TagName(tag) + "' is the codec's own");
   if (impl_->header_written)
     return Status(StatusCode::kInvalidArgument, "chunks must be added before the first frame");
   if (payload.size() > format::kMaxChunkPayload)
@@ -608,17 +757,36 @@ Status Encoder::AddChunk(uint32_t tag, const std::vector<uint8_t>& payload) {
   return Status::Ok();
 }
 
+template <typename T>
+Status Encoder::Impl::PushPieced(const T* xyz, double time, const std::vector<uint8_t>& extra,
+                                 const FrameAttributes* attributes) {
+  if (!failure.ok()) return failure;
+  if (finished) return Status(StatusCode::kInvalidArgument, "encoder already finished");
+  const uint32_t frame = pieced->writer->frames_written();
+  if (!extra.empty())
+    return Status(StatusCode::kInvalidArgument, "per-frame extra bytes cannot go with pieces (use loose arrays)");
+  if (!xyz && num_vertices) return Status(StatusCode::kInvalidArgument, "no coordinates");
+  const FrameAttributes none;
+  Status s = CheckAttributes(frame, attributes ? attributes : &none);
+  if (!s.ok()) return s;
+  s = pieced->Push(xyz, num_vertices, time, attributes ? *attributes : none);
+  // A piece that refused its frame has coded nothing; one that failed
+  // later, or a failed write, breaks the stream.
+  if (!s.ok() && (frame == 0 || s.code() != StatusCode::kInvalidArgument)) failure = s;
+  return s;
+}
+
 Status Encoder::PushFrame(const float* xyz, double time, const std::vector<uint8_t>& extra) {
-  return impl_->Push(xyz, time, extra, nullptr);
+  return impl_->pieced ? impl_->PushPieced(xyz, time, extra, nullptr) : impl_->Push(xyz, time, extra, nullptr);
 }
 Status Encoder::PushFrame(const double* xyz, double time, const std::vector<uint8_t>& extra) {
-  return impl_->Push(xyz, time, extra, nullptr);
+  return impl_->pieced ? impl_->PushPieced(xyz, time, extra, nullptr) : impl_->Push(xyz, time, extra, nullptr);
 }
 Status Encoder::PushFrame(const float* xyz, double time, const FrameAttributes& attributes) {
-  return impl_->Push(xyz, time, {}, &attributes);
+  return impl_->pieced ? impl_->PushPieced(xyz, time, {}, &attributes) : impl_->Push(xyz, time, {}, &attributes);
 }
 Status Encoder::PushFrame(const double* xyz, double time, const FrameAttributes& attributes) {
-  return impl_->Push(xyz, time, {}, &attributes);
+  return impl_->pieced ? impl_->PushPieced(xyz, time, {}, &attributes) : impl_->Push(xyz, time, {}, &attributes);
 }
 const std::vector<AttributeSpec>& Encoder::attributes() const { return impl_->specs; }
 
@@ -626,22 +794,68 @@ Status Encoder::Finish() {
   Impl& d = *impl_;
   if (!d.failure.ok()) return d.failure;
   if (d.finished) return Status::Ok();
+  if (d.pieced) {
+    Status s = d.pieced->writer->Finish();
+    if (!s.ok()) return d.failure = s;
+    d.finished = true;
+    return s;
+  }
   if (d.index.empty())
     return d.failure = Status(StatusCode::kInvalidArgument, "no frames were pushed");
-  std::vector<uint8_t> tail;
-  const uint64_t index_offset = d.bytes_written;
-  AppendChunk(format::kTagIndex, SerializeIndex(d.index, index_offset), &tail);
-  const std::vector<uint8_t> trailer = TrailerChunk(index_offset);
-  tail.insert(tail.end(), trailer.begin(), trailer.end());
-  Status s = d.Emit(tail);
+  Status s = d.Emit(FileTail(format::kTagIndex, SerializeIndex(d.index, d.bytes_written), d.bytes_written));
   if (s.ok()) s = d.sink->Commit();
   if (!s.ok()) return d.failure = s;
   d.finished = true;
   return Status::Ok();
 }
 
-uint32_t Encoder::frames_written() const { return uint32_t(impl_->index.size()); }
-double Encoder::step() const { return impl_->quantizer ? impl_->quantizer->step : 0.0; }
-uint64_t Encoder::bytes_written() const { return impl_->bytes_written; }
+uint32_t Encoder::frames_written() const {
+  return impl_->pieced ? impl_->pieced->writer->frames_written() : uint32_t(impl_->index.size());
+}
+double Encoder::step() const {
+  if (impl_->pieced) return impl_->pieced->step;
+  return impl_->quantizer ? impl_->quantizer->step : 0.0;
+}
+uint64_t Encoder::bytes_written() const {
+  return impl_->pieced ? impl_->pieced->writer->bytes_written() : impl_->bytes_written;
+}
+
+// ---------------------------------------------------------------------------
+// PieceEncoder: an ordinary stream into memory, drained frame by frame.
+
+struct PieceEncoder::Impl {
+  MemorySink sink;
+  std::unique_ptr<Encoder> encoder;
+};
+
+PieceEncoder::PieceEncoder() : impl_(new Impl) {}
+PieceEncoder::~PieceEncoder() = default;
+
+Result<std::unique_ptr<PieceEncoder>> PieceEncoder::Open(const PolyMesh& mesh,
+                                                         const std::vector<AttributeSpec>& attributes,
+                                                         const EncoderOptions& options) {
+  if (options.pieces != 1) return Status(StatusCode::kInvalidArgument, "a piece is coded whole (pieces must be 1)");
+  if (!options.lossless && !options.bounds)
+    return Status(StatusCode::kInvalidArgument,
+                  "a piece needs the bounds every piece shares (EncoderOptions::bounds), so that they share one quantization");
+  std::unique_ptr<PieceEncoder> piece(new PieceEncoder());
+  Result<std::unique_ptr<Encoder>> e = Encoder::Open(&piece->impl_->sink, mesh, attributes, options);
+  if (!e.ok()) return e.status();
+  piece->impl_->encoder = e.take();
+  return piece;
+}
+
+Status PieceEncoder::PushFrame(const float* xyz, double time, const FrameAttributes& attributes) {
+  return impl_->encoder->PushFrame(xyz, time, attributes);
+}
+Status PieceEncoder::PushFrame(const double* xyz, double time, const FrameAttributes& attributes) {
+  return impl_->encoder->PushFrame(xyz, time, attributes);
+}
+
+std::vector<uint8_t> PieceEncoder::TakeBytes() {
+  return impl_->sink.TakeBytes();
+}
+
+const std::vector<AttributeSpec>& PieceEncoder::attributes() const { return impl_->encoder->attributes(); }
 
 }  // namespace dynapack

@@ -13,7 +13,9 @@ namespace dynapack::format {
 // mangling of the file.
 constexpr uint8_t kMagic[8] = {0x89, 'D', 'P', 'K', '\r', '\n', 0x1a, '\n'};
 constexpr uint16_t kVersionMajor = 2;  // what this writer writes
-constexpr uint16_t kVersionMinor = 1;  // readers accept any minor
+constexpr uint16_t kVersionMinor = 2;  // readers accept any minor
+// A file says the oldest minor that has what it uses: without pieces, 2.1.
+constexpr uint16_t kVersionMinorWithoutPieces = 1;
 // Files of major 1 are read too: their frames are on the 1.0 range coder
 // (Core/src/frame_codec_v1.cc).
 constexpr uint16_t kVersionMajorRangeCodedFrames = 1;
@@ -32,6 +34,11 @@ constexpr uint32_t kTagTrailer = ChunkTag("TAIL");
 // 2.1: the coded attributes (kFeatureAttributes) and the cells (kFeatureCells).
 constexpr uint32_t kTagAttributes = ChunkTag("ATTR");
 constexpr uint32_t kTagCells = ChunkTag("CELS");
+// 2.2, files of pieces: the piece table, each piece's own chunks before
+// its first frame, and the index of every piece's frames.
+constexpr uint32_t kTagPieces = ChunkTag("PIEC");
+constexpr uint32_t kTagPieceHeader = ChunkTag("PHDR");
+constexpr uint32_t kTagPieceIndex = ChunkTag("PIDX");
 // What format 2.0's VTK writer stored its cells in: still read.
 constexpr uint32_t kTagLegacyCells = ChunkTag("CELL");
 
@@ -59,10 +66,13 @@ constexpr uint32_t kFeatureAdjacentFaceOrder = 32;
 // 2.1: the quantized positions coded as attribute 0 of each attribute
 // section (HEAD predictor 4, "auto"; needs bit 2, excludes bit 3).
 constexpr uint32_t kFeatureAutoPositions = 64;
+// 2.2: the file is made of pieces coded on their own (PIEC, PHDR, PIDX);
+// HEAD's other fields then describe the pieces', which each have their own.
+constexpr uint32_t kFeaturePieces = 128;
 constexpr uint32_t kKnownRequiredFeatures = kFeatureReferences | kFeatureInputOrderMaps |
                                             kFeatureAttributes | kFeatureLosslessPositions |
                                             kFeatureCells | kFeatureAdjacentFaceOrder |
-                                            kFeatureAutoPositions;
+                                            kFeatureAutoPositions | kFeaturePieces;
 // The most frames back a reference may reach: encoder and decoder hold this
 // many frames plus the one being coded.
 constexpr uint32_t kMaxReferenceWindow = dynapack::kMaxReferenceWindow;

@@ -31,23 +31,25 @@ double SmallestStep(const T* xyz, size_t num_vertices, const std::array<double, 
 }  // namespace
 
 template <typename T>
+Bounds FiniteBounds(const T* xyz, uint32_t num_vertices) {
+  // The box of the finite coordinates: Quantize names a non-finite one.
+  Bounds box;
+  std::array<bool, 3> started{};
+  for (uint32_t i = 0; i < num_vertices; ++i)
+    for (int k = 0; k < 3; ++k) {
+      const double x = double(xyz[3 * i + k]);
+      if (!std::isfinite(x)) continue;
+      if (!started[k] || x < box.min[k]) box.min[k] = x;
+      if (!started[k] || x > box.max[k]) box.max[k] = x;
+      started[k] = true;
+    }
+  return box;
+}
+
+template <typename T>
 Result<Quantizer> Quantizer::Choose(const EncoderOptions& options, const T* first,
                                     uint32_t num_vertices) {
-  Bounds box;
-  if (options.bounds) {
-    box = *options.bounds;
-  } else {
-    // The box of the finite coordinates: Quantize names a non-finite one.
-    std::array<bool, 3> started{};
-    for (uint32_t i = 0; i < num_vertices; ++i)
-      for (int k = 0; k < 3; ++k) {
-        const double x = double(first[3 * i + k]);
-        if (!std::isfinite(x)) continue;
-        if (!started[k] || x < box.min[k]) box.min[k] = x;
-        if (!started[k] || x > box.max[k]) box.max[k] = x;
-        started[k] = true;
-      }
-  }
+  const Bounds box = options.bounds ? *options.bounds : FiniteBounds(first, num_vertices);
   Quantizer q;
   q.origin = box.min;
   for (double o : q.origin)
@@ -105,6 +107,8 @@ void Quantizer::Dequantize(const int32_t* q, const std::vector<uint32_t>& coding
   }
 }
 
+template Bounds FiniteBounds(const float*, uint32_t);
+template Bounds FiniteBounds(const double*, uint32_t);
 template Result<Quantizer> Quantizer::Choose(const EncoderOptions&, const float*, uint32_t);
 template Result<Quantizer> Quantizer::Choose(const EncoderOptions&, const double*, uint32_t);
 template Status Quantizer::Quantize(const float*, const std::vector<uint32_t>&, uint32_t,

@@ -11,6 +11,10 @@
 
 namespace dynapack {
 
+// The box of a frame's finite coordinates.
+template <typename T>
+Bounds FiniteBounds(const T* xyz, uint32_t num_vertices);
+
 struct Quantizer {
   double step = 0;
   std::array<double, 3> origin{0, 0, 0};

@@ -20,6 +20,8 @@
 
 namespace dynapack {
 
+class ByteSource;  // Core's random access to a file's bytes (internal)
+
 // ---------------------------------------------------------------------------
 // Status and Result
 
@@ -292,7 +294,12 @@ class MemorySink : public Sink {
  public:
   Status Write(const void* data, size_t size) override;
   const std::vector<uint8_t>& bytes() const { return bytes_; }
-  std::vector<uint8_t> TakeBytes() { return std::move(bytes_); }
+  // The bytes so far; the sink is empty after.
+  std::vector<uint8_t> TakeBytes() {
+    std::vector<uint8_t> out;
+    out.swap(bytes_);
+    return out;
+  }
 
  private:
   std::vector<uint8_t> bytes_;
@@ -366,6 +373,9 @@ class Encoder {
 
  private:
   Encoder();
+  static Result<std::unique_ptr<Encoder>> OpenPieced(Sink* sink, const PolyMesh& mesh,
+                                                     const std::vector<AttributeSpec>& attributes,
+                                                     std::vector<AttributeSpec> specs, const EncoderOptions& options);
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
@@ -492,6 +502,9 @@ class Decoder {
 
  private:
   Decoder();
+  static Result<std::unique_ptr<Decoder>> OpenShared(std::shared_ptr<ByteSource> file, const DecoderOptions& options);
+  static Result<std::unique_ptr<Decoder>> OpenSource(std::unique_ptr<ByteSource> source,
+                                                     const DecoderOptions& options);
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

@@ -1,0 +1,354 @@
+#include "pieced_decoder.h"
+
+#include <algorithm>
+#include <string>
+
+#include "cell_structure.h"
+#include "crc32.h"
+#include "format.h"
+#include "partition.h"
+
+namespace dynapack {
+
+namespace {
+
+Status Corrupt(const std::string& why) { return Status(StatusCode::kCorruptData, why); }
+
+Status InPiece(uint32_t k, const Status& s) {
+  return s.ok() ? s : Status(s.code(), "piece " + std::to_string(k) + ": " + s.message());
+}
+
+}  // namespace
+
+Result<std::unique_ptr<PiecedDecoder>> PiecedDecoder::Open(std::shared_ptr<ByteSource> file, const FileHeader& header,
+                                                           const std::vector<uint8_t>& piece_table,
+                                                           std::vector<std::vector<uint8_t>> piece_headers,
+                                                           uint64_t first_frame_offset, const DecoderOptions& options,
+                                                           DecoderFactory open) {
+  std::unique_ptr<PiecedDecoder> d(new PiecedDecoder());
+  d->file_ = std::move(file);
+  d->options_ = options;
+  d->open_ = std::move(open);
+  d->header_ = header;
+  Result<PieceTable> table = ParsePieceTable(piece_table);
+  if (!table.ok()) return table.status();
+  d->table_ = table.take();
+  const uint32_t pieces = uint32_t(d->table_.pieces.size());
+  if (d->table_.num_points != header.num_vertices) return Corrupt("piece table and header disagree on the points");
+  if (piece_headers.size() != pieces)
+    return Corrupt(std::to_string(pieces) + " pieces in the table, " + std::to_string(piece_headers.size()) +
+                   " piece headers");
+  for (uint32_t k = 0; k < pieces; ++k) {
+    std::vector<uint8_t>& h = piece_headers[k];
+    ByteReader r(h.data(), h.size());
+    uint32_t number = 0;
+    if (!r.U32(&number) || number != k) return Corrupt("piece header " + std::to_string(k) + " is out of order");
+    h.erase(h.begin(), h.begin() + 4);
+  }
+  d->piece_headers_ = std::move(piece_headers);
+  d->pool_.reset(new ThreadPool(options.threads));
+  Status s = d->FindFrames(first_frame_offset);
+  if (s.ok()) s = d->OpenPieces();
+  if (s.ok()) s = d->AssembleCells();
+  if (!s.ok()) return s;
+  return d;
+}
+
+Status PiecedDecoder::FindFrames(uint64_t first_frame_offset) {
+  const Trailer trailer = ReadTrailer(*file_);
+  info_.complete = trailer.state != Trailer::State::kAbsent;
+  std::string why;
+  if (trailer.state == Trailer::State::kPresent) {
+    Result<ChunkRef> c = ReadChunkHeader(*file_, trailer.index_offset);
+    std::vector<uint8_t> bytes;
+    if (c.ok() && c.value().tag == format::kTagPieceIndex && ReadChunkPayload(*file_, c.value(), &bytes).ok()) {
+      Result<PieceIndex> index = ParsePieceIndex(bytes, first_frame_offset);
+      if (index.ok() && index.value().num_pieces == table_.pieces.size() &&
+          (index.value().offsets.empty() ||
+           index.value().offsets.back() + index.value().lengths.back() == trailer.index_offset)) {
+        index_ = index.take();
+        return Status::Ok();
+      }
+      why = index.ok() ? "the piece index does not fit the file" : "the piece index is damaged: " + index.status().message();
+    } else {
+      why = "the piece index chunk is damaged";
+    }
+  } else if (trailer.state == Trailer::State::kDamaged) {
+    why = "the trailer is damaged";
+  }
+  // No usable index: the frames are those the scan finds whole.
+  std::string scan_why;
+  Status s = Scan(first_frame_offset, &scan_why);
+  if (!s.ok()) return s;
+  if (!info_.complete) return Status::Ok();  // the writer stopped early: what is whole
+  const std::string damage = why + "; " + std::to_string(index_.num_frames()) + " frames are whole" +
+                             (scan_why.empty() ? "" : ", then " + scan_why);
+  if (!options_.salvage) return Corrupt(damage);
+  info_.damage = damage;
+  return Status::Ok();
+}
+
+Status PiecedDecoder::Scan(uint64_t first_frame_offset, std::string* why) {
+  const uint32_t pieces = uint32_t(table_.pieces.size());
+  index_ = PieceIndex();
+  index_.num_pieces = pieces;
+  uint64_t offset = first_frame_offset;
+  std::vector<uint8_t> chunk;
+  for (uint32_t frame = 0;; ++frame) {
+    PieceIndex::Frame whole;
+    for (uint32_t k = 0; k < pieces; ++k) {
+      Result<ChunkRef> c = ReadChunkHeader(*file_, offset);
+      if (!c.ok() || c.value().tag != format::kTagFrame) return Status::Ok();
+      chunk.resize(size_t(c.value().end() - offset));
+      uint32_t stored = 0;
+      if (!file_->Read(offset, chunk.size(), chunk.data())) return Status::Ok();
+      const uint8_t* crc = chunk.data() + chunk.size() - 4;
+      stored = uint32_t(crc[0]) | uint32_t(crc[1]) << 8 | uint32_t(crc[2]) << 16 | uint32_t(crc[3]) << 24;
+      Result<FrameHead> head = ReadFrameHead(chunk.data(), chunk.size());
+      if (Crc32(chunk.data(), chunk.size() - 4) != stored || !head.ok() || head.value().index != frame ||
+          (k > 0 && head.value().time != whole.time)) {
+        *why = "frame " + std::to_string(frame) + " of piece " + std::to_string(k) + " is damaged";
+        return Status::Ok();
+      }
+      whole.time = head.value().time;
+      whole.offsets.push_back(offset);
+      whole.lengths.push_back(chunk.size());
+      whole.copy_of.push_back(head.value().copy_of);
+      offset = c.value().end();
+    }
+    if (frame > 0 && !(whole.time > index_.times.back())) return Status::Ok();
+    index_.Add(whole);
+  }
+}
+
+Status PiecedDecoder::OpenPieces() {
+  const uint32_t pieces = uint32_t(table_.pieces.size());
+  pieces_.resize(pieces);
+  DecoderOptions piece_options = options_;
+  piece_options.threads = 1;
+  std::vector<Status> status(pieces);
+  pool_->Run(pieces, [&](size_t k) {
+    Result<std::unique_ptr<Decoder>> d =
+        open_(MakePieceSource(file_, piece_headers_[k], index_, uint32_t(k)), piece_options);
+    if (!d.ok()) {
+      status[k] = d.status();
+      return;
+    }
+    const FileInfo& i = d.value()->info();
+    if (i.num_vertices != table_.pieces[k].points.size() || i.num_cells != table_.pieces[k].cells.size())
+      status[k] = Corrupt("its points or cells do not match the piece table");
+    else if (i.num_pieces != 1)
+      status[k] = Corrupt("is itself made of pieces");
+    pieces_[k] = d.take();
+  });
+  for (uint32_t k = 0; k < pieces; ++k)
+    if (!status[k].ok()) return InPiece(k, status[k]);
+  // The file's description: the pieces' coding, the whole's counts.
+  info_ = [&] {
+    FileInfo i = pieces_[0]->info();
+    i.complete = info_.complete;
+    i.damage = info_.damage;
+    return i;
+  }();
+  static_cast<CodingParameters&>(info_).num_vertices = table_.num_points;
+  info_.num_triangles = header_.num_triangles;
+  info_.num_components = 0;
+  info_.connectivity_bytes = 0;
+  info_.num_frames = index_.num_frames();
+  for (uint32_t k = 0; k < pieces; ++k) {
+    const FileInfo& i = pieces_[k]->info();
+    info_.num_components += i.num_components;
+    info_.connectivity_bytes += i.connectivity_bytes;
+    // Salvaged pieces may keep fewer frames: the file has those all keep.
+    if (i.num_frames < info_.num_frames) info_.num_frames = i.num_frames;
+    if (!i.damage.empty() && info_.damage.empty()) info_.damage = "piece " + std::to_string(k) + ": " + i.damage;
+  }
+  info_.file_bytes = file_->size();
+  info_.num_cells = table_.num_cells();
+  info_.num_pieces = pieces;
+  uint16_t major = 0, minor = 0;
+  CheckPreamble(*file_, &major, &minor);
+  info_.version_major = major, info_.version_minor = minor;
+  times_.assign(index_.times.begin(), index_.times.begin() + info_.num_frames);
+  std::vector<bool> seen(table_.num_points, false);
+  owned_.resize(pieces);
+  buffers_.resize(pieces);
+  info_.shared_points = 0;
+  for (uint32_t k = 0; k < pieces; ++k) {
+    const std::vector<uint32_t>& points = table_.pieces[k].points;
+    for (uint32_t i = 0; i < points.size(); ++i) {
+      if (!seen[points[i]]) owned_[k].push_back({i, points[i]});
+      seen[points[i]] = true;
+    }
+  }
+  // A point is shared when a piece holds it that does not own it.
+  std::vector<bool> shared(table_.num_points, false);
+  for (uint32_t k = 0; k < pieces; ++k) {
+    size_t o = 0;
+    for (uint32_t i = 0; i < table_.pieces[k].points.size(); ++i) {
+      if (o < owned_[k].size() && owned_[k][o].first == i) {
+        ++o;
+        continue;
+      }
+      const uint32_t g = table_.pieces[k].points[i];
+      info_.shared_points += !shared[g];
+      shared[g] = true;
+    }
+  }
+  return Status::Ok();
+}
+
+Status PiecedDecoder::AssembleCells() {
+  // Every global cell from its piece, its points made global.
+  const std::array<uint64_t, 4>& counts = table_.cell_counts;
+  std::array<uint64_t, 5> starts{0, counts[0], counts[0] + counts[1], counts[0] + counts[1] + counts[2],
+                                 table_.num_cells()};
+  struct Place {
+    uint32_t piece;
+    uint64_t local;
+  };
+  std::vector<Place> where(table_.num_cells());
+  for (uint32_t k = 0; k < table_.pieces.size(); ++k)
+    for (uint64_t i = 0; i < table_.pieces[k].cells.size(); ++i) where[table_.pieces[k].cells[i]] = {k, i};
+  std::vector<CellSequence> sequences;
+  for (const auto& p : pieces_) sequences.emplace_back(p->cells());
+  CellArray* kinds[4] = {&cells_.verts, &cells_.lines, &cells_.polys, &cells_.strips};
+  for (int kind = 0; kind < 4; ++kind) {
+    CellArray& a = *kinds[kind];
+    if (counts[kind] == 0) continue;
+    a.offsets.reserve(counts[kind] + 1);
+    a.offsets.push_back(0);
+    for (uint64_t c = starts[kind]; c < starts[kind + 1]; ++c) {
+      const Place& p = where[c];
+      if (sequences[p.piece].Kind(p.local) != kind)
+        return Corrupt("piece " + std::to_string(p.piece) + ": cell " + std::to_string(c) + " is of another kind");
+      uint32_t n = 0;
+      const uint32_t* points = sequences[p.piece].Points(p.local, &n);
+      const std::vector<uint32_t>& global = table_.pieces[p.piece].points;
+      for (uint32_t i = 0; i < n; ++i) a.connectivity.push_back(global[points[i]]);
+      a.offsets.push_back(a.connectivity.size());
+    }
+  }
+  Result<CellTriangles> t = TriangulateCells(cells_, table_.num_points);
+  if (!t.ok()) return t.status();
+  triangles_ = std::move(t.value().triangles);
+  return Status::Ok();
+}
+
+Status PiecedDecoder::EachPiece(const std::function<Status(uint32_t)>& task) {
+  const uint32_t pieces = uint32_t(pieces_.size());
+  std::vector<Status> status(pieces);
+  pool_->Run(pieces, [&](size_t k) { status[k] = task(uint32_t(k)); });
+  for (uint32_t k = 0; k < pieces; ++k)
+    if (!status[k].ok()) return InPiece(k, status[k]);
+  return Status::Ok();
+}
+
+namespace {
+Status FrameInRange(uint32_t frame, uint32_t frames) {
+  if (frame < frames) return Status::Ok();
+  return Status(StatusCode::kOutOfRange, "frame " + std::to_string(frame) + " of " + std::to_string(frames));
+}
+}  // namespace
+
+template <typename T>
+Status PiecedDecoder::DecodeFrame(uint32_t frame, T* xyz) {
+  Status s = FrameInRange(frame, info_.num_frames);
+  if (!s.ok()) return s;
+  return EachPiece([&](uint32_t k) {
+    std::vector<uint8_t>& buffer = buffers_[k];
+    buffer.resize(table_.pieces[k].points.size() * 3 * sizeof(T));
+    T* local = reinterpret_cast<T*>(buffer.data());
+    Status decoded = pieces_[k]->DecodeFrame(frame, local);
+    if (!decoded.ok()) return decoded;
+    for (const auto& [i, g] : owned_[k]) std::copy_n(local + 3 * size_t(i), 3, xyz + 3 * size_t(g));
+    return Status::Ok();
+  });
+}
+template Status PiecedDecoder::DecodeFrame(uint32_t, float*);
+template Status PiecedDecoder::DecodeFrame(uint32_t, double*);
+
+Status PiecedDecoder::DecodeFrameQuantized(uint32_t frame, int32_t* xyz) {
+  Status s = FrameInRange(frame, info_.num_frames);
+  if (!s.ok()) return s;
+  return EachPiece([&](uint32_t k) {
+    std::vector<uint8_t>& buffer = buffers_[k];
+    buffer.resize(table_.pieces[k].points.size() * 3 * sizeof(int32_t));
+    int32_t* local = reinterpret_cast<int32_t*>(buffer.data());
+    Status decoded = pieces_[k]->DecodeFrameQuantized(frame, local);
+    if (!decoded.ok()) return decoded;
+    for (const auto& [i, g] : owned_[k]) std::copy_n(local + 3 * size_t(i), 3, xyz + 3 * size_t(g));
+    return Status::Ok();
+  });
+}
+
+Status PiecedDecoder::DecodeAttribute(uint32_t frame, size_t attribute, void* values) {
+  Status s = FrameInRange(frame, info_.num_frames);
+  if (!s.ok()) return s;
+  if (attribute >= attributes().size())
+    return Status(StatusCode::kOutOfRange, "attribute " + std::to_string(attribute) + " of " +
+                                               std::to_string(attributes().size()));
+  const AttributeSpec& spec = attributes()[attribute].spec;
+  const size_t element = ValueTypeSize(spec.type) * spec.components;
+  const bool point = spec.association == Association::kPoint;
+  uint8_t* out = static_cast<uint8_t*>(values);
+  return EachPiece([&](uint32_t k) {
+    const size_t tuples = point ? table_.pieces[k].points.size() : table_.pieces[k].cells.size();
+    std::vector<uint8_t>& buffer = buffers_[k];
+    buffer.resize(tuples * element);
+    Status decoded = pieces_[k]->DecodeAttribute(frame, attribute, buffer.data());
+    if (!decoded.ok()) return decoded;
+    if (point) {
+      for (const auto& [i, g] : owned_[k]) std::copy_n(buffer.data() + i * element, element, out + size_t(g) * element);
+    } else {
+      const std::vector<uint64_t>& cells = table_.pieces[k].cells;
+      for (size_t i = 0; i < cells.size(); ++i)
+        std::copy_n(buffer.data() + i * element, element, out + size_t(cells[i]) * element);
+    }
+    return Status::Ok();
+  });
+}
+
+void PiecedDecoder::SetAttributeEnabled(size_t attribute, bool enabled) {
+  for (auto& p : pieces_) p->SetAttributeEnabled(attribute, enabled);
+}
+
+Result<std::vector<uint64_t>> PiecedDecoder::MeasureAttributeBytes() {
+  std::vector<uint64_t> total(attributes().size() + 1, 0);
+  for (uint32_t k = 0; k < pieces_.size(); ++k) {
+    Result<std::vector<uint64_t>> bytes = pieces_[k]->MeasureAttributeBytes();
+    if (!bytes.ok()) return InPiece(k, bytes.status());
+    for (size_t i = 0; i < total.size() && i < bytes.value().size(); ++i) total[i] += bytes.value()[i];
+  }
+  return total;
+}
+
+uint32_t PiecedDecoder::DecodeStart(uint32_t frame) const {
+  uint32_t start = frame;
+  for (const auto& p : pieces_) start = std::min(start, p->DecodeStart(frame));
+  return start;
+}
+
+Status PiecedDecoder::Verify() {
+  for (uint32_t k = 0; k < pieces_.size(); ++k) {
+    Status s = pieces_[k]->Verify();
+    if (!s.ok()) return InPiece(k, s);
+  }
+  return Status::Ok();
+}
+
+uint64_t PiecedDecoder::frames_decoded() const {
+  uint64_t n = 0;
+  for (const auto& p : pieces_) n += p->frames_decoded();
+  return n;
+}
+
+Result<std::unique_ptr<Decoder>> PiecedDecoder::OpenPiece(uint32_t piece) const {
+  if (piece >= pieces_.size())
+    return Status(StatusCode::kOutOfRange, "piece " + std::to_string(piece) + " of " + std::to_string(pieces_.size()));
+  DecoderOptions piece_options = options_;
+  piece_options.threads = 1;
+  return open_(MakePieceSource(file_, piece_headers_[piece], index_, piece), piece_options);
+}
+
+}  // namespace dynapack
