@@ -85,7 +85,7 @@ TEST_P(Golden, BytesAreUnchanged) {
 // Format 2.1's additions pinned: quads, a line, point and cell attributes
 // (lossless float32, quantized float64 vectors, int32), a string array,
 // lossless positions in a second file.
-std::vector<uint8_t> EncodeFields(bool lossless) {
+std::vector<uint8_t> EncodeFields(bool lossless, uint32_t pieces = 1) {
   constexpr int nx = 9, ny = 7, frames = 6;
   PolyMesh mesh;
   mesh.num_points = nx * ny;
@@ -106,6 +106,7 @@ std::vector<uint8_t> EncodeFields(bool lossless) {
   EncoderOptions options;
   options.lossless = lossless;
   options.keyframe_interval = 4;
+  options.pieces = pieces;
   MemorySink sink;
   auto encoder = Encoder::Open(&sink, mesh, specs, options);
   EXPECT_TRUE(encoder.ok()) << encoder.status().message();
@@ -153,6 +154,34 @@ TEST(Golden, FieldsBytesAreUnchanged) {
     std::vector<double> flow(3 * 63);
     EXPECT_TRUE(d.value()->DecodeAttribute(5, 1, flow.data()).ok());
     EXPECT_NEAR(flow[4], std::sin(0.1 * (1 + 1) + 0.05 * 5), 1e-3);  // point 1, component 1
+  }
+}
+
+// A file of pieces (2.2): its bytes, and the one-piece file's values.
+TEST(Golden, PiecesBytesAreUnchanged) {
+  const std::vector<uint8_t> bytes = EncodeFields(false, 3);
+  const std::string path = GoldenPath("golden-fields-pieces.dpk");
+  if (std::getenv("DYNAPACK_REGENERATE_GOLDEN"))
+    std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()),
+                                                std::streamsize(bytes.size()));
+  const std::vector<uint8_t> golden = ReadFile(path);
+  ASSERT_FALSE(golden.empty()) << "missing " << path;
+  EXPECT_EQ(Crc32(bytes.data(), bytes.size()), Crc32(golden.data(), golden.size()))
+      << path << ": the encoder's output changed; if on purpose, regenerate";
+  auto pieces = Decoder::OpenBuffer(golden);
+  auto whole = Decoder::OpenBuffer(ReadFile(GoldenPath("golden-fields.dpk")));
+  ASSERT_TRUE(pieces.ok() && whole.ok()) << pieces.status().message();
+  EXPECT_EQ(pieces.value()->info().num_pieces, 3u);
+  EXPECT_EQ(pieces.value()->info().version_minor, 2);
+  for (uint32_t f : {0u, 5u, 2u}) {
+    std::vector<float> a(3 * 63), b(3 * 63);
+    ASSERT_TRUE(pieces.value()->DecodeFrame(f, a.data()).ok());
+    ASSERT_TRUE(whole.value()->DecodeFrame(f, b.data()).ok());
+    EXPECT_EQ(a, b);
+    std::vector<double> flow_a(3 * 63), flow_b(3 * 63);
+    ASSERT_TRUE(pieces.value()->DecodeAttribute(f, 1, flow_a.data()).ok());
+    ASSERT_TRUE(whole.value()->DecodeAttribute(f, 1, flow_b.data()).ok());
+    EXPECT_EQ(flow_a, flow_b);
   }
 }
 

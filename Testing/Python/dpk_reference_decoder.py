@@ -410,7 +410,7 @@ def parse_head(payload):
     h["components"] = r.u32()
     h["window"] = r.u32() if h["features"] & 1 else 1
     f = h["features"]
-    check(not f & ~0x7F, "unknown required feature")
+    check(not f & ~0xFF, "unknown required feature")
     check(1 <= h["window"] <= 255, "reference window out of range")
     p = h["predictor"]
     check(p <= 4, "unknown predictor")
@@ -1221,7 +1221,8 @@ def decode(data):
     minor = int.from_bytes(data[10:12], "little")
     check(major in (1, 2), "unknown major version")
     offset = 16
-    head = conn_payload = cels = attr = None
+    head = conn_payload = cels = attr = piece_table = None
+    piece_headers = []
     extra_chunks = {}
     first_frame = None
     while offset < len(data):
@@ -1239,11 +1240,18 @@ def decode(data):
             cels = payload
         elif tag == "ATTR":
             attr = payload
+        elif tag == "PIEC":
+            piece_table = payload
+        elif tag == "PHDR":
+            piece_headers.append(payload)
         else:
             extra_chunks[tag] = payload
-    check(head is not None and conn_payload is not None, "HEAD or CONN missing")
     if first_frame is None:
         first_frame = offset
+    if head is not None and head["features"] & 128:
+        check(piece_table is not None, "PIEC missing")
+        return decode_pieces(data, head, piece_table, piece_headers, first_frame)
+    check(head is not None and conn_payload is not None, "HEAD or CONN missing")
     features = head["features"]
     check(major == 2 or features == 0, "1.0 file with feature bits")
 
@@ -1414,6 +1422,206 @@ def decode(data):
         "attributes": [{"name": a["name"], "association": a["association"], "type": TYPE_NAMES[a["type"]],
                         "components": a["components"], "step": a["step"]} for a in attributes],
         "frames": out_frames,
+    }
+
+
+def read_runs(r, limit):
+    """Ascending numbers written as runs (PIEC)."""
+    out = []
+    end = 0
+    for _ in range(r.varint()):
+        start = end + r.varint()
+        length = r.varint() + 1
+        check(start + length <= limit, "piece numbers out of range")
+        out.extend(range(start, start + length))
+        end = start + length
+    return out
+
+
+def chunk_bytes(tag, payload):
+    head = tag_of(tag).to_bytes(4, "little") + len(payload).to_bytes(4, "little") + payload
+    return head + (zlib.crc32(head) & 0xFFFFFFFF).to_bytes(4, "little")
+
+
+def varint_bytes(v):
+    out = bytearray()
+    while v >= 0x80:
+        out.append((v & 0x7F) | 0x80)
+        v >>= 7
+    out.append(v)
+    return bytes(out)
+
+
+def fan(cells):
+    """The codec's triangles of a set of cells (CELS: polygons fanned, strips split)."""
+    out = []
+    for p in cells["polys"]:
+        for i in range(1, len(p) - 1):
+            out.append((p[0], p[i], p[i + 1]))
+    for s in cells["strips"]:
+        for i in range(len(s) - 2):
+            out.append(strip_triangle(s, i))
+    return out
+
+
+def read_piece_index(data, P, first_frame):
+    """PIDX through the trailer; for a writer that stopped early, the frames
+    whose P chunks are whole, in order. Gives times, per frame the P
+    (offset, length), and the copies by (frame, piece)."""
+    chunks, copies = [], {}
+    if len(data) >= 16 + 28 and data[-28:-24] == b"TAIL":
+        _, payload, _ = read_chunk(data, len(data) - 28)
+        index_at = int.from_bytes(payload[:8], "little")
+        tag, payload, _ = read_chunk(data, index_at)
+        check(tag == "PIDX", "trailer does not point at the piece index")
+        x = Bytes(payload)
+        check(x.u32() == P, "piece index: pieces")
+        F = x.u32()
+        mode = x.u8()
+        check(mode <= 1, "piece index time mode")
+        if mode == 1:
+            t0, dt = x.f64(), x.f64()
+            times = [t0 + float(i) * dt for i in range(F)]
+        else:
+            times = [x.f64() for _ in range(F)]
+        at = first_frame
+        for _ in range(F):
+            frame = []
+            for _ in range(P):
+                n = x.varint()
+                frame.append((at, n))
+                at += n
+            chunks.append(frame)
+        for _ in range(x.varint()):
+            i, source = x.varint(), x.varint()
+            check(source < i // P, "piece index copy malformed")
+            copies[(i // P, i % P)] = source
+        check(x.remaining() == 0 and at == index_at, "piece index size mismatch")
+        return times, chunks, copies
+    times = []
+    at = first_frame
+    while True:
+        frame, found = [], {}
+        try:
+            for k in range(P):
+                tag, payload, nxt = read_chunk(data, at)
+                check(tag == "FRAM", "not a frame")
+                f = parse_frame(payload, True)
+                check(f["index"] == len(times) and (k == 0 or f["time"] == time_of), "frame out of place")
+                time_of = f["time"]
+                if f["copy_of"] is not None:
+                    found[(len(times), k)] = f["copy_of"]
+                frame.append((at, nxt - at))
+                at = nxt
+        except FormatError:
+            return times, chunks, copies
+        if times and not time_of > times[-1]:
+            return times, chunks, copies
+        copies.update(found)
+        times.append(time_of)
+        chunks.append(frame)
+
+
+def piece_file(data, header, times, chunks, copies, k):
+    """Piece k as an ordinary file: preamble, its PHDR's chunks, its frames,
+    an INDX and a TAIL."""
+    check(int.from_bytes(header[:4], "little") == k, "piece headers out of order")
+    body = bytearray(MAGIC + (2).to_bytes(2, "little") + (1).to_bytes(2, "little") + bytes(4) + header[4:])
+    lengths = []
+    for frame in chunks:
+        offset, n = frame[k]
+        body += data[offset:offset + n]
+        lengths.append(n)
+    index = bytearray(len(times).to_bytes(4, "little") + b"\x00")
+    for t in times:
+        index += struct.pack("<d", t)
+    for n in lengths:
+        index += varint_bytes(n)
+    own = sorted((f, s) for (f, j), s in copies.items() if j == k)
+    index += len(own).to_bytes(4, "little")
+    for f, src in own:
+        index += varint_bytes(f) + varint_bytes(src)
+    index_at = len(body)
+    body += chunk_bytes("INDX", bytes(index))
+    body += chunk_bytes("TAIL", index_at.to_bytes(8, "little") + b"DPKINDEX")
+    return bytes(body)
+
+
+def decode_pieces(data, head, piece_table, piece_headers, first_frame):
+    """A file of pieces (feature bit 7): each piece decoded as an ordinary
+    file, the results put together."""
+    r = Bytes(piece_table)
+    P, N = r.u32(), r.u32()
+    counts = [r.u64() for _ in range(4)]
+    check(1 <= P <= 4096 and N == head["vertices"], "piece table malformed")
+    layouts = [(read_runs(r, N), read_runs(r, sum(counts))) for _ in range(P)]
+    check(r.remaining() == 0, "piece table size mismatch")
+    check(len(piece_headers) == P, "piece headers missing")
+    times, chunks, copies = read_piece_index(data, P, first_frame)
+    results = [decode(piece_file(data, piece_headers[k], times, chunks, copies, k)) for k in range(P)]
+    # The whole: each point from the first piece that holds it, each cell
+    # from its piece.
+    owner = [None] * N
+    for k, (points, _) in enumerate(layouts):
+        for i, g in enumerate(points):
+            if owner[g] is None:
+                owner[g] = (k, i)
+    check(all(o is not None for o in owner), "a point is in no piece")
+    ncells = sum(counts)
+    cell_of = [None] * ncells
+    for k, (_, cells) in enumerate(layouts):
+        for i, c in enumerate(cells):
+            check(cell_of[c] is None, "a cell is in two pieces")
+            cell_of[c] = (k, i)
+    check(all(c is not None for c in cell_of), "a cell is in no piece")
+    kinds = ("verts", "lines", "polys", "strips")
+    piece_cells = []
+    for res in results:
+        flat = []
+        for kind in kinds:
+            flat.extend((kind, c) for c in res["cells"][kind])
+        piece_cells.append(flat)
+    cells = {kind: [] for kind in kinds}
+    c = 0
+    for kind, count in zip(kinds, counts):
+        for _ in range(count):
+            k, i = cell_of[c]
+            own_kind, points = piece_cells[k][i]
+            check(own_kind == kind, "a piece's cell is of another kind")
+            cells[kind].append([layouts[k][0][p] for p in points])
+            c += 1
+    frames = []
+    F = min(len(res["frames"]) for res in results)
+    first = results[0]
+    for g in range(F):
+        pos = [0] * (3 * N)
+        for v, (k, i) in enumerate(owner):
+            pos[3 * v:3 * v + 3] = results[k]["frames"][g]["positions"][3 * i:3 * i + 3]
+        out = {"positions": pos, "attributes": [], "attribute_bits": [], "loose": first["frames"][g]["loose"]}
+        for a_index, a in enumerate(first["attributes"]):
+            C = a["components"]
+            for key in ("attributes", "attribute_bits"):
+                if a["association"] == 0:
+                    vals = [0] * (C * N)
+                    for v, (k, i) in enumerate(owner):
+                        vals[C * v:C * v + C] = results[k]["frames"][g][key][a_index][C * i:C * i + C]
+                else:
+                    vals = [0] * (C * ncells)
+                    for cell, (k, i) in enumerate(cell_of):
+                        vals[C * cell:C * cell + C] = results[k]["frames"][g][key][a_index][C * i:C * i + C]
+                out[key].append(vals)
+        frames.append(out)
+    return {
+        "version": [2, 2],
+        "header": head,
+        "lossless": first["lossless"],
+        "auto_positions": first["auto_positions"],
+        "triangles": [v for t in fan(cells) for v in t],
+        "times": times[:F],
+        "copies": {}, "references": {},
+        "cells": cells,
+        "attributes": first["attributes"],
+        "frames": frames,
     }
 
 

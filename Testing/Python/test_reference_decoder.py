@@ -36,6 +36,7 @@ import dpk_reference_decoder as ref  # noqa: E402
 GOLDEN = [
     "golden-space.dpk", "golden-time.dpk", "golden-elp.dpk", "golden-elp-w4.dpk",
     "golden-replica-k4.dpk", "golden-fields.dpk", "golden-fields-lossless.dpk",
+    "golden-fields-pieces.dpk",
     "v1.0/golden-space.dpk", "v1.0/golden-time.dpk", "v1.0/golden-elp.dpk", "v1.0/golden-replica-k4.dpk",
     "v2.0/golden-space.dpk", "v2.0/golden-time.dpk", "v2.0/golden-elp.dpk", "v2.0/golden-elp-w4.dpk",
     "v2.0/golden-replica-k4.dpk",
