@@ -741,7 +741,7 @@ Result<std::unique_ptr<Encoder>> Encoder::OpenPieced(Sink* sink, const PolyMesh&
   Result<std::unique_ptr<PiecedFileWriter>> writer = PiecedFileWriter::Open(sink, poly.num_points, sequence.counts(), p.layouts);
   if (!writer.ok()) return writer.status();
   p.writer = writer.take();
-  p.pool.reset(new ThreadPool(options.threads));
+  p.pool.reset(new ThreadPool(options.threads, p.layouts.size()));
   return encoder;
 }
 

@@ -46,7 +46,7 @@ Result<std::unique_ptr<PiecedDecoder>> PiecedDecoder::Open(std::shared_ptr<ByteS
     h.erase(h.begin(), h.begin() + 4);
   }
   d->piece_headers_ = std::move(piece_headers);
-  d->pool_.reset(new ThreadPool(options.threads));
+  d->pool_.reset(new ThreadPool(options.threads, pieces));
   Status s = d->FindFrames(first_frame_offset);
   if (s.ok()) s = d->OpenPieces();
   if (s.ok()) s = d->AssembleCells();

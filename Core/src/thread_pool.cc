@@ -1,9 +1,12 @@
 #include "thread_pool.h"
 
+#include <algorithm>
+
 namespace dynapack {
 
-ThreadPool::ThreadPool(unsigned threads) {
+ThreadPool::ThreadPool(unsigned threads, size_t tasks) {
   if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
+  threads = unsigned(std::min<size_t>(threads, std::max<size_t>(1, tasks)));
   for (unsigned i = 1; i < threads; ++i) workers_.emplace_back([this] { Work(); });
 }
 

@@ -14,8 +14,9 @@ namespace dynapack {
 
 class ThreadPool {
  public:
-  // `threads` runs at once, the caller's included; 0: the machine's cores.
-  explicit ThreadPool(unsigned threads);
+  // `threads` runs at once, the caller's included (0: the machine's
+  // cores), but no more than `tasks`, the most a batch will have.
+  ThreadPool(unsigned threads, size_t tasks);
   ~ThreadPool();
   ThreadPool(const ThreadPool&) = delete;
   ThreadPool& operator=(const ThreadPool&) = delete;

@@ -60,6 +60,9 @@ void ReadOptions(FuzzInput& in, Animation* a) {
   }
   o.keyframe_interval = in.Below(6);
   o.reference_window = 1 + in.Below(8);
+  // Pieces (2.2) go with cells: ReadAnimation keeps at most one a cell.
+  if (flags & 32) o.pieces = 2 + in.Below(3);
+  o.threads = 1;
 }
 
 double ReadCoordinate(FuzzInput& in, uint8_t kind, double previous, bool doubles) {
@@ -148,6 +151,7 @@ Animation ReadAnimation(FuzzInput& in) {
     const uint32_t triangles = in.Below(kMaxTriangles + 1);
     for (uint32_t i = 0; i < 3 * triangles; ++i) a.triangles.push_back(ReadPointId(in, a.num_vertices));
   }
+  if (!a.with_attributes || a.cells.num_cells() < a.options.pieces) a.options.pieces = 1;
   ReadFrames(in, &a);
   if (a.with_attributes) ReadAttributes(in, &a);
   return a;
