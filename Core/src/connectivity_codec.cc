@@ -24,12 +24,75 @@ struct ConnectivityModels {
   // the ones before it (by whether the last one escaped), in two levels of
   // 15 ranks, then the escape.
   AdaptiveModel<16> face_rank[2], face_rank_more;
+  // Cursor numbers (2.3): which run a new vertex continues (by the run the
+  // vertex before chose), whether it is that run's next number (by run),
+  // and the jump to a new run.
+  AdaptiveModel<5> cursor[5];
+  AdaptiveModel<2> cursor_next[4];
+  ClassModel new_run;
 };
 constexpr int kRanksPerLevel = 15;
 constexpr int kFaceEscape = 2 * kRanksPerLevel;  // also the most candidates
 constexpr int kFacesLookedBack = 4;
 
 constexpr uint32_t kUnnumbered = 0xfffffffeu;  // not kDummyVertex
+
+// Cursor numbers (format 2.3): meshes are often numbered in several
+// interleaved runs (a mesher's corner, edge and face nodes; the levels of a
+// recursive subdivision), so the number of each newly met vertex is coded
+// from the last number of one of the kCursors runs met most recently (the
+// run chosen, then whether the number is its next, else the difference), or
+// as the start of a new run (symbol kNewRun). Both sides keep the runs the
+// same way.
+constexpr int kCursors = 4;
+constexpr int kNewRun = kCursors;
+// A difference larger than this from every run starts a new one.
+constexpr int64_t kRunReach = 64;
+
+struct NumberRuns {
+  std::array<int64_t, kCursors> last{};  // most recent first
+  int count = 0;
+  int previous = kNewRun;  // the symbol before, the context of the next
+
+  // The run number `number` continues best (or kNewRun), as the encoder
+  // chooses: the smallest difference, the most recent run on a tie.
+  int Choose(int64_t number) const {
+    int best = kNewRun;
+    uint64_t best_distance = uint64_t(kRunReach) + 1;
+    for (int i = 0; i < count; ++i) {
+      const int64_t d = number - last[i] - 1;
+      const uint64_t distance = d < 0 ? uint64_t(-d) : uint64_t(d);
+      if (distance < best_distance) best = i, best_distance = distance;
+    }
+    return best;
+  }
+  // The number a new run starts from (its difference is coded from this).
+  int64_t NewRunBase() const { return count ? last[0] : -1; }
+  // Run `run` (or a new one) got `number`: it moves to the front.
+  void Use(int run, int64_t number) {
+    int from = run;
+    if (run == kNewRun) {
+      from = std::min(count, kCursors - 1);
+      count = std::min(count + 1, kCursors);
+    }
+    for (int k = from; k > 0; --k) last[k] = last[k - 1];
+    last[0] = number;
+    previous = run;
+  }
+};
+
+void EncodeNumber(RangeEncoder& rc, BitWriter& bits, ConnectivityModels& models, NumberRuns& runs, int64_t number) {
+  const int run = runs.Choose(number);
+  rc.Encode(models.cursor[runs.previous], run);
+  if (run == kNewRun) {
+    EncodeSigned(rc, bits, models.new_run, number - runs.NewRunBase() - 1);
+  } else {
+    const int64_t d = number - runs.last[run] - 1;
+    rc.Encode(models.cursor_next[run], d == 0);
+    if (d != 0) EncodeSigned(rc, bits, models.vertex_delta, d);
+  }
+  runs.Use(run, number);
+}
 
 }  // namespace
 
@@ -106,7 +169,8 @@ void Remember(std::vector<uint32_t>* recent, uint32_t j) {
 }
 
 void SerializeConnectivity(const Mesh& mesh, const ManifoldMesh& manifold, const EdgebreakerCode& code,
-                           const Connectivity& out, MapLayout layout, std::vector<uint8_t>* payload) {
+                           const Connectivity& out, MapLayout layout, bool cursor_numbers,
+                           std::vector<uint8_t>* payload) {
   ConnectivityModels models;
   RangeEncoder rc;
   BitWriter bits;
@@ -187,6 +251,7 @@ void SerializeConnectivity(const Mesh& mesh, const ManifoldMesh& manifold, const
     }
     std::vector<uint32_t> numbering(out.walk.num_vertices, kUnnumbered);
     int64_t last_numbered = -1;
+    NumberRuns runs;
     for (uint32_t j : walk_face) {
       if (j == kUnnumbered) continue;  // degenerate
       const WalkedFace& f = out.walk.faces[j];
@@ -200,8 +265,12 @@ void SerializeConnectivity(const Mesh& mesh, const ManifoldMesh& manifold, const
         const uint32_t w = corner[(c + first) % 3];
         if (numbering[w] != kUnnumbered) continue;
         const int64_t input = out.walk_input_vertex[w];
-        rc.Encode(models.next_vertex, input == last_numbered + 1);
-        if (input != last_numbered + 1) EncodeSigned(rc, bits, models.vertex_delta, input - last_numbered - 1);
+        if (cursor_numbers) {
+          EncodeNumber(rc, bits, models, runs, input);
+        } else {
+          rc.Encode(models.next_vertex, input == last_numbered + 1);
+          if (input != last_numbered + 1) EncodeSigned(rc, bits, models.vertex_delta, input - last_numbered - 1);
+        }
         numbering[w] = uint32_t(input);
         last_numbered = input;
       }
@@ -225,7 +294,7 @@ void SerializeConnectivity(const Mesh& mesh, const ManifoldMesh& manifold, const
 }  // namespace
 
 Result<Connectivity> EncodeConnectivity(const Mesh& mesh, std::vector<uint8_t>* payload,
-                                        std::optional<MapLayout> layout) {
+                                        std::optional<MapLayout> layout, bool number_runs) {
   Result<ManifoldMesh> built = BuildManifold(mesh);
   if (!built.ok()) return built.status();
   const ManifoldMesh& manifold = built.value();
@@ -254,10 +323,13 @@ Result<Connectivity> EncodeConnectivity(const Mesh& mesh, std::vector<uint8_t>* 
   for (MapLayout candidate : {MapLayout::kWalkOrder, MapLayout::kInputOrder, MapLayout::kAdjacentFaces}) {
     if (layout && *layout != candidate) continue;
     std::vector<uint8_t> bytes;
-    SerializeConnectivity(mesh, manifold, code, out, candidate, &bytes);
+    // Layouts that number the vertices by the triangles do it with runs.
+    const bool runs = number_runs && candidate != MapLayout::kWalkOrder;
+    SerializeConnectivity(mesh, manifold, code, out, candidate, runs, &bytes);
     if (best.empty() || bytes.size() < best.size()) {
       best = std::move(bytes);
       out.layout = candidate;
+      out.cursor_numbers = runs;
     }
   }
   *payload = std::move(best);
@@ -294,7 +366,7 @@ Status CheckClersString(const uint8_t* data, size_t size, uint64_t num_symbols, 
 }  // namespace
 
 Result<Connectivity> DecodeConnectivity(const uint8_t* data, size_t size, uint32_t num_vertices,
-                                        uint32_t num_triangles, MapLayout layout) {
+                                        uint32_t num_triangles, MapLayout layout, bool cursor_numbers) {
   auto corrupt = [](const char* why) {
     return Status(StatusCode::kCorruptData, std::string("connectivity: ") + why);
   };
@@ -434,6 +506,7 @@ Result<Connectivity> DecodeConnectivity(const uint8_t* data, size_t size, uint32
   if (layout != MapLayout::kWalkOrder) {
     // The mirror of the encoder's pass (SerializeConnectivity).
     int64_t last_numbered = -1;
+    NumberRuns runs;
     for (uint32_t j : walk_face) {
       if (j == kUnnumbered) continue;
       const WalkedFace& f = out.walk.faces[j];
@@ -448,7 +521,19 @@ Result<Connectivity> DecodeConnectivity(const uint8_t* data, size_t size, uint32
         uint32_t& input = out.walk_input_vertex[corner[(c + first) % 3]];
         if (input != kUnnumbered) continue;
         int64_t v = last_numbered + 1;
-        if (!rc.Decode(models.next_vertex)) v += DecodeSigned(rc, bits, models.vertex_delta, &cls, &bad);
+        if (cursor_numbers) {
+          const int run = rc.Decode(models.cursor[runs.previous]);
+          if (run != kNewRun && run >= runs.count) return corrupt("vertex run out of range");
+          if (run == kNewRun) {
+            v = runs.NewRunBase() + 1 + DecodeSigned(rc, bits, models.new_run, &cls, &bad);
+          } else {
+            v = runs.last[run] + 1;
+            if (!rc.Decode(models.cursor_next[run])) v += DecodeSigned(rc, bits, models.vertex_delta, &cls, &bad);
+          }
+          if (v >= 0 && v < int64_t(num_vertices)) runs.Use(run, v);
+        } else if (!rc.Decode(models.next_vertex)) {
+          v += DecodeSigned(rc, bits, models.vertex_delta, &cls, &bad);
+        }
         if (v < 0 || v >= int64_t(num_vertices)) return corrupt("vertex map out of range");
         input = uint32_t(v);
         last_numbered = v;

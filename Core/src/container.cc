@@ -135,6 +135,10 @@ Result<FileHeader> FileHeader::Parse(const std::vector<uint8_t>& payload) {
                           !(h.required_features & format::kFeatureAttributes))))
     return Corrupt("unknown predictor");
   if (point_type > uint8_t(PointType::kFloat64)) return Corrupt("unknown point type");
+  // Number runs code the vertex numbers of the input-order layouts only.
+  if ((h.required_features & format::kFeatureNumberRuns) &&
+      !(h.required_features & (format::kFeatureInputOrderMaps | format::kFeatureAdjacentFaceOrder)))
+    return Corrupt("number runs without an input-order layout");
   h.predictor = Predictor(predictor);
   h.point_type = PointType(point_type);
   if (h.num_vertices > format::kMaxVertices || h.num_triangles > format::kMaxTriangles)
@@ -304,6 +308,12 @@ Result<std::vector<IndexEntry>> ParseIndex(const std::vector<uint8_t>& payload,
   }
   if (r.failed() || r.remaining() != 0) return Corrupt("index size mismatch");
   return entries;
+}
+
+uint16_t MinorFor(uint32_t required_features) {
+  if (required_features & format::kFeatureNumberRuns) return format::kVersionMinorNumberRuns;
+  if (required_features & format::kFeaturePieces) return format::kVersionMinorPieces;
+  return format::kVersionMinorBase;
 }
 
 std::vector<uint8_t> Preamble(uint16_t minor) {

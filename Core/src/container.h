@@ -89,7 +89,9 @@ std::vector<uint8_t> SerializeIndex(const std::vector<IndexEntry>& entries, uint
 Result<std::vector<IndexEntry>> ParseIndex(const std::vector<uint8_t>& payload,
                                            uint64_t first_frame_offset);
 
-std::vector<uint8_t> Preamble(uint16_t minor = format::kVersionMinorWithoutPieces);
+std::vector<uint8_t> Preamble(uint16_t minor = format::kVersionMinorBase);
+// The oldest minor version that has these HEAD features.
+uint16_t MinorFor(uint32_t required_features);
 // Checks magic and major version (one this reader knows); gives both.
 Status CheckPreamble(ByteSource& source, uint16_t* major, uint16_t* minor);
 

@@ -130,7 +130,8 @@ struct Decoder::Impl {
         connectivity_bytes.data(), connectivity_bytes.size(), header.num_vertices, header.num_triangles,
         header.required_features & format::kFeatureAdjacentFaceOrder ? MapLayout::kAdjacentFaces
         : header.required_features & format::kFeatureInputOrderMaps  ? MapLayout::kInputOrder
-                                                                     : MapLayout::kWalkOrder);
+                                                                     : MapLayout::kWalkOrder,
+        header.required_features & format::kFeatureNumberRuns);
     if (!conn.ok()) return conn.status();
     connectivity = conn.take();
     connectivity_bytes = {};

@@ -322,6 +322,7 @@ struct Encoder::Impl {
     }
     if (connectivity.layout == MapLayout::kInputOrder) h.required_features |= format::kFeatureInputOrderMaps;
     if (connectivity.layout == MapLayout::kAdjacentFaces) h.required_features |= format::kFeatureAdjacentFaceOrder;
+    if (connectivity.cursor_numbers) h.required_features |= format::kFeatureNumberRuns;
     if (with_attributes) h.required_features |= format::kFeatureCells;
     if (with_attributes || PositionsInSection()) h.required_features |= format::kFeatureAttributes;
     if (options.predictor == Predictor::kAuto && !options.lossless) h.required_features |= format::kFeatureAutoPositions;
@@ -331,7 +332,7 @@ struct Encoder::Impl {
       h.step = 1;  // unused
       h.origin = {0, 0, 0};
     }
-    std::vector<uint8_t> bytes = Preamble();
+    std::vector<uint8_t> bytes = Preamble(MinorFor(h.required_features));
     AppendChunk(format::kTagHeader, h.Serialize(), &bytes);
     AppendChunk(format::kTagConnectivity, connectivity_payload, &bytes);
     if (with_attributes) AppendChunk(format::kTagCells, cells_payload, &bytes);

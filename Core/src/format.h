@@ -13,9 +13,12 @@ namespace dynapack::format {
 // mangling of the file.
 constexpr uint8_t kMagic[8] = {0x89, 'D', 'P', 'K', '\r', '\n', 0x1a, '\n'};
 constexpr uint16_t kVersionMajor = 2;  // what this writer writes
-constexpr uint16_t kVersionMinor = 2;  // readers accept any minor
-// A file says the oldest minor that has what it uses: without pieces, 2.1.
-constexpr uint16_t kVersionMinorWithoutPieces = 1;
+constexpr uint16_t kVersionMinor = 3;  // readers accept any minor
+// A file says the oldest minor that has what it uses: 2.1, 2.2 with
+// pieces (kFeaturePieces), 2.3 with number runs (kFeatureNumberRuns).
+constexpr uint16_t kVersionMinorBase = 1;
+constexpr uint16_t kVersionMinorPieces = 2;
+constexpr uint16_t kVersionMinorNumberRuns = 3;
 // Files of major 1 are read too: their frames are on the 1.0 range coder
 // (Core/src/frame_codec_v1.cc).
 constexpr uint16_t kVersionMajorRangeCodedFrames = 1;
@@ -69,10 +72,12 @@ constexpr uint32_t kFeatureAutoPositions = 64;
 // 2.2: the file is made of pieces coded on their own (PIEC, PHDR, PIDX);
 // HEAD's other fields then describe the pieces', which each have their own.
 constexpr uint32_t kFeaturePieces = 128;
+// 2.3: CONN codes the vertex numbers of bits 1 and 5 by runs (cursors).
+constexpr uint32_t kFeatureNumberRuns = 256;
 constexpr uint32_t kKnownRequiredFeatures = kFeatureReferences | kFeatureInputOrderMaps |
                                             kFeatureAttributes | kFeatureLosslessPositions |
                                             kFeatureCells | kFeatureAdjacentFaceOrder |
-                                            kFeatureAutoPositions | kFeaturePieces;
+                                            kFeatureAutoPositions | kFeaturePieces | kFeatureNumberRuns;
 // The most frames back a reference may reach: encoder and decoder hold this
 // many frames plus the one being coded.
 constexpr uint32_t kMaxReferenceWindow = dynapack::kMaxReferenceWindow;

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <map>
+
 #include "connectivity_codec.h"
 #include "test_meshes.h"
 
@@ -11,6 +13,7 @@ namespace {
 using testing::TestMesh;
 
 void ExpectRoundTrip(const TestMesh& m, MapLayout layout);
+void ExpectRoundTrip(const TestMesh& m, MapLayout layout, bool number_runs);
 
 // Encodes and decodes the connectivity in each layout of the maps; the
 // triangles must come back exactly.
@@ -20,11 +23,15 @@ void ExpectRoundTrip(const TestMesh& m) {
 }
 
 void ExpectRoundTrip(const TestMesh& m, MapLayout layout) {
+  for (bool runs : {false, true}) ExpectRoundTrip(m, layout, runs);
+}
+
+void ExpectRoundTrip(const TestMesh& m, MapLayout layout, bool number_runs) {
   std::vector<uint8_t> payload;
-  Result<Connectivity> encoded = EncodeConnectivity(m.mesh, &payload, layout);
+  Result<Connectivity> encoded = EncodeConnectivity(m.mesh, &payload, layout, number_runs);
   ASSERT_TRUE(encoded.ok()) << m.name << ": " << encoded.status().message();
   Result<Connectivity> decoded = DecodeConnectivity(payload.data(), payload.size(), m.mesh.num_vertices,
-                                                    m.mesh.num_triangles(), layout);
+                                                    m.mesh.num_triangles(), layout, encoded.value().cursor_numbers);
   ASSERT_TRUE(decoded.ok()) << m.name << ": " << decoded.status().message();
   EXPECT_EQ(decoded.value().triangles, m.mesh.triangles) << m.name;
   EXPECT_EQ(decoded.value().num_components, encoded.value().num_components) << m.name;
@@ -80,6 +87,44 @@ TEST(Edgebreaker, FirstUseNumberingIsCodedInTheInputsOrder) {
   EXPECT_LE(chosen.size(), by_input.size());
   EXPECT_LT(double(by_input.size()), 0.8 * double(by_walk.size()))
       << by_input.size() << " vs " << by_walk.size() << " bytes";
+  ExpectRoundTrip(m);
+}
+
+// An octahedron split recursively, each edge's midpoint numbered when
+// first made: the numbering interleaves one run per level, as a
+// subdivision (or a mesher's corner, edge and face nodes) numbers.
+Mesh RecursivelySplitOctahedron(int levels) {
+  Mesh m;
+  m.num_vertices = 6;
+  m.triangles = {0, 2, 4, 2, 1, 4, 1, 3, 4, 3, 0, 4, 2, 0, 5, 1, 2, 5, 3, 1, 5, 0, 3, 5};
+  for (int level = 0; level < levels; ++level) {
+    std::map<std::pair<uint32_t, uint32_t>, uint32_t> midpoint;
+    auto mid = [&](uint32_t a, uint32_t b) {
+      auto [it, made] = midpoint.try_emplace({std::min(a, b), std::max(a, b)}, m.num_vertices);
+      if (made) ++m.num_vertices;
+      return it->second;
+    };
+    std::vector<uint32_t> finer;
+    for (size_t t = 0; t < m.triangles.size(); t += 3) {
+      const uint32_t v0 = m.triangles[t], v1 = m.triangles[t + 1], v2 = m.triangles[t + 2];
+      const uint32_t a = mid(v0, v1), b = mid(v1, v2), c = mid(v2, v0);
+      finer.insert(finer.end(), {v0, a, c, v1, b, a, v2, c, b, a, b, c});
+    }
+    m.triangles = finer;
+  }
+  return m;
+}
+
+TEST(Edgebreaker, NumberRunsFollowInterleavedNumberings) {
+  TestMesh m;
+  m.name = "split octahedron";
+  m.mesh = RecursivelySplitOctahedron(5);
+  std::vector<uint8_t> plain, runs;
+  ASSERT_TRUE(EncodeConnectivity(m.mesh, &plain, std::nullopt, false).ok());
+  Result<Connectivity> c = EncodeConnectivity(m.mesh, &runs);
+  ASSERT_TRUE(c.ok());
+  EXPECT_TRUE(c.value().cursor_numbers);
+  EXPECT_LT(double(runs.size()), 0.9 * double(plain.size())) << runs.size() << " vs " << plain.size() << " bytes";
   ExpectRoundTrip(m);
 }
 

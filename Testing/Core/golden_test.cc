@@ -172,7 +172,7 @@ TEST(Golden, PiecesBytesAreUnchanged) {
   auto whole = Decoder::OpenBuffer(ReadFile(GoldenPath("golden-fields.dpk")));
   ASSERT_TRUE(pieces.ok() && whole.ok()) << pieces.status().message();
   EXPECT_EQ(pieces.value()->info().num_pieces, 3u);
-  EXPECT_EQ(pieces.value()->info().version_minor, 2);
+  EXPECT_EQ(pieces.value()->info().version_minor, 3);
   for (uint32_t f : {0u, 5u, 2u}) {
     std::vector<float> a(3 * 63), b(3 * 63);
     ASSERT_TRUE(pieces.value()->DecodeFrame(f, a.data()).ok());
@@ -213,6 +213,55 @@ TEST_P(Version20, FilesStillDecode) {
   ExpectSameFrames(old, EncodeCase(GetParam(), m), m);
 }
 
+// Files that versions 2.1 and 2.2 wrote (before CONN's number runs)
+// decode to what today's files of the same frames do.
+class Version21 : public ::testing::TestWithParam<GoldenCase> {};
+
+TEST_P(Version21, FilesStillDecode) {
+  const testing::TestMesh m = testing::ManyComponents();
+  const std::vector<uint8_t> old = ReadFile(GoldenPath(std::string("v2.1/") + GetParam().file));
+  ASSERT_FALSE(old.empty()) << "missing v2.1/" << GetParam().file;
+  Result<std::unique_ptr<Decoder>> d = Decoder::OpenBuffer(old);
+  ASSERT_TRUE(d.ok()) << d.status().message();
+  EXPECT_EQ(d.value()->info().version_minor, 1);
+  ExpectSameFrames(old, EncodeCase(GetParam(), m), m);
+}
+
+// Every frame's positions and arrays of two files, equal.
+void ExpectSameFields(const std::vector<uint8_t>& a_bytes, const std::vector<uint8_t>& b_bytes) {
+  auto a = Decoder::OpenBuffer(a_bytes), b = Decoder::OpenBuffer(b_bytes);
+  ASSERT_TRUE(a.ok() && b.ok());
+  ASSERT_EQ(a.value()->info().num_frames, b.value()->info().num_frames);
+  ASSERT_EQ(a.value()->attributes().size(), b.value()->attributes().size());
+  const size_t n = a.value()->info().num_vertices;
+  EXPECT_EQ(a.value()->triangles(), b.value()->triangles());
+  for (uint32_t f = 0; f < a.value()->info().num_frames; ++f) {
+    std::vector<double> pa(3 * n), pb(3 * n);
+    ASSERT_TRUE(a.value()->DecodeFrame(f, pa.data()).ok() && b.value()->DecodeFrame(f, pb.data()).ok());
+    EXPECT_EQ(pa, pb) << "frame " << f;
+    for (size_t i = 0; i < a.value()->attributes().size(); ++i) {
+      const AttributeSpec& spec = a.value()->attributes()[i].spec;
+      const size_t tuples = spec.association == Association::kPoint ? n : a.value()->info().num_cells;
+      std::vector<uint8_t> va(tuples * spec.components * ValueTypeSize(spec.type)), vb(va.size());
+      ASSERT_TRUE(a.value()->DecodeAttribute(f, i, va.data()).ok() && b.value()->DecodeAttribute(f, i, vb.data()).ok());
+      EXPECT_EQ(va, vb) << "frame " << f << ", array " << i;
+    }
+  }
+}
+
+TEST(Version21, FieldsAndPiecesStillDecode) {
+  for (const char* name : {"golden-fields.dpk", "golden-fields-lossless.dpk"}) {
+    SCOPED_TRACE(name);
+    ExpectSameFields(ReadFile(GoldenPath(std::string("v2.1/") + name)), ReadFile(GoldenPath(name)));
+  }
+  const std::vector<uint8_t> pieces = ReadFile(GoldenPath("v2.2/golden-fields-pieces.dpk"));
+  auto d = Decoder::OpenBuffer(pieces);
+  ASSERT_TRUE(d.ok()) << d.status().message();
+  EXPECT_EQ(d.value()->info().version_minor, 2);
+  EXPECT_EQ(d.value()->info().num_pieces, 3u);
+  ExpectSameFields(pieces, ReadFile(GoldenPath("golden-fields-pieces.dpk")));
+}
+
 std::string CaseName(const ::testing::TestParamInfo<GoldenCase>& info) {
   std::string name = info.param.file;
   name = name.substr(7, name.size() - 11);  // golden-X.dpk -> X
@@ -233,6 +282,11 @@ INSTANTIATE_TEST_SUITE_P(Format, Golden,
                                            GoldenCase{"golden-elp-w4.dpk", Predictor::kElp, 0, 4}),
                          CaseName);
 INSTANTIATE_TEST_SUITE_P(Format, Version10, ::testing::ValuesIn(kVersion10Cases), CaseName);
+INSTANTIATE_TEST_SUITE_P(Format, Version21,
+                         ::testing::Values(kVersion10Cases[0], kVersion10Cases[1], kVersion10Cases[2],
+                                           kVersion10Cases[3],
+                                           GoldenCase{"golden-elp-w4.dpk", Predictor::kElp, 0, 4}),
+                         CaseName);
 INSTANTIATE_TEST_SUITE_P(Format, Version20,
                          ::testing::Values(kVersion10Cases[0], kVersion10Cases[1], kVersion10Cases[2],
                                            kVersion10Cases[3],

@@ -73,8 +73,8 @@ TEST(Pieces, WholeFileDecodesAsTheOnePieceFile) {
       auto b = Decoder::OpenBuffer(many);
       ASSERT_TRUE(a.ok() && b.ok()) << b.status().message();
       const FileInfo& info = b.value()->info();
-      EXPECT_EQ(info.version_minor, 2);
-      EXPECT_EQ(a.value()->info().version_minor, 1);
+      EXPECT_EQ(info.version_minor, 3);  // pieces, their numbers by runs
+      EXPECT_EQ(a.value()->info().version_minor, 3);
       EXPECT_EQ(info.num_pieces, pieces);
       EXPECT_GT(info.shared_points, 0u);
       EXPECT_EQ(info.num_vertices, f.mesh.num_points);

@@ -410,7 +410,7 @@ def parse_head(payload):
     h["components"] = r.u32()
     h["window"] = r.u32() if h["features"] & 1 else 1
     f = h["features"]
-    check(not f & ~0xFF, "unknown required feature")
+    check(not f & ~0x1FF, "unknown required feature")
     check(1 <= h["window"] <= 255, "reference window out of range")
     p = h["predictor"]
     check(p <= 4, "unknown predictor")
@@ -585,11 +585,14 @@ class ConnModels:
         self.dummy = Model(2)
         self.rotation = Model(3)
         self.next_vertex = Model(2)
+        self.run = [Model(5) for _ in range(5)]  # feature bit 8, by the symbol before
+        self.run_next = [Model(2) for _ in range(4)]
+        self.new_run = ClassModel()
         self.rank = [Model(16), Model(16)]
         self.rank_more = Model(16)
 
 
-def decode_conn(payload, num_vertices, num_triangles, layout):
+def decode_conn(payload, num_vertices, num_triangles, layout, runs=False):
     """layout: 'walk', 'input' (bit 1) or 'adjacent' (bit 5)."""
     r = Bytes(payload)
     F, W, nsym, ns, A = (r.varint() for _ in range(5))
@@ -695,6 +698,7 @@ def decode_conn(payload, num_vertices, num_triangles, layout):
                 rotation[j] = rc.decode(m.rotation)
     if layout != "walk":
         last = -1
+        run_last, previous = [], 4
         for t in range(num_triangles):
             j = walk_face[t]
             if j is None:
@@ -710,9 +714,24 @@ def decode_conn(payload, num_vertices, num_triangles, layout):
                 w = corner[(first + c) % 3]
                 if number[w] is not None:
                     continue
-                v = last + 1
-                if not rc.decode(m.next_vertex):
-                    v += m.vertex.signed(rc, bits)
+                if runs:  # feature bit 8: runs, most recent first
+                    r = rc.decode(m.run[previous])
+                    check(r == 4 or r < len(run_last), "vertex run out of range")
+                    if r == 4:
+                        v = (run_last[0] if run_last else -1) + 1 + m.new_run.signed(rc, bits)
+                        run_last.insert(0, v)
+                        del run_last[4:]
+                    else:
+                        v = run_last[r] + 1
+                        if not rc.decode(m.run_next[r]):
+                            v += m.vertex.signed(rc, bits)
+                        del run_last[r]
+                        run_last.insert(0, v)
+                    previous = r
+                else:
+                    v = last + 1
+                    if not rc.decode(m.next_vertex):
+                        v += m.vertex.signed(rc, bits)
                 check(0 <= v < num_vertices, "vertex map out of range")
                 number[w] = v
                 last = v
@@ -1290,7 +1309,8 @@ def decode(data):
             check(not is_keyframe(head, g) and frames[src]["copy_of"] is None, "copy malformed")
 
     layout = "adjacent" if features & 32 else "input" if features & 2 else "walk"
-    conn = decode_conn(conn_payload, head["vertices"], head["triangles"], layout)
+    check(not features & 256 or features & (2 | 32), "number runs without an input-order layout")
+    conn = decode_conn(conn_payload, head["vertices"], head["triangles"], layout, bool(features & 256))
     order, records = coding_order(conn, head["vertices"])
     triangles = conn["triangles"]
 
@@ -1612,7 +1632,7 @@ def decode_pieces(data, head, piece_table, piece_headers, first_frame):
                 out[key].append(vals)
         frames.append(out)
     return {
-        "version": [2, 2],
+        "version": [int.from_bytes(data[8:10], "little"), int.from_bytes(data[10:12], "little")],
         "header": head,
         "lossless": first["lossless"],
         "auto_positions": first["auto_positions"],
