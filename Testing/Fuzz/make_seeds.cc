@@ -1,6 +1,6 @@
 // Writes the seed corpus of every fuzz target into OUT/<target>/, from the
 // golden files of Testing/Data (so the seeds follow the format as it is):
-//   decoder       the golden files, 1.0, 2.0 and 2.1;
+//   decoder       the golden files, 1.0, 2.0, 2.1 and 2.2;
 //   cells         each golden file's triangles and CELS payload (or its
 //                 cells as a CELS payload), and one in the legacy layout;
 //   array_chunks  the ATTR payloads, every frame's attribute section, and
@@ -158,13 +158,13 @@ int main(int argc, char** argv) {
     return 2;
   }
   const fs::path out(argv[1]), data = fs::path(DYNAPACK_SOURCE_DIR) / "Testing" / "Data";
-  for (const fs::path& folder : {data, data / "v1.0", data / "v2.0"})
+  for (const fs::path& folder : {data, data / "v1.0", data / "v2.0", data / "v2.1", data / "v2.2"})
     for (const fs::directory_entry& e : fs::directory_iterator(folder))
       if (e.path().extension() == ".dpk") GoldenSeeds(e.path(), out);
   WriteSeed(out / "array_chunks", "legacy-arrays", LegacyArraysSeed());
   WriteSeed(out / "obj", "forms.obj", std::vector<uint8_t>(kObjForms, kObjForms + sizeof kObjForms - 1));
   std::minstd_rand rng(1);
-  for (int flags = 0; flags < 32; flags += 3) {
+  for (int flags = 0; flags < 64; flags += 3) {
     std::vector<uint8_t> seed = {uint8_t(flags)};
     for (int i = 0; i < 600; ++i) seed.push_back(uint8_t(rng()));
     WriteSeed(out / "roundtrip", "flags-" + std::to_string(flags), seed);
