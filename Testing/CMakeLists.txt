@@ -15,12 +15,14 @@ add_executable(dynapack_core_tests
   Core/reference_frames_test.cc
   Core/attributes_test.cc
   Core/obj_io_test.cc
+  Core/synthetic_surface_test.cc
 )
 target_include_directories(dynapack_core_tests PRIVATE
   ${PROJECT_SOURCE_DIR}/Core/src ${CMAKE_CURRENT_SOURCE_DIR}/Core ${PROJECT_SOURCE_DIR}/Tools
   ${CMAKE_CURRENT_SOURCE_DIR}/Fuzz)
 # dynapack_fuzz_support (Fuzz/): files edited behind their CRCs.
-target_link_libraries(dynapack_core_tests PRIVATE dynapack_io dynapack_fuzz_support GTest::gtest_main)
+target_link_libraries(dynapack_core_tests PRIVATE dynapack_io dynapack_synthetic dynapack_fuzz_support
+                      GTest::gtest_main)
 target_compile_definitions(dynapack_core_tests PRIVATE
   DYNAPACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   DYNAPACK_SHARED_DATA_DIR="${DYNAPACK_EXTERNAL_DATA_DIR}")
@@ -47,6 +49,13 @@ add_test(NAME cli_bad_input
   COMMAND ${CMAKE_COMMAND} -DDYNAPACK=$<TARGET_FILE:dynapack>
           -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_bad_input
           -P ${CMAKE_CURRENT_SOURCE_DIR}/Core/cli_input_test.cmake)
+
+# The CLI for scale: pieces, threads, decode --format null, synth.
+add_test(NAME cli_pieces_and_synth
+  COMMAND ${CMAKE_COMMAND} -DDYNAPACK=$<TARGET_FILE:dynapack>
+          -DSAMPLE=${PROJECT_SOURCE_DIR}/Data/chicken-40.tar.xz -DDATA=${CMAKE_CURRENT_SOURCE_DIR}/Data
+          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_pieces
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/Core/cli_pieces_test.cmake)
 
 # The decoder written from docs/FORMAT.md alone (Testing/Python) against the
 # C++ decoder, on the golden files and on looped clips the CLI encodes here.

@@ -13,12 +13,17 @@ if(DYNAPACK_VTK_IO_SOURCES)
   target_link_libraries(dynapack_io PRIVATE ${DYNAPACK_VTK_IO_LIBRARIES})
 endif()
 
+# A generated animation of any size (dynapack synth, the benchmarks, tests).
+add_library(dynapack_synthetic STATIC synthetic_surface.cc)
+target_include_directories(dynapack_synthetic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(dynapack_synthetic PUBLIC dynapack::core)
+
 # CLI11 (header-only, Debian's libcli11-dev) parses the tools' arguments;
 # the Core does without it.
 find_package(CLI11 CONFIG REQUIRED)
 
 add_executable(dynapack dynapack_cli.cc progress.cc)
-target_link_libraries(dynapack PRIVATE dynapack_io CLI11::CLI11)
+target_link_libraries(dynapack PRIVATE dynapack_io dynapack_synthetic CLI11::CLI11)
 install(TARGETS dynapack RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # The paper's chicken table, ours beside the paper's.

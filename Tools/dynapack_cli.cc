@@ -21,6 +21,7 @@
 #include "error_metrics.h"
 #include "frame_files.h"
 #include "progress.h"
+#include "synthetic_surface.h"
 #include "tool_options.h"
 
 namespace fs = std::filesystem;
@@ -44,16 +45,26 @@ bool ParseNumber(const std::string& s, double* out) {
 
 // What each command is given, filled in by CLI11 (AddEncode and the others
 // below).
-struct EncodeArgs {
-  std::vector<std::string> inputs;
+// How to code, for encode and synth alike.
+struct CodingArgs {
   std::string output;
-  EncoderOptions options;  // --bits, --predictor, --lossless, --keyframe-interval, --reference-window
-  double max_error = 0;    // > 0 when given
+  // --bits, --predictor, --lossless, --keyframe-interval, --reference-window, --pieces, --threads
+  EncoderOptions options;
+  double max_error = 0;  // > 0 when given
   std::vector<std::string> array_tolerances;
   bool quiet = false;
 };
+struct EncodeArgs : CodingArgs {
+  std::vector<std::string> inputs;
+};
+struct SynthArgs : CodingArgs {
+  uint64_t vertices = 100000;
+  uint32_t frames = 100;
+  bool positions_only = false;
+};
 struct DecodeArgs {
   std::string input, output, format = "obj", frames;
+  uint32_t threads = 0;
   bool salvage = false, quiet = false;
 };
 struct InfoArgs {
@@ -65,17 +76,85 @@ struct CompareArgs {
   bool json = false, quiet = false;
 };
 
-int Encode(const EncodeArgs& args) {
+// The encoder options the coding arguments give, and each --array-tolerance
+// by array name ("*": every array not named).
+Result<EncoderOptions> CodingOptions(const CodingArgs& args, std::map<std::string, Tolerance>* tolerances) {
   EncoderOptions options = args.options;
   if (args.max_error > 0) options.step = 2 * args.max_error;
-  std::map<std::string, Tolerance> tolerances;
   for (const std::string& entry : args.array_tolerances) {
     const size_t equals = entry.rfind('=');
     const std::optional<Tolerance> t =
         equals == std::string::npos || equals == 0 ? std::nullopt : ParseTolerance(entry.substr(equals + 1));
-    if (!t) return Fail("--array-tolerance '" + entry + "': expected NAME=ABS, NAME=rel:REL or NAME=lossless");
-    tolerances[entry.substr(0, equals)] = *t;
+    if (!t)
+      return Status(StatusCode::kInvalidArgument,
+                    "--array-tolerance '" + entry + "': expected NAME=ABS, NAME=rel:REL or NAME=lossless");
+    (*tolerances)[entry.substr(0, equals)] = *t;
   }
+  return options;
+}
+
+// Gives each spec the tolerance named for it (or "*"'s); a name that is no
+// array of `where` is an error.
+Status ApplyTolerances(const std::map<std::string, Tolerance>& tolerances, const std::string& where,
+                       std::vector<AttributeSpec>* specs) {
+  const auto every = tolerances.find("*");
+  for (AttributeSpec& spec : *specs) {
+    const auto named = tolerances.find(spec.name);
+    if (named != tolerances.end()) spec.tolerance = named->second;
+    else if (every != tolerances.end()) spec.tolerance = every->second;
+  }
+  for (const auto& [name, t] : tolerances) {
+    if (name == "*") continue;
+    bool found = false;
+    for (const AttributeSpec& spec : *specs) found = found || spec.name == name;
+    if (!found)
+      return Status(StatusCode::kInvalidArgument,
+                    "--array-tolerance names '" + name + "', which is no point or cell array of " + where);
+  }
+  return Status::Ok();
+}
+
+// Widens a box or a range by one finite value (non-finite ones are the
+// encoder's to refuse or keep).
+void Widen(double v, std::optional<std::array<double, 2>>* range) {
+  if (!std::isfinite(v)) return;
+  if (!*range) *range = std::array<double, 2>{v, v};
+  (**range)[0] = std::min((**range)[0], v);
+  (**range)[1] = std::max((**range)[1], v);
+}
+Bounds BoxOf(const std::array<std::optional<std::array<double, 2>>, 3>& axes) {
+  Bounds box;
+  for (int k = 0; k < 3; ++k)
+    if (axes[k]) box.min[k] = (*axes[k])[0], box.max[k] = (*axes[k])[1];
+  return box;
+}
+
+bool NeedsRanges(const std::vector<AttributeSpec>& specs) {
+  for (const AttributeSpec& spec : specs)
+    if (spec.tolerance.mode != Tolerance::Mode::kLossless && IsFloatType(spec.type)) return true;
+  return false;
+}
+
+// The line encode and synth end with.
+void PrintSummary(const std::string& output, size_t frames, uint32_t vertices, uint32_t triangles,
+                  size_t arrays, const EncoderOptions& options, const Encoder& encoder, double seconds) {
+  const uint64_t bytes = encoder.bytes_written();
+  const double bpc = 8.0 * double(bytes) / (3.0 * vertices * frames);
+  std::printf("%s: %zu frames, %u vertices, %u triangles, %zu arrays, %s, %s, "
+              "%" PRIu64 " bytes, %.3f bpc, %.3f bpvf, %.2fs\n",
+              output.c_str(), frames, vertices, triangles, arrays,
+              PredictorName(options.predictor),
+              options.lossless ? "lossless points"
+                               : ("step " + NumberText(encoder.step()) + " (max error " +
+                                  NumberText(encoder.step() / 2) + ")").c_str(),
+              bytes, bpc, 3 * bpc, seconds);
+}
+
+int Encode(const EncodeArgs& args) {
+  std::map<std::string, Tolerance> tolerances;
+  Result<EncoderOptions> coding = CodingOptions(args, &tolerances);
+  if (!coding.ok()) return Fail(coding.status());
+  EncoderOptions options = coding.value();
 
   Result<std::vector<io::FrameSource>> listed = io::ListFrames(args.inputs);
   if (!listed.ok()) return Fail(listed.status());
@@ -103,20 +182,11 @@ int Encode(const EncodeArgs& args) {
       if (a.association == Association::kField || a.type == ValueType::kString || a.tuples != tuples) continue;
       AttributeSpec spec;
       static_cast<ArrayDescription&>(spec) = a;
-      auto named = tolerances.find(a.name);
-      if (named != tolerances.end()) spec.tolerance = named->second;
-      else if (tolerances.count("*")) spec.tolerance = tolerances["*"];
       specs.push_back(spec);
     }
   }
-  for (const auto& [name, t] : tolerances) {
-    if (name == "*") continue;
-    bool found = false;
-    for (const AttributeSpec& spec : specs) found = found || spec.name == name;
-    if (!found)
-      return Fail("--array-tolerance names '" + name + "', which is no point or cell array of '" +
-                  frames[0].path + "'");
-  }
+  Status applied = ApplyTolerances(tolerances, "'" + frames[0].path + "'", &specs);
+  if (!applied.ok()) return Fail(applied);
   // Frame f of either pass: later frames must keep the first's faces and
   // vertex count, for the file codes one connectivity.
   auto read_frame = [&](size_t f) -> Result<io::MeshFrame> {
@@ -137,26 +207,18 @@ int Encode(const EncodeArgs& args) {
   // The paper's B bits are over the whole sequence's box, and a tolerance
   // needs each array's range: a first pass finds them, streaming, so memory
   // stays that of one frame.
-  bool need_ranges = false;
-  for (const AttributeSpec& spec : specs) need_ranges = need_ranges || spec.tolerance.mode != Tolerance::Mode::kLossless;
+  const bool need_ranges = NeedsRanges(specs);
   const bool need_box = options.step <= 0 && !options.lossless;
   if (need_box || need_ranges) {
-    Bounds box;
-    std::array<bool, 3> box_started{};
+    std::array<std::optional<std::array<double, 2>>, 3> axes;
     Progress scan("scan", frames.size(), args.quiet);
     for (size_t f = 0; f < frames.size(); ++f) {
       Result<io::MeshFrame> frame = read_frame(f);
       if (!frame.ok()) return Fail(frame.status());
       const std::vector<double>& xyz = frame.value().xyz;
-      for (size_t i = 0; need_box && i < xyz.size(); ++i) {
-        // The encoder refuses a non-finite coordinate naming its frame and
-        // vertex, as with --max-error: the box is of the finite ones.
-        if (!std::isfinite(xyz[i])) continue;
-        const int k = int(i % 3);
-        if (!box_started[k] || xyz[i] < box.min[k]) box.min[k] = xyz[i];
-        if (!box_started[k] || xyz[i] > box.max[k]) box.max[k] = xyz[i];
-        box_started[k] = true;
-      }
+      // The encoder refuses a non-finite coordinate naming its frame and
+      // vertex, as with --max-error: the box is of the finite ones.
+      for (size_t i = 0; need_box && i < xyz.size(); ++i) Widen(xyz[i], &axes[i % 3]);
       for (AttributeSpec& spec : specs) {
         const LooseArray* a = find(frame.value().arrays, spec);
         if (!a || !IsFloatType(spec.type) || spec.tolerance.mode == Tolerance::Mode::kLossless) continue;
@@ -170,18 +232,13 @@ int Encode(const EncodeArgs& args) {
           } else {
             std::memcpy(&v, a->values.data() + 8 * i, 8);
           }
-          if (!std::isfinite(v)) {
-            spec.has_non_finite = true;
-            continue;
-          }
-          if (!spec.range) spec.range = std::array<double, 2>{v, v};
-          (*spec.range)[0] = std::min((*spec.range)[0], v);
-          (*spec.range)[1] = std::max((*spec.range)[1], v);
+          if (!std::isfinite(v)) spec.has_non_finite = true;
+          Widen(v, &spec.range);
         }
       }
       scan.Update(f + 1);
     }
-    if (need_box) options.bounds = box;
+    if (need_box) options.bounds = BoxOf(axes);
   }
 
   Result<std::unique_ptr<FileSink>> sink = FileSink::Open(args.output, /*atomic=*/true);
@@ -219,18 +276,104 @@ int Encode(const EncodeArgs& args) {
   Status s = encoder.value()->Finish();
   if (!s.ok()) return Fail(s);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (!args.quiet) {
-    const uint64_t bytes = encoder.value()->bytes_written();
-    const double bpc = 8.0 * double(bytes) / (3.0 * mesh.num_vertices * frames.size());
-    std::printf("%s: %zu frames, %u vertices, %u triangles, %zu arrays, %s, %s, "
-                "%" PRIu64 " bytes, %.3f bpc, %.3f bpvf, %.2fs\n",
-                args.output.c_str(), frames.size(), mesh.num_vertices, mesh.num_triangles(), specs.size(),
-                PredictorName(options.predictor),
-                options.lossless ? "lossless points"
-                                 : ("step " + NumberText(encoder.value()->step()) + " (max error " +
-                                    NumberText(encoder.value()->step() / 2) + ")").c_str(),
-                bytes, bpc, 3 * bpc, seconds);
+  if (!args.quiet)
+    PrintSummary(args.output, frames.size(), mesh.num_vertices, mesh.num_triangles(), specs.size(), options,
+                 *encoder.value(), seconds);
+  return 0;
+}
+
+// A generated animation (synthetic_surface.h) streamed into the encoder
+// frame by frame: memory holds one frame of it, whatever the frame count.
+int Synth(const SynthArgs& args) {
+  std::map<std::string, Tolerance> tolerances;
+  Result<EncoderOptions> coding = CodingOptions(args, &tolerances);
+  if (!coding.ok()) return Fail(coding.status());
+  EncoderOptions options = coding.value();
+  Result<tools::SyntheticSurface> made = tools::SyntheticSurface::Create(args.vertices);
+  if (!made.ok()) return Fail(made.status());
+  tools::SyntheticSurface& surface = made.value();
+  const uint32_t n = surface.num_vertices();
+
+  // VTK's codes, so that a VTK reader shows them as the scalars (float)
+  // and the vectors.
+  constexpr uint32_t kVtkFloat = 10;
+  constexpr int32_t kVtkScalars = 0, kVtkVectors = 1;
+  std::vector<AttributeSpec> specs;
+  if (!args.positions_only) {
+    AttributeSpec temperature;
+    temperature.name = "temperature";
+    temperature.role = kVtkScalars;
+    temperature.app_type = kVtkFloat;
+    AttributeSpec velocity = temperature;
+    velocity.name = "velocity";
+    velocity.components = 3;
+    velocity.role = kVtkVectors;
+    specs = {temperature, velocity};
   }
+  Status applied = ApplyTolerances(tolerances, "the synthetic surface (temperature, velocity)", &specs);
+  if (!applied.ok()) return Fail(applied);
+  std::vector<float> xyz(3ull * n), temperature(specs.empty() ? 0 : n), velocity(specs.empty() ? 0 : 3ull * n);
+  float* const temperature_out = specs.empty() ? nullptr : temperature.data();
+  float* const velocity_out = specs.empty() ? nullptr : velocity.data();
+
+  // The whole animation's box and the arrays' ranges, as encode finds them:
+  // a first pass that generates every frame again and keeps none.
+  const bool need_box = options.step <= 0 && !options.lossless;
+  if (need_box || NeedsRanges(specs)) {
+    std::array<std::optional<std::array<double, 2>>, 3> axes;
+    Progress scan("scan", args.frames, args.quiet);
+    for (uint32_t f = 0; f < args.frames; ++f) {
+      surface.Frame(f, xyz.data(), temperature_out, velocity_out);
+      for (size_t i = 0; i < xyz.size(); ++i) Widen(xyz[i], &axes[i % 3]);
+      if (!specs.empty()) {
+        for (float v : temperature) Widen(v, &specs[0].range);
+        for (float v : velocity) Widen(v, &specs[1].range);
+      }
+      scan.Update(f + 1);
+    }
+    if (need_box) options.bounds = BoxOf(axes);
+  }
+
+  Result<std::unique_ptr<FileSink>> sink = FileSink::Open(args.output, /*atomic=*/true);
+  if (!sink.ok()) return Fail(sink.status());
+  Result<std::unique_ptr<Encoder>> encoder = Status(StatusCode::kInvalidArgument, "no encoder");
+  {
+    // The cells only while the encoder codes them.
+    std::vector<uint32_t> triangles = surface.Triangles();
+    if (specs.empty()) {
+      Mesh mesh{n, std::move(triangles)};
+      encoder = Encoder::Open(sink.value().get(), mesh, options);
+    } else {
+      PolyMesh poly;
+      poly.num_points = n;
+      poly.cells.polys.offsets.resize(triangles.size() / 3 + 1);
+      for (size_t c = 0; c < poly.cells.polys.offsets.size(); ++c) poly.cells.polys.offsets[c] = 3 * c;
+      poly.cells.polys.connectivity = std::move(triangles);
+      encoder = Encoder::Open(sink.value().get(), poly, specs, options);
+    }
+  }
+  if (!encoder.ok()) return Fail(encoder.status());
+  Progress progress("synth", args.frames, args.quiet);
+  const auto start = std::chrono::steady_clock::now();
+  for (uint32_t f = 0; f < args.frames; ++f) {
+    surface.Frame(f, xyz.data(), temperature_out, velocity_out);
+    Status s;
+    if (specs.empty()) {
+      s = encoder.value()->PushFrame(xyz.data(), tools::SyntheticSurface::Time(f));
+    } else {
+      FrameAttributes attributes;
+      attributes.values = {{temperature.data(), n}, {velocity.data(), n}};
+      s = encoder.value()->PushFrame(xyz.data(), tools::SyntheticSurface::Time(f), attributes);
+    }
+    if (!s.ok()) return Fail("frame " + std::to_string(f) + ": " + s.message());
+    progress.Update(f + 1);
+  }
+  Status s = encoder.value()->Finish();
+  if (!s.ok()) return Fail(s);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (!args.quiet)
+    PrintSummary(args.output, args.frames, n, surface.num_triangles(), specs.size(), options, *encoder.value(),
+                 seconds);
   return 0;
 }
 
@@ -249,21 +392,62 @@ bool ParseRange(const std::string& s, uint32_t count, uint32_t* a, uint32_t* b) 
 
 // A frame-sized buffer: a file may hold more vertices than memory does,
 // which is the user's error to hear about, not an abort.
-bool Allocate(std::vector<double>* values, uint64_t n) {
+template <typename T>
+bool Allocate(std::vector<T>* values, uint64_t n) {
   try {
-    values->assign(size_t(n), 0.0);
+    values->assign(size_t(n), T());
     return true;
   } catch (const std::bad_alloc&) {
     return false;
   }
 }
 
+// decode --format null: frames a to b - 1 decoded, points (in the file's
+// point type) and every coded array, and dropped, for timing the decoder.
+int DecodeToNothing(const DecodeArgs& args, Decoder* decoder, uint32_t a, uint32_t b) {
+  const FileInfo& info = decoder->info();
+  const bool doubles = info.point_type == PointType::kFloat64;
+  std::vector<float> floats;
+  std::vector<double> xyz;
+  const uint64_t coordinates = 3ull * info.num_vertices;
+  if (!(doubles ? Allocate(&xyz, coordinates) : Allocate(&floats, coordinates)))
+    return Fail("not enough memory for a frame of " + args.input);
+  std::vector<std::vector<uint8_t>> arrays;
+  for (const AttributeInfo& attribute : decoder->attributes()) {
+    const AttributeSpec& spec = attribute.spec;
+    const uint64_t tuples = spec.association == Association::kPoint ? info.num_vertices : info.num_cells;
+    arrays.emplace_back();
+    if (!Allocate(&arrays.back(), tuples * spec.components * ValueTypeSize(spec.type)))
+      return Fail("not enough memory for array '" + spec.name + "' of " + args.input);
+  }
+  Progress progress("decode", b - a, args.quiet);
+  const auto start = std::chrono::steady_clock::now();
+  for (uint32_t f = a; f < b; ++f) {
+    Status s = doubles ? decoder->DecodeFrame(f, xyz.data()) : decoder->DecodeFrame(f, floats.data());
+    for (size_t i = 0; s.ok() && i < arrays.size(); ++i) s = decoder->DecodeAttribute(f, i, arrays[i].data());
+    if (!s.ok()) return Fail(args.input + ": " + s.message());
+    progress.Update(f - a + 1);
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (!args.quiet) {
+    const double vertices = double(b - a) * info.num_vertices;
+    Progress::BreakLine();
+    std::fprintf(stderr, "%s: decoded %u frames of %u vertices and %zu arrays in %.3fs: %.2f M vertices/s\n",
+                 args.input.c_str(), b - a, info.num_vertices, arrays.size(), seconds,
+                 seconds > 0 ? vertices / seconds / 1e6 : 0.0);
+  }
+  return 0;
+}
+
 int Decode(const DecodeArgs& args) {
 #ifndef DYNAPACK_HAVE_VTK_IO
   if (args.format == "vtp") return Fail("--format vtp needs a build with VTK");
 #endif
+  const bool null_format = args.format == "null";
+  if (args.output.empty() && !null_format) return Fail("decode: -o OUTDIR is needed (unless --format null)");
   DecoderOptions options;
   options.salvage = args.salvage;
+  options.threads = args.threads;
   Result<std::unique_ptr<Decoder>> opened = Decoder::OpenFile(args.input, options);
   if (!opened.ok()) {
     if (opened.status().code() != StatusCode::kCorruptData || options.salvage) return Fail(opened.status());
@@ -277,12 +461,13 @@ int Decode(const DecodeArgs& args) {
   uint32_t a = 0, b = info.num_frames;
   if (!args.frames.empty() && !ParseRange(args.frames, info.num_frames, &a, &b))
     return Fail("--frames must be A:B with 0 <= A < B <= " + std::to_string(info.num_frames));
-  std::error_code ec;
-  fs::create_directories(args.output, ec);
-  if (ec) return Fail("cannot create '" + args.output + "': " + ec.message());
   if (!info.complete && !args.quiet)
     std::fprintf(stderr, "dynapack: warning: '%s' has no index (its writer stopped early); "
                  "%u complete frames recovered\n", args.input.c_str(), info.num_frames);
+  if (null_format) return DecodeToNothing(args, &decoder, a, b);
+  std::error_code ec;
+  fs::create_directories(args.output, ec);
+  if (ec) return Fail("cannot create '" + args.output + "': " + ec.message());
   std::vector<double> xyz;
   if (!Allocate(&xyz, 3ull * info.num_vertices)) return Fail("not enough memory for a frame of " + args.input);
   const int width = std::max<int>(4, int(std::to_string(info.num_frames).size()));
@@ -380,6 +565,7 @@ int Info(const InfoArgs& args) {
                 "\"point_type\": \"%s\", \"file_bytes\": %" PRIu64 ", \"connectivity_bytes\": %" PRIu64
                 ", \"complete\": %s, \"first_time\": %.17g, \"last_time\": %.17g, "
                 "\"bpc\": %.6f, \"bpvf\": %.6f, \"lossless\": %s, \"cells\": %" PRIu64
+                ", \"pieces\": %u, \"shared_points\": %" PRIu64
                 ", \"arrays\": %s, \"loose_array_bytes\": %" PRIu64 "}\n",
                 JsonString(args.input).c_str(), i.version_major, i.version_minor,
                 i.num_frames, i.num_vertices, i.num_triangles, i.num_components,
@@ -388,7 +574,8 @@ int Info(const InfoArgs& args) {
                 i.point_type == PointType::kFloat64 ? "float64" : "float32", i.file_bytes,
                 i.connectivity_bytes, i.complete ? "true" : "false",
                 times.empty() ? 0.0 : times.front(), times.empty() ? 0.0 : times.back(), bpc, 3 * bpc,
-                i.lossless ? "true" : "false", i.num_cells, arrays.c_str(), shares.value().back());
+                i.lossless ? "true" : "false", i.num_cells, i.num_pieces, i.shared_points, arrays.c_str(),
+                shares.value().back());
     return 0;
   }
   std::printf("file:               %s\n", args.input.c_str());
@@ -405,6 +592,11 @@ int Info(const InfoArgs& args) {
   else std::printf("quantization:       step %.6g\n", i.step);
   std::printf("error bound:        %.6g per coordinate\n", i.max_error);
   std::printf("cells:              %" PRIu64 "\n", i.num_cells);
+  if (i.num_pieces > 1)
+    std::printf("pieces:             %u (%" PRIu64 " points in more than one, %.2f%%)\n", i.num_pieces,
+                i.shared_points, i.num_vertices ? 100.0 * double(i.shared_points) / i.num_vertices : 0.0);
+  else
+    std::printf("pieces:             1\n");
   std::printf("keyframe interval:  %u%s\n", i.keyframe_interval, i.keyframe_interval ? "" : " (first frame only)");
   std::printf("reference window:   %u%s\n", i.reference_window,
               i.reference_window > 1 ? " frames back" : " (the frame before)");
@@ -486,6 +678,40 @@ int Compare(const CompareArgs& args) {
 
 // The commands and their options, each with the explanation that
 // `dynapack COMMAND --help` shows.
+// The options encode and synth share: where to, quantization, tolerances,
+// predictor, keyframes, references, pieces and threads.
+void AddCodingOptions(CLI::App* command, CodingArgs& args) {
+  command->add_option("-o,--output", args.output, "the file to write")->type_name("OUT.dpk")->required();
+  CLI::Option* bits = tools::AddBitsOption(command, &args.options.bits);
+  CLI::Option* max_error = command
+                               ->add_option("--max-error", args.max_error,
+                                            "set the step to 2E instead of by --bits: every "
+                                            "coordinate within E")
+                               ->type_name("E")
+                               ->check(tools::kPositive)
+                               ->excludes(bits);
+  command->add_flag("--lossless", args.options.lossless, "keep the points bit-exact")
+      ->excludes(bits)
+      ->excludes(max_error);
+  command
+      ->add_option("--array-tolerance", args.array_tolerances,
+                   "bound the error of a point or cell array, absolutely or relative to its "
+                   "range over all frames (repeatable; NAME * for every array not named)")
+      ->type_name("NAME=ABS|NAME=rel:REL|NAME=lossless")
+      ->allow_extra_args(false);  // one value each time, so that INPUTs after it stay inputs
+  tools::AddPredictorOption(command, &args.options.predictor);
+  command
+      ->add_option("--keyframe-interval", args.options.keyframe_interval,
+                   "make every K-th frame independent, so that a seek decodes at most K frames "
+                   "(0: only the first frame)")
+      ->type_name("K")
+      ->capture_default_str();
+  tools::AddReferenceWindowOption(command, &args.options.reference_window);
+  tools::AddPiecesOption(command, &args.options.pieces);
+  tools::AddThreadsOption(command, &args.options.threads);
+  command->add_flag("-q,--quiet", args.quiet, "no progress and no summary");
+}
+
 CLI::App* AddEncode(CLI::App& app, EncodeArgs& args) {
   CLI::App* encode = app.add_subcommand("encode", "encode frame files into one .dpk file");
   encode
@@ -493,33 +719,7 @@ CLI::App* AddEncode(CLI::App& app, EncodeArgs& args) {
                    "frame files, or one directory of them, ordered by the number in the name "
                    "(10.obj after 9.obj)")
       ->required();
-  encode->add_option("-o,--output", args.output, "the file to write")->type_name("OUT.dpk")->required();
-  CLI::Option* bits = tools::AddBitsOption(encode, &args.options.bits);
-  CLI::Option* max_error = encode
-                               ->add_option("--max-error", args.max_error,
-                                            "set the step to 2E instead of by --bits: every "
-                                            "coordinate within E")
-                               ->type_name("E")
-                               ->check(tools::kPositive)
-                               ->excludes(bits);
-  encode->add_flag("--lossless", args.options.lossless, "keep the points bit-exact")
-      ->excludes(bits)
-      ->excludes(max_error);
-  encode
-      ->add_option("--array-tolerance", args.array_tolerances,
-                   "bound the error of a point or cell array, absolutely or relative to its "
-                   "range over all frames (repeatable; NAME * for every array not named)")
-      ->type_name("NAME=ABS|NAME=rel:REL|NAME=lossless")
-      ->allow_extra_args(false);  // one value each time, so that INPUTs after it stay inputs
-  tools::AddPredictorOption(encode, &args.options.predictor);
-  encode
-      ->add_option("--keyframe-interval", args.options.keyframe_interval,
-                   "make every K-th frame independent, so that a seek decodes at most K frames "
-                   "(0: only the first frame)")
-      ->type_name("K")
-      ->capture_default_str();
-  tools::AddReferenceWindowOption(encode, &args.options.reference_window);
-  encode->add_flag("-q,--quiet", args.quiet, "no progress and no summary");
+  AddCodingOptions(encode, args);
   encode->footer(
       "INPUT: OBJ frames, and in a build with VTK every mesh format VTK reads (vtp, vtu, ply, "
       "stl, and a .pvd with its times). Every decoded coordinate is within step/2 of the input. "
@@ -528,15 +728,40 @@ CLI::App* AddEncode(CLI::App& app, EncodeArgs& args) {
   return encode;
 }
 
+CLI::App* AddSynth(CLI::App& app, SynthArgs& args) {
+  CLI::App* synth = app.add_subcommand(
+      "synth", "generate a deforming surface of any size and encode it as it is generated");
+  synth->add_option("--vertices", args.vertices, "about this many vertices (the nearest grid on a torus)")
+      ->type_name("N")
+      ->check(CLI::Range(uint64_t{tools::SyntheticSurface::kMinVertices}, uint64_t{tools::SyntheticSurface::kMaxVertices}))
+      ->capture_default_str();
+  synth->add_option("--frames", args.frames, "this many frames, 30 a second")
+      ->type_name("F")
+      ->check(CLI::Range(uint32_t{1}, uint32_t{1} << 30))
+      ->capture_default_str();
+  synth->add_flag("--positions-only", args.positions_only, "no temperature and no velocity arrays");
+  AddCodingOptions(synth, args);
+  synth->footer(
+      "A torus whose tube swells under two travelling waves while the ring sways, with a "
+      "float32 point scalar 'temperature' (a heat wave, warmer where the tube swells) and the "
+      "exact float32 point vectors 'velocity'. The same arguments give the same file. Frames "
+      "are generated one at a time (twice when --bits or a relative tolerance needs the whole "
+      "animation's box or range): memory holds one frame, whatever --frames.");
+  return synth;
+}
+
 CLI::App* AddDecode(CLI::App& app, DecodeArgs& args) {
   CLI::App* decode = app.add_subcommand("decode", "decode a .dpk file into one file per frame");
   decode->add_option("IN.dpk", args.input, "the file to decode")->required();
   decode->add_option("-o,--output", args.output, "the folder to write frame_NNNN files into")
-      ->type_name("OUTDIR")
-      ->required();
-  decode->add_option("--format", args.format, "the frame files' format (vtp: with the arrays)")
-      ->check(CLI::IsMember({"obj", "vtp"}))
+      ->type_name("OUTDIR");
+  decode
+      ->add_option("--format", args.format,
+                   "the frame files' format (vtp: with the arrays; null: decode every frame, "
+                   "points and arrays, write nothing and report the rate)")
+      ->check(CLI::IsMember({"obj", "vtp", "null"}))
       ->capture_default_str();
+  tools::AddThreadsOption(decode, &args.threads);
   decode
       ->add_option("--frames", args.frames,
                    "only frames A to B - 1 (A or B left out: from the first, to the last)")
@@ -586,15 +811,17 @@ int main(int argc, char** argv) {
   // subcommand is required" even to a misspelled one).
   app.require_subcommand(0, 1);
   EncodeArgs encode_args;
+  SynthArgs synth_args;
   DecodeArgs decode_args;
   InfoArgs info_args;
   CompareArgs compare_args;
   CLI::App* encode = AddEncode(app, encode_args);
+  CLI::App* synth = AddSynth(app, synth_args);
   CLI::App* decode = AddDecode(app, decode_args);
   CLI::App* info = AddInfo(app, info_args);
   CLI::App* compare = AddCompare(app, compare_args);
   std::vector<std::string> command_names;
-  for (const CLI::App* command : {encode, decode, info, compare})
+  for (const CLI::App* command : {encode, synth, decode, info, compare})
     command_names.push_back(command->get_name());
   std::string help_topic;
   CLI::App* help = app.add_subcommand("help", "show this text, or a command's");
@@ -622,6 +849,7 @@ int main(int argc, char** argv) {
   // memory) is still one line and exit 1, not an abort.
   try {
     if (encode->parsed()) return Encode(encode_args);
+    if (synth->parsed()) return Synth(synth_args);
     if (decode->parsed()) return Decode(decode_args);
     if (info->parsed()) return Info(info_args);
     return Compare(compare_args);

@@ -95,16 +95,39 @@ inline CLI::Option* AddPredictorOption(CLI::App* app, Predictor* predictor) {
       ->check(CLI::IsMember(names));
 }
 
+// An option taking a count from `least` to `most`.
+inline CLI::Option* AddCountOption(CLI::App* app, const std::string& name, uint32_t* count,
+                                   const std::string& description, const std::string& type_name,
+                                   uint32_t least, uint32_t most) {
+  return app->add_option(name, *count, description)
+      ->type_name(type_name)
+      ->check(CLI::Range(least, most))
+      ->capture_default_str();
+}
+
 // --reference-window W: how many frames back a frame may be predicted from.
 inline CLI::Option* AddReferenceWindowOption(CLI::App* app, uint32_t* window) {
-  return app
-      ->add_option("--reference-window", *window,
-                   "predict each frame from any of the W before it (1: the one before); up to " +
-                       std::to_string(kMaxReferenceWindow) +
-                       " lets looped motion refer to its last cycle, holding W + 1 frames")
-      ->type_name("W")
-      ->check(CLI::Range(uint32_t{1}, kMaxReferenceWindow))
-      ->capture_default_str();
+  return AddCountOption(app, "--reference-window", window,
+                        "predict each frame from any of the W before it (1: the one before); up to " +
+                            std::to_string(kMaxReferenceWindow) +
+                            " lets looped motion refer to its last cycle, holding W + 1 frames",
+                        "W", 1, kMaxReferenceWindow);
+}
+
+// --pieces P: how many pieces the mesh is split into (format 2.2).
+inline CLI::Option* AddPiecesOption(CLI::App* app, uint32_t* pieces) {
+  return AddCountOption(app, "--pieces", pieces,
+                        "split the mesh into P spatially coherent pieces, each coded on its own in "
+                        "every frame (decodable alone, and coded and decoded on threads); 1: one mesh",
+                        "P", 1, kMaxPieces);
+}
+
+// --threads N: threads coding or decoding pieces at once.
+inline CLI::Option* AddThreadsOption(CLI::App* app, uint32_t* threads) {
+  return AddCountOption(app, "--threads", threads,
+                        "threads coding the pieces at once (0: one per core); a file of one piece "
+                        "uses one",
+                        "N", 0, 1024);
 }
 
 // --scratch DIR: where an archive's frames are unpacked.

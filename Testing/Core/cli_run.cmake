@@ -1,3 +1,13 @@
+# fresh_work(ARCHIVE): an empty ${WORK} with ARCHIVE (a .tar.xz) unpacked in it.
+function(fresh_work archive)
+  file(REMOVE_RECURSE ${WORK})
+  file(MAKE_DIRECTORY ${WORK})
+  execute_process(COMMAND tar -xJf ${archive} -C ${WORK} RESULT_VARIABLE rc)
+  if(rc)
+    message(FATAL_ERROR "cannot unpack ${archive}")
+  endif()
+endfunction()
+
 # run(COMMAND...): runs it, prints its output, fails the test on a non-zero
 # exit; its standard output is left in last_output.
 function(run)

@@ -1,11 +1,6 @@
 # The CLI end to end on the bundled sample: encode, info, decode, compare.
-file(REMOVE_RECURSE ${WORK})
-file(MAKE_DIRECTORY ${WORK})
-execute_process(COMMAND tar -xJf ${SAMPLE} -C ${WORK} RESULT_VARIABLE rc)
-if(rc)
-  message(FATAL_ERROR "cannot unpack ${SAMPLE}")
-endif()
 include(${CMAKE_CURRENT_LIST_DIR}/cli_run.cmake)
+fresh_work(${SAMPLE})
 run(${DYNAPACK} encode ${WORK}/chicken-40 -o ${WORK}/c.dpk --bits 11 --predictor replica --keyframe-interval 16 -q)
 run(${DYNAPACK} info ${WORK}/c.dpk --json)
 if(NOT last_output MATCHES "\"frames\": 40" OR NOT last_output MATCHES "\"components\": 41")

@@ -17,9 +17,9 @@ function(mentions text)
 endfunction()
 
 run(${DYNAPACK} --help)
-mentions("${last_output}" "Usage: dynapack" encode decode info compare help)
+mentions("${last_output}" "Usage: dynapack" encode synth decode info compare help)
 run(${DYNAPACK} help)
-mentions("${last_output}" "Usage: dynapack" encode decode info compare)
+mentions("${last_output}" "Usage: dynapack" encode synth decode info compare)
 run(${DYNAPACK} --version)
 if(NOT last_output MATCHES "^dynapack [0-9]+\\.[0-9]+")
   message(FATAL_ERROR "--version says '${last_output}'")
@@ -27,15 +27,20 @@ endif()
 run(${DYNAPACK} encode --help)
 mentions("${last_output}" "Usage: dynapack encode [OPTIONS] INPUT..." "-o,--output OUT.dpk REQUIRED"
          --bits --max-error --lossless --array-tolerance "{space,time,elp,replica,auto}"
-         --keyframe-interval --reference-window -q,--quiet "step/2 of the input")
+         --keyframe-interval --reference-window "--pieces P:UINT in [1 - 4096]=1" "--threads N:UINT in [0 - 1024]=0" -q,--quiet
+         "step/2 of the input")
 set(encode_help "${last_output}")
 run(${DYNAPACK} help encode)
 if(NOT last_output STREQUAL encode_help)
   message(FATAL_ERROR "'help encode' differs from 'encode --help':\n${last_output}")
 endif()
 run(${DYNAPACK} decode --help)
-mentions("${last_output}" "Usage: dynapack decode [OPTIONS] IN.dpk" "-o,--output OUTDIR REQUIRED"
-         "--format TEXT:{obj,vtp}=obj" "--frames A:B" --salvage -q,--quiet)
+mentions("${last_output}" "Usage: dynapack decode [OPTIONS] IN.dpk" "-o,--output OUTDIR"
+         "--format TEXT:{obj,vtp,null}=obj" "--threads N:UINT in [0 - 1024]=0" "--frames A:B" --salvage -q,--quiet)
+run(${DYNAPACK} synth --help)
+mentions("${last_output}" "Usage: dynapack synth [OPTIONS]" "--vertices N:UINT in [9 - 2147483647]=100000" "--frames F:UINT"
+         --positions-only "-o,--output OUT.dpk REQUIRED" --bits --lossless --array-tolerance --pieces
+         --threads "'temperature'" "'velocity'")
 run(${DYNAPACK} info --help)
 mentions("${last_output}" "Usage: dynapack info [OPTIONS] IN.dpk" --json --verify)
 run(${DYNAPACK} compare --help)
