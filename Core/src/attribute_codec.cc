@@ -280,9 +280,12 @@ bool AttributeCodec::Dispatch(const ValueRule& rule, Coder* coders, int64_t* cur
 
 std::vector<std::vector<uint8_t>> AttributeCodec::Encode(const int64_t* cur, const int64_t* prev,
                                                          const ValueRule& rule) {
+  // A keyframe's reference, only while it is coded (keyframes are rare;
+  // its 8 bytes a value would otherwise stay for the whole file).
+  std::vector<int64_t> zeros;
   if (!prev) {
-    zeros_.assign(size_t(components_) * loop_.size(), 0);
-    prev = zeros_.data();
+    zeros.assign(size_t(components_) * loop_.size(), 0);
+    prev = zeros.data();
   }
   Dispatch<true>(rule, coders_.data(), const_cast<int64_t*>(cur), prev);
   std::vector<std::vector<uint8_t>> streams;
@@ -297,9 +300,10 @@ Status AttributeCodec::Decode(const ByteSpan* streams, size_t num_streams, const
   if (int(rule.predictor) >= kNumValuePredictors || rule.change_weight > 2 * kBlendOne ||
       rule.space_weight > 2 * kBlendOne)
     return Status(StatusCode::kCorruptData, "unknown attribute predictor");
+  std::vector<int64_t> zeros;  // as in Encode
   if (!prev) {
-    zeros_.assign(size_t(components_) * loop_.size(), 0);
-    prev = zeros_.data();
+    zeros.assign(size_t(components_) * loop_.size(), 0);
+    prev = zeros.data();
   }
   std::vector<RansDecoder> decoders = Decoders(streams, num_streams);
   bool ok = Dispatch<false>(rule, decoders.data(), cur, prev);
@@ -321,10 +325,9 @@ Status AttributeCodec::ShowKeyframeTail(const ByteSpan* streams, size_t num_stre
   if (num_streams != coders_.size() || int(rule.predictor) >= kNumValuePredictors)
     return Status(StatusCode::kCorruptData, "wrong number of attribute streams");
   Reset();
-  std::vector<int64_t> cur(size_t(C) * (n + 1));
-  zeros_.assign(size_t(C) * n, 0);
+  std::vector<int64_t> cur(size_t(C) * (n + 1)), zeros(size_t(C) * n, 0);
   std::vector<RansDecoder> decoders = Decoders(streams, num_streams);
-  bool ok = Dispatch<false>(rule, decoders.data(), cur.data(), zeros_.data());
+  bool ok = Dispatch<false>(rule, decoders.data(), cur.data(), zeros.data());
   // Elements without neighbours read the sentinel's class (0); their own
   // last class and length a keyframe has reset.
   const uint32_t within = ContextWithin(0, 0, 0);

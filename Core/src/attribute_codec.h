@@ -97,8 +97,7 @@ class AttributeCodec {
   std::vector<LengthModel> length_models_;   // per kLengthContexts, per component bucket
   std::vector<TopBitModels> top_bit_models_;  // per component bucket
   std::vector<uint8_t> last_length_;         // per element and component
-  std::vector<int64_t> zeros_;               // the reference at a keyframe
-  std::vector<RansEncoder> coders_;          // kept for their buffers
+  std::vector<RansEncoder> coders_;
 };
 
 // An attribute as the encoder and the decoder both hold it: what it is, its

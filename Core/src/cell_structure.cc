@@ -182,13 +182,24 @@ Result<Cells> RestoreCells(const uint8_t* data, size_t size, const std::vector<u
   if (!legacy && in.remaining() != 0) return corrupt("bytes after the cell lists");
 
   // Polygons of three or more points come back from their fans.
+  // The runs' sizes first, bounded by the triangles and small polygons
+  // present: the polygon lists are then allocated once, to their size.
   const uint64_t num_triangles = triangles.size() / 3;
+  uint64_t fan_triangles = 0, smalls = 0, polygons = 0, points = 0;
+  for (const auto& [poly_size, count] : runs) {
+    if (poly_size >= 3 && (poly_size - 2 > num_triangles || count > (num_triangles - fan_triangles) / (poly_size - 2)))
+      return corrupt("more polygons than the file has triangles");
+    if (poly_size < 3 && count > small.num_cells() - smalls) return corrupt("more small polygons than listed");
+    (poly_size >= 3 ? fan_triangles : smalls) += poly_size >= 3 ? count * (poly_size - 2) : count;
+    polygons += count;
+    points += count * poly_size;
+  }
+  if (polygons) {
+    out.polys.offsets.reserve(polygons + 1);
+    out.polys.connectivity.reserve(points);
+  }
   uint64_t triangle = 0, next_small = 0;
   for (const auto& [poly_size, count] : runs) {
-    if (poly_size >= 3 && (poly_size - 2 > num_triangles || count > (num_triangles - triangle) / (poly_size - 2)))
-      return corrupt("more polygons than the file has triangles");
-    if (poly_size < 3 && count > small.num_cells() - next_small)
-      return corrupt("more small polygons than listed");
     for (uint64_t c = 0; c < count; ++c) {
       if (poly_size < 3) {
         const uint64_t begin = small.offsets[next_small], end = small.offsets[next_small + 1];

@@ -228,21 +228,25 @@ Result<Connectivity> EncodeConnectivity(const Mesh& mesh, std::vector<uint8_t>* 
                                         std::optional<MapLayout> layout) {
   Result<ManifoldMesh> built = BuildManifold(mesh);
   if (!built.ok()) return built.status();
-  const ManifoldMesh& manifold = built.value();
+  ManifoldMesh& manifold = built.value();
   Connectivity out;
   EdgebreakerCode code;
   Status s = EdgebreakerEncode(manifold.table, &code, &out.walk);
   if (!s.ok()) return s;
+  // The corner table (8 bytes a corner) only served the walk.
+  manifold.table = CornerTable();
   out.num_components = out.walk.num_components;
   out.walk_input_vertex.resize(out.walk.num_vertices);
   for (uint32_t w = 0; w < out.walk.num_vertices; ++w) {
     const VertexIndex input = manifold.input_vertex[out.walk.table_vertex[w].value];
     out.walk_input_vertex[w] = input.valid() ? input.value : kDummyVertex;
   }
+  out.walk.table_vertex = {};
+  manifold.input_vertex = {};
   Result<CodingOrder> order = BuildCodingOrder(out.walk, out.walk_input_vertex, mesh.num_vertices);
   if (!order.ok()) return order.status();
   out.order = order.take();
-  out.triangles = mesh.triangles;
+  // (out.triangles stays empty: the encoder has the mesh's.)
   out.face_triangle.resize(out.walk.faces.size());
   for (size_t j = 0; j < out.walk.faces.size(); ++j) {
     const FaceIndex input = InputFace(manifold, out.walk, j);
@@ -261,6 +265,7 @@ Result<Connectivity> EncodeConnectivity(const Mesh& mesh, std::vector<uint8_t>* 
     }
   }
   *payload = std::move(best);
+  out.walk.entry_corner = {};  // the serialization's, done
   return out;
 }
 

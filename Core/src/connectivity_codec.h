@@ -32,7 +32,7 @@ struct Connectivity {
   Walk walk;
   std::vector<uint32_t> walk_input_vertex;  // kDummyVertex for dummies
   CodingOrder order;
-  std::vector<uint32_t> triangles;  // the input's, 3 per triangle
+  std::vector<uint32_t> triangles;  // decoder: the input's, 3 per triangle (the encoder has them)
   // Per walked face: the input triangle, or kNoTriangle for a dummy face.
   std::vector<uint32_t> face_triangle;
   static constexpr uint32_t kNoTriangle = 0xffffffffu;

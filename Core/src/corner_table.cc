@@ -147,6 +147,7 @@ Result<ManifoldMesh> BuildManifold(const Mesh& mesh) {
   std::vector<uint32_t>& vertex = table.vertex_array();
   const uint32_t num_triangles = mesh.num_triangles();
   vertex.reserve(mesh.triangles.size());
+  out.input_face.reserve(num_triangles);
   for (uint32_t t = 0; t < num_triangles; ++t) {
     const uint32_t* tri = &mesh.triangles[3 * t];
     for (int k = 0; k < 3; ++k)

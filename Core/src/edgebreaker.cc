@@ -1,5 +1,6 @@
 #include "edgebreaker.h"
 
+#include <algorithm>
 #include <string>
 
 namespace dynapack {
@@ -342,6 +343,11 @@ Status EdgebreakerEncode(const CornerTable& table, EdgebreakerCode* code, Walk* 
   if (!table.IsClosedManifold())
     return Status(StatusCode::kInvalidArgument, "edgebreaker: the corner table is not closed");
   EncoderPolicy policy(table, code);
+  // Every table face is walked once, and the vertices are the table's.
+  walk->faces.reserve(table.num_faces());
+  walk->entry_corner.reserve(table.num_faces());
+  walk->table_vertex.reserve(table.num_vertices());
+  code->symbols.reserve(table.num_faces());
   Status status = RunWalk(policy, walk);
   if (status.ok() && walk->faces.size() != table.num_faces())
     status = Status(StatusCode::kInvalidArgument, "edgebreaker: walk missed faces");
@@ -350,6 +356,9 @@ Status EdgebreakerEncode(const CornerTable& table, EdgebreakerCode* code, Walk* 
 
 Status EdgebreakerDecode(const EdgebreakerCode& code, uint32_t num_faces, Walk* walk) {
   DecoderPolicy policy(code, num_faces);
+  // Faces are the symbols and the seeds, and a seed is followed by a symbol
+  // (or ends the walk), whatever num_faces claims.
+  walk->faces.reserve(std::min<size_t>(num_faces, 2 * code.symbols.size() + 1));
   Status status = RunWalk(policy, walk);
   return status.ok() ? policy.Finish() : status;
 }

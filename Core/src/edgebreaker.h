@@ -42,7 +42,8 @@ struct Walk {
   std::vector<WalkedFace> faces;
   uint32_t num_vertices = 0;
   uint32_t num_components = 0;
-  // Encoder only: the table face and entry corner of each walked face, and
+  // Encoder only, while the connectivity is coded (EncodeConnectivity
+  // frees them): the table face and entry corner of each walked face, and
   // the table vertex of each walk vertex.
   std::vector<CornerIndex> entry_corner;
   std::vector<VertexIndex> table_vertex;

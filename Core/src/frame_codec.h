@@ -91,7 +91,7 @@ class FrameCodec {
   // it out of registers.
   enum class ClassMemory : uint8_t {};
   std::vector<ClassMemory> previous_class_;
-  RansEncoder encoders_[kStreamsPerFrame];  // kept for their buffers
+  RansEncoder encoders_[kStreamsPerFrame];
 };
 
 }  // namespace dynapack
