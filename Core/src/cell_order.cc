@@ -1,6 +1,5 @@
 #include "cell_order.h"
 
-#include <unordered_map>
 
 namespace dynapack {
 
@@ -21,29 +20,18 @@ Result<CellOrder> BuildCellOrder(const Connectivity& connectivity,
                                  const std::vector<uint64_t>& triangle_cell, uint64_t num_cells) {
   constexpr uint32_t kNone = 0xffffffffu;
   if (num_cells >= kNone) return Status(StatusCode::kInvalidArgument, "too many cells");
-  const Walk& walk = connectivity.walk;
-  const size_t num_faces = walk.faces.size();
+  const std::vector<uint32_t>& parent = connectivity.walk.parent;
+  const size_t num_faces = parent.size();
   CellOrder order;
   order.input_cell.reserve(num_cells);
   order.records.reserve(num_cells);
   std::vector<uint32_t> coding_index(num_cells, kNone);
-  // Per face: its cell's coding index (kNone for dummies) and the nearest
-  // real cell on its way back to the seed, itself included.
-  std::vector<uint32_t> face_cell(num_faces, kNone), nearest(num_faces, kNone);
-  // The face on the other side of each directed walk edge.
-  std::unordered_map<uint64_t, uint32_t> edge_face;
-  edge_face.reserve(3 * num_faces);
-  auto key = [](uint32_t u, uint32_t v) { return uint64_t(u) << 32 | v; };
+  // Per face: the nearest real cell on its way back to the seed, itself
+  // included.
+  std::vector<uint32_t> nearest(num_faces, kNone);
   for (size_t j = 0; j < num_faces; ++j) {
-    const WalkedFace& f = walk.faces[j];
-    uint32_t ancestor = kNone;  // the nearest real cell before this face
-    if (!f.is_seed()) {
-      auto parent = edge_face.find(key(f.a, f.b));
-      if (parent != edge_face.end()) ancestor = nearest[parent->second];
-    }
-    edge_face[key(f.tip, f.b)] = uint32_t(j);
-    edge_face[key(f.b, f.a)] = uint32_t(j);
-    edge_face[key(f.a, f.tip)] = uint32_t(j);
+    // The nearest real cell before this face (parents come first).
+    const uint32_t ancestor = parent[j] < j ? nearest[parent[j]] : kNone;
     const uint32_t t = j < connectivity.face_triangle.size() ? connectivity.face_triangle[j]
                                                              : Connectivity::kNoTriangle;
     if (t == Connectivity::kNoTriangle || t >= triangle_cell.size()) {
@@ -68,8 +56,7 @@ Result<CellOrder> BuildCellOrder(const Connectivity& connectivity,
       order.input_cell.push_back(uint32_t(cell));
       order.records.push_back(r);
     }
-    face_cell[j] = coding_index[cell];
-    nearest[j] = face_cell[j];
+    nearest[j] = coding_index[cell];
   }
   // The rest in their order, each from the one before.
   for (uint64_t c = 0; c < num_cells; ++c) {

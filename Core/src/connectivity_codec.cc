@@ -265,7 +265,9 @@ Result<Connectivity> EncodeConnectivity(const Mesh& mesh, std::vector<uint8_t>* 
     }
   }
   *payload = std::move(best);
-  out.walk.entry_corner = {};  // the serialization's, done
+  // The serialization's, done; cell orders need the parents alone.
+  out.walk.entry_corner = {};
+  out.walk.faces = {};
   return out;
 }
 
@@ -494,6 +496,7 @@ Result<Connectivity> DecodeConnectivity(const uint8_t* data, size_t size, uint32
   for (uint32_t t = 0; t < num_triangles; ++t)
     if (!filled[t]) return corrupt("triangles missing");
   if (bad || rc.overran() || bits.overran()) return corrupt("stream damaged");
+  out.walk.faces = {};  // cell orders need the parents alone
   return out;
 }
 

@@ -29,7 +29,7 @@ namespace dynapack {
 enum class MapLayout { kWalkOrder, kInputOrder, kAdjacentFaces };
 
 struct Connectivity {
-  Walk walk;
+  Walk walk;  // its counts and parents (the faces are freed once coded)
   std::vector<uint32_t> walk_input_vertex;  // kDummyVertex for dummies
   CodingOrder order;
   std::vector<uint32_t> triangles;  // decoder: the input's, 3 per triangle (the encoder has them)

@@ -14,6 +14,7 @@ constexpr uint32_t kNone = 0xffffffffu;
 // which tells a stacked gate that its edge is gone.
 struct Node {
   uint32_t vertex, next, prev, opposite, generation;
+  uint32_t face;  // the walked face the edge node -> next is an edge of
   bool alive;
 };
 
@@ -25,12 +26,13 @@ struct Gate {
 class Boundary {
  public:
   uint32_t Add(uint32_t vertex) {
-    nodes_.push_back({vertex, kNone, kNone, kNone, 0, true});
+    nodes_.push_back({vertex, kNone, kNone, kNone, 0, kNone, true});
     return uint32_t(nodes_.size() - 1);
   }
-  void Link(uint32_t from, uint32_t to, uint32_t opposite) {
+  void Link(uint32_t from, uint32_t to, uint32_t opposite, uint32_t face) {
     nodes_[from].next = to;
     nodes_[from].opposite = opposite;
+    nodes_[from].face = face;
     ++nodes_[from].generation;
     nodes_[to].prev = from;
   }
@@ -62,11 +64,13 @@ Status RunWalk(Policy& policy, Walk* walk) {
     const uint32_t v2 = policy.NewVertex(CornerTable::Prev(c0), walk);
     if (!policy.status().ok()) return policy.status();
     policy.EmitFace(c0, walk);
+    const uint32_t seed = uint32_t(walk->faces.size());
     walk->faces.push_back({v0, v1, v2, WalkedFace::kNone});
+    walk->parent.push_back(WalkedFace::kNone);
     const uint32_t n0 = bd.Add(v0), n1 = bd.Add(v1), n2 = bd.Add(v2);
-    bd.Link(n0, n1, v2);
-    bd.Link(n1, n2, v0);
-    bd.Link(n2, n0, v1);
+    bd.Link(n0, n1, v2, seed);
+    bd.Link(n1, n2, v0, seed);
+    bd.Link(n2, n0, v1, seed);
     policy.SetOutside(n0, policy.Left(c0));
     policy.SetOutside(n1, policy.Opposite(c0));
     policy.SetOutside(n2, policy.Right(c0));
@@ -83,14 +87,15 @@ Status RunWalk(Policy& policy, Walk* walk) {
         if (!policy.status().ok()) return policy.status();
         policy.EmitFace(c, walk);
         const uint32_t va = bd[a].vertex, vb = bd[b].vertex, parent = bd[a].opposite;
+        const uint32_t face = uint32_t(walk->faces.size()), parent_face = bd[a].face;
         uint32_t tip_node = kNone;
         switch (symbol) {
           case Clers::kC: {
             const uint32_t tip = policy.NewVertex(c, walk);
             if (!policy.status().ok()) return policy.status();
             const uint32_t m = bd.Add(tip);
-            bd.Link(a, m, vb);
-            bd.Link(m, b, va);
+            bd.Link(a, m, vb, face);
+            bd.Link(m, b, va, face);
             policy.SetOutside(a, policy.Right(c));
             policy.SetOutside(m, policy.Left(c));
             tip_node = m;
@@ -99,7 +104,7 @@ Status RunWalk(Policy& policy, Walk* walk) {
           }
           case Clers::kL: {  // the tip follows b on the loop
             tip_node = bd[b].next;
-            bd.Link(a, tip_node, vb);
+            bd.Link(a, tip_node, vb, face);
             bd.Kill(b);
             policy.SetOutside(a, policy.Right(c));
             c = policy.Right(c);
@@ -107,7 +112,7 @@ Status RunWalk(Policy& policy, Walk* walk) {
           }
           case Clers::kR: {  // the tip precedes a on the loop
             tip_node = bd[a].prev;
-            bd.Link(tip_node, b, va);
+            bd.Link(tip_node, b, va, face);
             bd.Kill(a);
             policy.SetOutside(tip_node, policy.Left(c));
             u = tip_node;
@@ -128,11 +133,11 @@ Status RunWalk(Policy& policy, Walk* walk) {
             if (!policy.status().ok()) return policy.status();
             tip_node = n;
             const uint32_t m = bd.Add(bd[n].vertex);
-            const uint32_t after = bd[n].next, after_opposite = bd[n].opposite;
+            const uint32_t after = bd[n].next, after_opposite = bd[n].opposite, after_face = bd[n].face;
             policy.MoveOutside(n, m);
-            bd.Link(m, after, after_opposite);
-            bd.Link(a, m, vb);
-            bd.Link(n, b, va);
+            bd.Link(m, after, after_opposite, after_face);
+            bd.Link(a, m, vb, face);
+            bd.Link(n, b, va, face);
             policy.SetOutside(a, policy.Right(c));
             policy.SetOutside(n, policy.Left(c));
             stack.push_back({n, bd[n].generation, policy.Left(c)});
@@ -141,6 +146,7 @@ Status RunWalk(Policy& policy, Walk* walk) {
           }
         }
         walk->faces.push_back({bd[tip_node].vertex, vb, va, parent});
+        walk->parent.push_back(parent_face);
         if (symbol == Clers::kE) break;
       }
     }
@@ -345,6 +351,7 @@ Status EdgebreakerEncode(const CornerTable& table, EdgebreakerCode* code, Walk* 
   EncoderPolicy policy(table, code);
   // Every table face is walked once, and the vertices are the table's.
   walk->faces.reserve(table.num_faces());
+  walk->parent.reserve(table.num_faces());
   walk->entry_corner.reserve(table.num_faces());
   walk->table_vertex.reserve(table.num_vertices());
   code->symbols.reserve(table.num_faces());
@@ -359,6 +366,7 @@ Status EdgebreakerDecode(const EdgebreakerCode& code, uint32_t num_faces, Walk* 
   // Faces are the symbols and the seeds, and a seed is followed by a symbol
   // (or ends the walk), whatever num_faces claims.
   walk->faces.reserve(std::min<size_t>(num_faces, 2 * code.symbols.size() + 1));
+  walk->parent.reserve(walk->faces.capacity());
   Status status = RunWalk(policy, walk);
   return status.ok() ? policy.Finish() : status;
 }

@@ -39,7 +39,12 @@ struct EdgebreakerCode {
 };
 
 struct Walk {
+  // Freed by the connectivity codec once it has built the coding order and
+  // the maps: what stays of the walk is `parent`.
   std::vector<WalkedFace> faces;
+  // Per face: the walked face on the other side of its gate (whose edge
+  // the gate is), WalkedFace::kNone for seeds.
+  std::vector<uint32_t> parent;
   uint32_t num_vertices = 0;
   uint32_t num_components = 0;
   // Encoder only, while the connectivity is coded (EncodeConnectivity
