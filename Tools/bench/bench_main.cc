@@ -36,6 +36,9 @@ const char kUsage[] =
     "  --windows LIST   Dynapack reference windows, each at every --bits (1,64;\n"
     "                   1 is the paper's scheme, more refers back to older frames)\n"
     "  --fpzip LIST     fpzip precisions in bits, 32 = lossless (16,20,24,28,32)\n"
+    "  --pieces LIST    Dynapack piece counts, each at every setting (1); with\n"
+    "                   more than one, a table of each setting's bytes by piece\n"
+    "                   count and their ratio to one piece follows\n"
     "  --methods LIST   only these methods (see --list-methods)\n"
     "  --scratch DIR    for unpacked archives and file-based methods\n"
     "                   (default: a fresh folder in the system's temp folder)\n"
@@ -113,6 +116,11 @@ std::string ParseArguments(int argc, char** argv, Options* options) {
       if (!value(&text) ||
           !ParseIntList(text, 1, int(kMaxReferenceWindow), &options->plan.reference_windows))
         return "--windows wants a comma list of 1.." + std::to_string(kMaxReferenceWindow);
+    } else if (arg == "--pieces") {
+      if (!value(&text) || !ParseIntList(text, 1, int(kMaxPieces), &options->plan.pieces))
+        return "--pieces wants a comma list of 1.." + std::to_string(kMaxPieces);
+      if (std::find(options->plan.pieces.begin(), options->plan.pieces.end(), 1) == options->plan.pieces.end())
+        options->plan.pieces.insert(options->plan.pieces.begin(), 1);  // what the cost is measured against
     } else if (arg == "--fpzip") {
       if (!value(&text) || !ParseIntList(text, 2, 32, &options->plan.fpzip_precisions))
         return "--fpzip wants a comma list of 2..32";
@@ -350,6 +358,7 @@ int Main(int argc, char** argv) {
     PrintJson(rows, stdout);
   } else {
     PrintTable(summary, rows, stdout);
+    if (options.plan.pieces.size() > 1) PrintPieceCost(rows, options.plan.pieces, stdout);
   }
   int status = any_failed ? kExitMethodFailed : 0;
   if (!options.plot_dir.empty()) {

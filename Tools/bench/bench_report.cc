@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "codecs.h"
+
 namespace dynapack::bench {
 namespace {
 
@@ -109,6 +111,30 @@ void PrintJson(const std::vector<BenchRow>& rows, std::FILE* out) {
     std::fputs(i + 1 < rows.size() ? ",\n" : "\n", out);
   }
   std::fputs("]\n", out);
+}
+
+void PrintPieceCost(const std::vector<BenchRow>& rows, const std::vector<int>& pieces, std::FILE* out) {
+  std::fprintf(out, "\n| method | setting |");
+  for (int p : pieces) std::fprintf(out, " %d piece%s |", p, p > 1 ? "s" : "");
+  std::fprintf(out, "\n|---|---|");
+  for (size_t k = 0; k < pieces.size(); ++k) std::fprintf(out, "---:|");
+  std::fprintf(out, "\n");
+  for (const BenchRow& one : rows) {
+    if (!IsDynapack(one) || !one.failure.empty() || one.setting.find(" pieces") != std::string::npos) continue;
+    std::fprintf(out, "| %s | %s |", one.method.c_str(), one.setting.c_str());
+    for (int p : pieces) {
+      const std::string setting = one.setting + PiecesSuffix(p);
+      const auto at = std::find_if(rows.begin(), rows.end(), [&](const BenchRow& r) {
+        return r.method == one.method && r.setting == setting && r.failure.empty();
+      });
+      if (at == rows.end()) std::fprintf(out, " failed |");
+      else if (p == 1) std::fprintf(out, " %llu |", static_cast<unsigned long long>(at->bytes));
+      else
+        std::fprintf(out, " %llu (%.3fx) |", static_cast<unsigned long long>(at->bytes),
+                     double(at->bytes) / double(one.bytes));
+    }
+    std::fprintf(out, "\n");
+  }
 }
 
 bool CheckAcceptance(const std::vector<BenchRow>& rows, std::FILE* out) {

@@ -34,6 +34,11 @@ void PrintTable(const BenchSummary& summary, const std::vector<BenchRow>& rows, 
 // One JSON array of objects, one per row.
 void PrintJson(const std::vector<BenchRow>& rows, std::FILE* out);
 
+// The size cost of pieces: for every Dynapack setting run at one piece,
+// its bytes at each of `pieces` and their ratio to one piece (settings of P
+// pieces end with ", P pieces"). Markdown, one row a setting.
+void PrintPieceCost(const std::vector<BenchRow>& rows, const std::vector<int>& pieces, std::FILE* out);
+
 // The acceptance rule of issue 4: every lossy peer setting (delta baselines
 // excluded) is beaten when some Dynapack setting with an equal or smaller max
 // error takes fewer bytes. Prints one verdict line per peer setting and

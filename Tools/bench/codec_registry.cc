@@ -39,10 +39,11 @@ std::vector<std::unique_ptr<Codec>> MakeDynapackCodecs(const CodecPlan& plan,
        {Predictor::kSpace, Predictor::kTime, Predictor::kElp, Predictor::kReplica, Predictor::kAuto})
     for (int window : plan.reference_windows)
       if (window == 1 || predictor != Predictor::kSpace)
-        for (int b : bits) {
-          std::unique_ptr<Codec> codec = MakeDynapackCodec(predictor, b, window, sequence_bounds);
-          if (Wanted(plan, codec->method())) codecs.push_back(std::move(codec));
-        }
+        for (int pieces : plan.pieces)
+          for (int b : bits) {
+            std::unique_ptr<Codec> codec = MakeDynapackCodec(predictor, b, window, sequence_bounds, pieces);
+            if (Wanted(plan, codec->method())) codecs.push_back(std::move(codec));
+          }
   return codecs;
 }
 
@@ -57,7 +58,8 @@ CodecList MakeCodecs(const BenchAnimation& animation, const CodecPlan& plan) {
   };
 
   list.codecs = MakeDynapackCodecs(plan, plan.bits, box);
-  for (int window : plan.reference_windows) add(MakeDynapackLosslessCodec(window));
+  for (int window : plan.reference_windows)
+    for (int pieces : plan.pieces) add(MakeDynapackLosslessCodec(window, pieces));
 
 #ifdef DYNAPACK_BENCH_HAVE_DRACO
   for (int bits : plan.bits) add(MakeDracoCodec(bits, box));

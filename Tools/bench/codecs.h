@@ -13,11 +13,13 @@
 namespace dynapack::bench {
 
 // reference_window 1 is the paper's scheme (setting "B bits"); more adds
-// ", window W" to the setting.
+// ", window W" to the setting, and pieces > 1 ", P pieces".
 std::unique_ptr<Codec> MakeDynapackCodec(Predictor predictor, int bits, int reference_window,
-                                         const Bounds& sequence_bounds);
+                                         const Bounds& sequence_bounds, int pieces = 1);
 // Positions bit-exact (float32 frames).
-std::unique_ptr<Codec> MakeDynapackLosslessCodec(int reference_window);
+std::unique_ptr<Codec> MakeDynapackLosslessCodec(int reference_window, int pieces = 1);
+// What a Dynapack setting of `pieces` > 1 ends with.
+std::string PiecesSuffix(int pieces);
 std::unique_ptr<Codec> MakeRawCodec();
 #ifdef DYNAPACK_BENCH_HAVE_DRACO
 std::unique_ptr<Codec> MakeDracoCodec(int bits, const Bounds& sequence_bounds);
@@ -45,6 +47,7 @@ struct CodecPlan {
   std::vector<int> bits;             // Dynapack and the quantizing peers
   std::vector<int> reference_windows;  // Dynapack's, each with every bits
   std::vector<int> fpzip_precisions;  // 32 = lossless
+  std::vector<int> pieces = {1};     // Dynapack's piece counts, each with every setting
   std::vector<std::string> methods;  // only these; empty = all
   std::string scratch_dir;           // for methods that write files
 };

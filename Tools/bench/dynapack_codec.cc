@@ -10,8 +10,9 @@ namespace {
 class DynapackCodec : public Codec {
  public:
   DynapackCodec(Predictor predictor, int bits, int reference_window, const Bounds& sequence_bounds,
-                bool lossless = false) {
+                int pieces, bool lossless = false) {
     options_.lossless = lossless;
+    options_.pieces = uint32_t(pieces);
     options_.predictor = predictor;
     options_.bits = bits;
     options_.reference_window = uint32_t(reference_window);
@@ -22,11 +23,14 @@ class DynapackCodec : public Codec {
     return options_.lossless ? "dynapack-lossless" : std::string("dynapack-") + PredictorName(options_.predictor);
   }
   std::string setting() const override {
+    const std::string pieces = PiecesSuffix(int(options_.pieces));
     if (options_.lossless)
-      return options_.reference_window > 1 ? "bit-exact, window " + std::to_string(options_.reference_window)
-                                           : "float32 bit-exact";
+      return (options_.reference_window > 1 ? "bit-exact, window " + std::to_string(options_.reference_window)
+                                            : "float32 bit-exact") +
+             pieces;
     const uint32_t window = options_.reference_window;
-    return std::to_string(options_.bits) + " bits" + (window > 1 ? ", window " + std::to_string(window) : "");
+    return std::to_string(options_.bits) + " bits" + (window > 1 ? ", window " + std::to_string(window) : "") +
+           pieces;
   }
   bool lossy() const override { return !options_.lossless; }
 
@@ -75,13 +79,16 @@ class DynapackCodec : public Codec {
 
 }  // namespace
 
+std::string PiecesSuffix(int pieces) { return pieces > 1 ? ", " + std::to_string(pieces) + " pieces" : ""; }
+
 std::unique_ptr<Codec> MakeDynapackCodec(Predictor predictor, int bits, int reference_window,
-                                         const Bounds& sequence_bounds) {
-  return std::make_unique<DynapackCodec>(predictor, bits, reference_window, sequence_bounds);
+                                         const Bounds& sequence_bounds, int pieces) {
+  return std::make_unique<DynapackCodec>(predictor, bits, reference_window, sequence_bounds, pieces);
 }
 
-std::unique_ptr<Codec> MakeDynapackLosslessCodec(int reference_window) {
-  return std::make_unique<DynapackCodec>(Predictor::kElp, 12, reference_window, Bounds{}, /*lossless=*/true);
+std::unique_ptr<Codec> MakeDynapackLosslessCodec(int reference_window, int pieces) {
+  return std::make_unique<DynapackCodec>(Predictor::kElp, 12, reference_window, Bounds{}, pieces,
+                                         /*lossless=*/true);
 }
 
 }  // namespace dynapack::bench

@@ -43,7 +43,9 @@ const char kUsage[] =
     "  --scratch DIR   for the .vtp series (default: a fresh temp folder, removed)\n"
     "  --targets       check the targets of issue 10; exit status 3 when one fails\n"
     "  --write-pvd DIR write each generated case as a .pvd series of .vtp into DIR\n"
-    "  --predictor P   the positions' predictor at a tolerance (default elp; auto)\n";
+    "  --predictor P   the positions' predictor at a tolerance (default elp; auto)\n"
+    "  --pieces LIST   also code each case and mode in these piece counts, and give\n"
+    "                  their bytes and ratio to one piece (e.g. 2,4,16,64)\n";
 
 // One array over all frames, as every peer sees it.
 struct Stack : ArrayDescription {
@@ -279,7 +281,7 @@ struct DynapackResult {
 };
 
 Status RunDynapack(const FieldAnimation& a, const std::vector<Stack>& stacks, double relative,
-                   Predictor predictor, DynapackResult* out) {
+                   Predictor predictor, uint32_t pieces, DynapackResult* out) {
   std::vector<AttributeSpec> specs;
   std::vector<size_t> coded_index;  // per spec: the frame array it is
   for (size_t i = 0; i < a.arrays[0].size(); ++i) {
@@ -301,6 +303,7 @@ Status RunDynapack(const FieldAnimation& a, const std::vector<Stack>& stacks, do
   }
   EncoderOptions options;
   options.predictor = predictor;
+  options.pieces = pieces;
   const bool points_double = a.points[0].type == ValueType::kFloat64;
   options.point_type = points_double ? PointType::kFloat64 : PointType::kFloat32;
   if (relative > 0) {
@@ -466,6 +469,7 @@ struct Verdict {
 
 int Run(int argc, char** argv) {
   std::vector<std::string> cases = {"heat", "cloth"}, inputs, modes = {"lossless", "rel:1e-3", "rel:1e-4"};
+  std::vector<uint32_t> piece_counts;
   bool small = false, targets = false;
   Predictor predictor = Predictor::kElp;
   std::string scratch, write_pvd;
@@ -485,6 +489,13 @@ int Run(int argc, char** argv) {
     else if (a == "--targets") targets = true;
     else if (a == "--scratch") scratch = value();
     else if (a == "--write-pvd") write_pvd = value();
+    else if (a == "--pieces") {
+      for (const std::string& item : list(value())) {
+        const long p = std::atol(item.c_str());
+        if (p < 1 || p > long(kMaxPieces)) { std::fprintf(stderr, "--pieces wants 1..%u\n%s", kMaxPieces, kUsage); return 1; }
+        piece_counts.push_back(uint32_t(p));
+      }
+    }
     else if (a == "--predictor") {
       const std::optional<Predictor> p = ParsePredictor(value());
       if (!p) { std::fprintf(stderr, "unknown predictor\n%s", kUsage); return 1; }
@@ -534,8 +545,19 @@ int Run(int argc, char** argv) {
     for (const std::string& mode : modes) {
       const double relative = mode == "lossless" ? 0 : std::atof(mode.c_str() + 4);
       DynapackResult d;
-      Status s = RunDynapack(a, stacks, relative, predictor, &d);
+      Status s = RunDynapack(a, stacks, relative, predictor, 1, &d);
       if (!s.ok()) { std::fprintf(stderr, "%s %s: %s\n", a.name.c_str(), mode.c_str(), s.message().c_str()); return 2; }
+      std::string piece_cost;
+      for (uint32_t pieces : piece_counts) {
+        DynapackResult p;
+        if (!(s = RunDynapack(a, stacks, relative, predictor, pieces, &p)).ok()) {
+          std::fprintf(stderr, "%s %s, %u pieces: %s\n", a.name.c_str(), mode.c_str(), pieces, s.message().c_str());
+          return 2;
+        }
+        checks_ok = checks_ok && p.exact && p.within;
+        piece_cost += " | " + std::to_string(pieces) + " pieces " + Bytes(p.bytes) + " (" +
+                      Ratio(double(p.bytes), double(d.bytes)) + ")";
+      }
       checks_ok = checks_ok && d.exact && d.within;
       std::printf("\n### %s, %s\n\n", a.name.c_str(), mode.c_str());
       std::printf("| array | values | tolerance | dynapack | max error | baseline (xz) | fpzip | zfp |\n");
@@ -581,6 +603,7 @@ int Run(int argc, char** argv) {
                   Bytes(fpzip_total).c_str(), Bytes(zfp_total).c_str());
       if (vtp_zlib) std::printf(" | vtp zlib %s (%s smaller) | vtp lzma %s", Bytes(vtp_zlib).c_str(),
                                 Ratio(double(vtp_zlib), double(d.bytes)).c_str(), Bytes(vtp_lzma).c_str());
+      if (!piece_cost.empty()) std::printf("\npieces: 1 piece %s bytes%s", Bytes(d.bytes).c_str(), piece_cost.c_str());
       std::printf("\ndecode checked: %s; encode %.2fs; decode %.3fs (%.1f ns per array value, %.1f ns per position coordinate)\n",
                   d.exact && d.within ? "exact / within every bound" : "FAILED", d.encode_seconds, d.decode_seconds,
                   values > 0 ? 1e9 * array_seconds / values : 0.0,
