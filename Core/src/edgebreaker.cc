@@ -25,6 +25,7 @@ struct Gate {
 
 class Boundary {
  public:
+  void Reserve(size_t nodes) { nodes_.reserve(nodes); }
   uint32_t Add(uint32_t vertex) {
     nodes_.push_back({vertex, kNone, kNone, kNone, 0, kNone, true});
     return uint32_t(nodes_.size() - 1);
@@ -55,6 +56,9 @@ class Boundary {
 template <typename Policy>
 Status RunWalk(Policy& policy, Walk* walk) {
   Boundary bd;
+  // A node a vertex and one more a split (S): sized once for that, and a
+  // few S, rather than grown to twice the walk's vertices.
+  bd.Reserve(policy.ExpectedVertices() + policy.ExpectedVertices() / 8 + 16);
   std::vector<Gate> stack;
   CornerIndex c0;
   while (policy.NextSeed(&c0)) {
@@ -167,6 +171,7 @@ class EncoderPolicy {
         node_of_outside_(table.num_corners(), kNone) {}
 
   const Status& status() const { return status_; }
+  size_t ExpectedVertices() const { return table_.num_vertices(); }
 
   bool NextSeed(CornerIndex* c0) {
     while (next_seed_ < table_.num_faces() && face_visited_[next_seed_]) ++next_seed_;
@@ -264,6 +269,8 @@ class DecoderPolicy {
       : code_(code), num_faces_(num_faces) {}
 
   const Status& status() const { return status_; }
+  // A closed manifold has about half as many vertices as faces.
+  size_t ExpectedVertices() const { return std::min<size_t>(num_faces_, 2 * code_.symbols.size() + 1) / 2 + 2; }
 
   bool NextSeed(CornerIndex* c0) {
     *c0 = kNoCorner;
