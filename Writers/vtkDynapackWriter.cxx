@@ -19,6 +19,7 @@
 #include "vtkInformation.h"
 #include "vtkInformationVector.h"
 #include "vtkMultiProcessController.h"
+#include "vtkMultiProcessStream.h"
 #include "vtkNew.h"
 #include "vtkObjectFactory.h"
 #include "vtkPoints.h"
@@ -31,7 +32,9 @@
 #include <array>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <map>
+#include <numeric>
 #include <memory>
 #include <optional>
 #include <set>
@@ -43,11 +46,148 @@ vtkStandardNewMacro(vtkDynapackWriter);
 
 namespace
 {
-// The field data arrays the reader adds to its output: a report of the
-// quantization, not user data.
-bool IsReaderReport(const std::string& name)
+// The arrays the reader adds to its output: a report of the quantization
+// (field data) and, when it reads in pieces, the points' and cells' numbers
+// in the file read. Not user data.
+bool IsReaderReport(dynapack::Association association, const std::string& name)
 {
-  return name == "DynapackQuantizationStep" || name == "DynapackMaxError";
+  switch (association)
+  {
+    case dynapack::Association::kField:
+      return name == "DynapackQuantizationStep" || name == "DynapackMaxError";
+    case dynapack::Association::kPoint: return name == "DynapackPointIds";
+    case dynapack::Association::kCell: return name == "DynapackCellIds";
+  }
+  return false;
+}
+
+// True on every process when `ok` is true on all of them.
+bool AllOk(vtkMultiProcessController* controller, bool ok)
+{
+  const int mine = ok ? 1 : 0;
+  int all = 0;
+  controller->AllReduce(&mine, &all, 1, vtkCommunicator::MIN_OP);
+  return all == 1;
+}
+
+// What every process's coded arrays must agree on, as one string.
+std::string SpecsSignature(const std::vector<dynapack::AttributeSpec>& specs)
+{
+  std::string signature;
+  for (const dynapack::AttributeSpec& spec : specs)
+  {
+    signature += std::string(dynapack::AssociationName(spec.association)) + " array '" +
+      spec.name + "' (" + dynapack::ValueTypeName(spec.type) + " x " +
+      std::to_string(spec.components) + ", role " + std::to_string(spec.role) + "); ";
+  }
+  return signature.empty() ? std::string("no arrays") : signature;
+}
+
+// Per array (association, name): min and max over the steps, and the arrays
+// that had a value that is not finite.
+using ArrayKey = std::pair<int, std::string>;
+using RangeMap = std::map<ArrayKey, std::array<double, 2>>;
+
+void WriteRanges(const RangeMap& ranges, const std::set<ArrayKey>& nonFinite,
+  vtkMultiProcessStream* stream)
+{
+  *stream << int(ranges.size());
+  for (const auto& range : ranges)
+  {
+    *stream << range.first.first << range.first.second << range.second[0] << range.second[1]
+            << (nonFinite.count(range.first) > 0);
+  }
+}
+
+// The file's pieces from every process's part (its point and cell counts
+// and SpecsSignature): the processes with points, in order (process 0 alone
+// when none has any); points numbered process 0's first, then process 1's...,
+// cells per kind likewise, every process's verts before the lines. An error
+// message, or empty.
+std::string LayOutPieces(std::vector<vtkMultiProcessStream>& parts, std::vector<int>* pieceRanks,
+  uint32_t* numPoints, std::array<uint64_t, 4>* cellCounts,
+  std::vector<dynapack::PieceLayout>* layouts)
+{
+  std::vector<std::array<vtkTypeUInt64, 5>> counts(parts.size());
+  std::vector<std::string> signatures(parts.size());
+  uint64_t points = 0;
+  cellCounts->fill(0);
+  (*pieceRanks).clear();
+  for (size_t r = 0; r < parts.size(); ++r)
+  {
+    for (vtkTypeUInt64& count : counts[r])
+    {
+      parts[r] >> count;
+    }
+    parts[r] >> signatures[r];
+    points += counts[r][0];
+    for (size_t kind = 0; kind < 4; ++kind)
+    {
+      (*cellCounts)[kind] += counts[r][kind + 1];
+    }
+    if (counts[r][0] > 0)
+    {
+      (*pieceRanks).push_back(int(r));
+    }
+  }
+  if ((*pieceRanks).empty())
+  {
+    (*pieceRanks).push_back(0);
+  }
+  if (points > std::numeric_limits<uint32_t>::max())
+  {
+    return "too many points for one Dynapack file: " + std::to_string(points);
+  }
+  const int first = (*pieceRanks).front();
+  for (int r : (*pieceRanks))
+  {
+    if (signatures[size_t(r)] != signatures[size_t(first)])
+    {
+      return "the processes' parts have different arrays: process " + std::to_string(first) +
+        " has " + signatures[size_t(first)] + "process " + std::to_string(r) + " has " +
+        signatures[size_t(r)] + "every part must have the same point and cell arrays.";
+    }
+  }
+  const std::array<uint64_t, 4>& c = *cellCounts;
+  std::array<uint64_t, 4> nextCell{ 0, c[0], c[0] + c[1], c[0] + c[1] + c[2] };
+  uint32_t nextPoint = 0;
+  for (int r : (*pieceRanks))
+  {
+    dynapack::PieceLayout layout;
+    layout.points.resize(size_t(counts[size_t(r)][0]));
+    std::iota(layout.points.begin(), layout.points.end(), nextPoint);
+    nextPoint += uint32_t(layout.points.size());
+    for (size_t kind = 0; kind < 4; ++kind)
+    {
+      for (vtkTypeUInt64 i = 0; i < counts[size_t(r)][kind + 1]; ++i)
+      {
+        layout.cells.push_back(nextCell[kind]++);
+      }
+    }
+    layouts->push_back(std::move(layout));
+  }
+  *numPoints = uint32_t(points);
+  return std::string();
+}
+
+// Merges the ranges a stream holds into `ranges` (the union of the two).
+void ReadRanges(vtkMultiProcessStream* stream, RangeMap* ranges, std::set<ArrayKey>* nonFinite)
+{
+  int count = 0;
+  *stream >> count;
+  for (int i = 0; i < count; ++i)
+  {
+    ArrayKey key;
+    std::array<double, 2> range;
+    bool hasNonFinite = false;
+    *stream >> key.first >> key.second >> range[0] >> range[1] >> hasNonFinite;
+    std::array<double, 2>& merged = ranges->emplace(key, range).first->second;
+    merged = { std::min(merged[0], range[0]), std::max(merged[1], range[1]) };
+    if (hasNonFinite)
+    {
+      nonFinite->insert(key);
+    }
+  }
 }
 
 std::string NameOf(vtkAbstractArray* array)
@@ -230,14 +370,23 @@ struct vtkDynapackWriter::vtkInternals
   // name, min and max over all steps, and whether a value was not finite.
   bool Scanning = false;
   bool AfterScan = false;  // the writing pass that follows a scan
-  std::map<std::pair<int, std::string>, std::array<double, 2>> Ranges;
-  std::set<std::pair<int, std::string>> NonFinite;
+  RangeMap Ranges;
+  std::set<ArrayKey> NonFinite;
   // ArrayTolerances parsed: per name, and "*".
   std::map<std::string, dynapack::Tolerance> Tolerances;
   std::optional<dynapack::Tolerance> DefaultTolerance;
   std::vector<std::vector<uint8_t>> Scratch;  // bit arrays as bytes, this step
   bool Failed = false;
-  vtkSmartPointer<vtkPolyData> Whole;  // the step being written (process 0)
+  vtkSmartPointer<vtkPolyData> Whole;  // the step being written (this process's part)
+  dynapack::EncoderOptions Options;    // of the file being written
+
+  // Under MPI (several processes; null otherwise): this process's part as a
+  // piece (when it has points), and on process 0 the file of all pieces.
+  vtkMultiProcessController* Controller = nullptr;
+  std::unique_ptr<dynapack::PieceEncoder> PieceEncoder;
+  std::unique_ptr<dynapack::PiecedFileWriter> FileWriter;
+  std::vector<int> PieceRanks;  // process 0: the processes whose parts are the pieces, in order
+  bool HasLooseArrays = false;  // this process's piece is the file's piece 0
   std::set<std::string> WarnedArrays;
   std::vector<double> Coordinates;  // points of other types, as doubles
 };
@@ -316,15 +465,9 @@ int vtkDynapackWriter::RequestData(
   vtkInformation* request, vtkInformationVector** inputVector, vtkInformationVector*)
 {
   vtkInternals& internals = *this->Internals;
-  vtkInformation* inInfo = inputVector[0]->GetInformationObject(0);
-  vtkDataObject* data = inInfo->Get(vtkDataObject::DATA_OBJECT());
-  vtkSmartPointer<vtkPolyData> input = data ? this->AsPolyData(data) : nullptr;
-  if (!input)
-  {
-    vtkErrorMacro("The input is no data set: nothing to write.");
-    this->SetErrorCode(vtkErrorCode::UnknownError);
-    return 0;
-  }
+  vtkMultiProcessController* controller = vtkMultiProcessController::GetGlobalController();
+  internals.Controller =
+    controller && controller->GetNumberOfProcesses() > 1 ? controller : nullptr;
   const bool firstStep = this->CurrentTimeIndex == 0;
   if (firstStep && !internals.Scanning && !internals.AfterScan)
   {
@@ -346,11 +489,25 @@ int vtkDynapackWriter::RequestData(
     internals.NonFinite.clear();
   }
 
-  // The step's time: what the input says it holds, else the requested one.
-  vtkInformation* dataInfo = data->GetInformation();
-  if (dataInfo->Has(vtkDataObject::DATA_TIME_STEP()))
+  vtkInformation* inInfo = inputVector[0]->GetInformationObject(0);
+  vtkDataObject* data = inInfo->Get(vtkDataObject::DATA_OBJECT());
+  vtkSmartPointer<vtkPolyData> input = data ? this->AsPolyData(data) : nullptr;
+  if (!input)
   {
-    internals.CurrentTime = dataInfo->Get(vtkDataObject::DATA_TIME_STEP());
+    // Under MPI the other processes still run the step, and stop with this one.
+    vtkErrorMacro("The input is no data set: nothing to write.");
+    this->SetErrorCode(vtkErrorCode::UnknownError);
+    internals.Failed = true;
+    if (!internals.Controller)
+    {
+      return 0;
+    }
+  }
+
+  // The step's time: what the input says it holds, else the requested one.
+  if (data && data->GetInformation()->Has(vtkDataObject::DATA_TIME_STEP()))
+  {
+    internals.CurrentTime = data->GetInformation()->Get(vtkDataObject::DATA_TIME_STEP());
   }
   else if (this->WriteAllTimeSteps && this->CurrentTimeIndex < this->NumberOfTimeSteps)
   {
@@ -361,28 +518,24 @@ int vtkDynapackWriter::RequestData(
     internals.CurrentTime = 0;  // a lone frame without time
   }
 
-  internals.Whole = this->GatherPieces(input);
-  if (internals.Whole && !internals.Failed)
+  internals.Whole = input;
+  if (internals.Scanning)
   {
-    if (internals.Scanning)
+    if (!internals.Failed)
     {
-      this->ScanRanges(internals.Whole);
+      this->ScanRanges(input);
     }
-    else
-    {
-      this->WriteData();
-    }
+  }
+  else if (!internals.Failed || internals.Controller)
+  {
+    this->WriteData();  // under MPI on every process: it meets the others there
   }
   internals.Whole = nullptr;
 
   // Every process runs the same loop: stop everywhere when one failed.
-  vtkMultiProcessController* controller = vtkMultiProcessController::GetGlobalController();
-  if (controller && controller->GetNumberOfProcesses() > 1)
+  if (internals.Controller)
   {
-    const int ok = internals.Failed ? 0 : 1;
-    int allOk = ok;
-    controller->AllReduce(&ok, &allOk, 1, vtkCommunicator::MIN_OP);
-    internals.Failed = allOk == 0;
+    internals.Failed = !AllOk(internals.Controller, !internals.Failed);
   }
 
   const int stepsToWrite = this->WriteAllTimeSteps && this->NumberOfTimeSteps > 0
@@ -393,7 +546,8 @@ int vtkDynapackWriter::RequestData(
   const int done = (internals.Scanning ? 0 : passes - 1) * stepsToWrite + this->CurrentTimeIndex;
   if (!internals.Failed && this->CurrentTimeIndex >= stepsToWrite && internals.Scanning)
   {
-    internals.Scanning = false;  // ranges known: now the pass that writes
+    this->ReduceRanges();  // ranges known: now the pass that writes
+    internals.Scanning = false;
     internals.AfterScan = true;
     this->CurrentTimeIndex = 0;
   }
@@ -408,21 +562,11 @@ int vtkDynapackWriter::RequestData(
   request->Remove(vtkStreamingDemandDrivenPipeline::CONTINUE_EXECUTING());
   this->CurrentTimeIndex = 0;
   internals.Scanning = internals.AfterScan = false;
-  if (!internals.Failed && internals.Encoder)  // only process 0 has one
+  if (!internals.Failed && !this->FinishFile())
   {
-    const dynapack::Status finished = internals.Encoder->Finish();
-    if (finished.ok())
-    {
-      this->FileSize = internals.Encoder->bytes_written();
-    }
-    else
-    {
-      vtkErrorMacro("Cannot finish " << this->FileName << ": " << finished.message());
-      this->SetErrorCode(vtkErrorCode::CannotOpenFileError);
-      internals.Failed = true;
-    }
+    internals.Failed = true;
   }
-  this->Abandon();  // releases the encoder; removes the temporary file on failure
+  this->Abandon();  // releases the encoders; removes the temporary file on failure
   internals.Ranges.clear();
   this->UpdateProgress(1.0);
   this->InvokeEvent(vtkCommand::EndEvent, nullptr);
@@ -431,6 +575,41 @@ int vtkDynapackWriter::RequestData(
     this->SetErrorCode(vtkErrorCode::UnknownError);
   }
   return internals.Failed ? 0 : 1;
+}
+
+bool vtkDynapackWriter::FinishFile()
+{
+  vtkInternals& internals = *this->Internals;
+  dynapack::Status finished;
+  if (internals.Encoder)
+  {
+    finished = internals.Encoder->Finish();
+    this->FileSize = finished.ok() ? internals.Encoder->bytes_written() : 0;
+  }
+  else if (internals.FileWriter)  // process 0 under MPI
+  {
+    finished = internals.FileWriter->Finish();
+    this->FileSize = finished.ok() ? internals.FileWriter->bytes_written() : 0;
+  }
+  if (!finished.ok())
+  {
+    vtkErrorMacro("Cannot finish " << this->FileName << ": " << finished.message());
+    this->SetErrorCode(vtkErrorCode::CannotOpenFileError);
+  }
+  if (!internals.Controller)
+  {
+    return finished.ok();
+  }
+  // Every process reports the file process 0 wrote, or that it failed.
+  vtkTypeUInt64 size = this->FileSize;
+  internals.Controller->Broadcast(&size, 1, 0);
+  this->FileSize = size;
+  const bool allOk = AllOk(internals.Controller, finished.ok());
+  if (!allOk && finished.ok())
+  {
+    vtkErrorMacro("Cannot finish " << this->FileName << ": process 0 failed to write it.");
+  }
+  return allOk;
 }
 
 vtkSmartPointer<vtkPolyData> vtkDynapackWriter::AsPolyData(vtkDataObject* input)
@@ -484,42 +663,6 @@ vtkSmartPointer<vtkPolyData> vtkDynapackWriter::AsPolyData(vtkDataObject* input)
   return surface->GetOutput();
 }
 
-vtkSmartPointer<vtkPolyData> vtkDynapackWriter::GatherPieces(vtkPolyData* input)
-{
-  vtkMultiProcessController* controller = vtkMultiProcessController::GetGlobalController();
-  if (!controller || controller->GetNumberOfProcesses() < 2)
-  {
-    return input;
-  }
-  std::vector<vtkSmartPointer<vtkDataObject>> pieces;
-  controller->Gather(input, pieces, 0);
-  if (controller->GetLocalProcessId() != 0)
-  {
-    return nullptr;
-  }
-  // Pieces in process order; a single non-empty piece (a serial reader under
-  // MPI) is taken as it is, so its point order and cells stay exact.
-  vtkNew<vtkAppendPolyData> append;
-  vtkSmartPointer<vtkPolyData> only;
-  int nonEmpty = 0;
-  for (const auto& piece : pieces)
-  {
-    vtkPolyData* polyData = vtkPolyData::SafeDownCast(piece);
-    if (polyData && polyData->GetNumberOfPoints() > 0)
-    {
-      append->AddInputData(polyData);
-      only = polyData;
-      ++nonEmpty;
-    }
-  }
-  if (nonEmpty <= 1)
-  {
-    return only ? only : vtkSmartPointer<vtkPolyData>(input);
-  }
-  append->Update();
-  return append->GetOutput();
-}
-
 void vtkDynapackWriter::ScanRanges(vtkPolyData* input)
 {
   vtkInternals& internals = *this->Internals;
@@ -568,16 +711,59 @@ void vtkDynapackWriter::ScanRanges(vtkPolyData* input)
   }
 }
 
+void vtkDynapackWriter::ReduceRanges()
+{
+  vtkInternals& internals = *this->Internals;
+  if (!internals.Controller)
+  {
+    return;
+  }
+  // Every process's ranges to process 0, merged there, and back to all.
+  vtkMultiProcessStream mine;
+  WriteRanges(internals.Ranges, internals.NonFinite, &mine);
+  std::vector<vtkMultiProcessStream> all;
+  internals.Controller->Gather(mine, all, 0);
+  internals.Ranges.clear();
+  internals.NonFinite.clear();
+  vtkMultiProcessStream merged;
+  if (internals.Controller->GetLocalProcessId() == 0)
+  {
+    for (vtkMultiProcessStream& stream : all)
+    {
+      ReadRanges(&stream, &internals.Ranges, &internals.NonFinite);
+    }
+    WriteRanges(internals.Ranges, internals.NonFinite, &merged);
+  }
+  internals.Controller->Broadcast(merged, 0);
+  if (internals.Controller->GetLocalProcessId() != 0)
+  {
+    ReadRanges(&merged, &internals.Ranges, &internals.NonFinite);
+  }
+}
+
 void vtkDynapackWriter::WriteData()
 {
   vtkInternals& internals = *this->Internals;
   vtkPolyData* input = internals.Whole;
-  if (internals.Failed || !input)
+  bool ok = !internals.Failed && input;
+  if (internals.Controller)
   {
-    return;
+    // Every process goes through OpenPieces and GatherFrame, one that has
+    // failed too: they agree there whether to go on.
+    internals.Controller->Broadcast(&internals.CurrentTime, 1, 0);
+    if (this->CurrentTimeIndex == 0)
+    {
+      ok = this->OpenPieces(ok ? input : nullptr);
+    }
+    ok = ok && this->AppendFrame(input, internals.CurrentTime);
+    ok = this->GatherFrame(internals.CurrentTime, ok);
   }
-  const bool ok = this->CurrentTimeIndex == 0 ? this->OpenFile(input) : true;
-  if (!ok || !this->AppendFrame(input, internals.CurrentTime))
+  else
+  {
+    ok = ok && (this->CurrentTimeIndex > 0 || this->OpenFile(input)) &&
+      this->AppendFrame(input, internals.CurrentTime);
+  }
+  if (!ok)
   {
     internals.Failed = true;
     if (this->GetErrorCode() == vtkErrorCode::NoError)
@@ -587,7 +773,7 @@ void vtkDynapackWriter::WriteData()
   }
 }
 
-bool vtkDynapackWriter::OpenFile(vtkPolyData* input)
+bool vtkDynapackWriter::PrepareFile(vtkPolyData* input)
 {
   vtkInternals& internals = *this->Internals;
   this->Abandon();
@@ -627,6 +813,10 @@ bool vtkDynapackWriter::OpenFile(vtkPolyData* input)
       dynapack::AttributeSpec spec;
       spec.name = NameOf(array);
       spec.association = association == 0 ? dynapack::Association::kPoint : dynapack::Association::kCell;
+      if (IsReaderReport(spec.association, spec.name))
+      {
+        continue;
+      }
       spec.type = type;
       spec.components = uint32_t(array->GetNumberOfComponents());
       spec.role = data->IsArrayAnAttribute(i);
@@ -651,9 +841,10 @@ bool vtkDynapackWriter::OpenFile(vtkPolyData* input)
       internals.Specs.push_back(spec);
     }
   }
+  // (A process without points under MPI has no arrays to name.)
   for (const auto& entry : internals.Tolerances)
   {
-    if (!named.count(entry.first))
+    if (!named.count(entry.first) && !(internals.Controller && numberOfPoints == 0))
     {
       vtkErrorMacro("Cannot write " << this->FileName << ": ArrayTolerances names '" << entry.first
                                     << "', which is no numeric point or cell array of the input.");
@@ -661,13 +852,18 @@ bool vtkDynapackWriter::OpenFile(vtkPolyData* input)
     }
   }
 
-  dynapack::EncoderOptions options;
+  dynapack::EncoderOptions& options = internals.Options;
+  options = dynapack::EncoderOptions();
   options.predictor = static_cast<dynapack::Predictor>(this->Predictor);
   options.bits = this->QuantizationBits;
   options.step = this->MaxError > 0 ? 2 * this->MaxError : 0;
   options.keyframe_interval = static_cast<uint32_t>(this->KeyframeInterval);
   options.reference_window = static_cast<uint32_t>(this->ReferenceWindow);
   options.lossless = this->Lossless != 0;
+  // At most one piece a cell; under MPI each process's part is one piece.
+  const uint64_t cells = std::max<uint64_t>(1, internals.FirstMesh.cells.num_cells());
+  options.pieces = internals.Controller ? 1 : uint32_t(std::min<uint64_t>(this->NumberOfPieces, cells));
+  options.threads = static_cast<uint32_t>(this->NumberOfThreads);
   vtkPoints* points = input->GetPoints();
   const bool isDouble = points && points->GetDataType() == VTK_DOUBLE;
   options.point_type = isDouble ? dynapack::PointType::kFloat64 : dynapack::PointType::kFloat32;
@@ -676,7 +872,13 @@ bool vtkDynapackWriter::OpenFile(vtkPolyData* input)
     vtkWarningMacro("Points of type " << points->GetData()->GetDataTypeAsString()
                                       << " are stored as double.");
   }
+  internals.WarnedArrays.clear();
+  return true;
+}
 
+bool vtkDynapackWriter::OpenSink()
+{
+  vtkInternals& internals = *this->Internals;
   // Atomic: the file appears under its name only once complete.
   auto sink = dynapack::FileSink::Open(this->FileName, /*atomic=*/true);
   if (!sink.ok())
@@ -686,8 +888,18 @@ bool vtkDynapackWriter::OpenFile(vtkPolyData* input)
     return false;
   }
   internals.Sink = sink.take();
-  auto encoder =
-    dynapack::Encoder::Open(internals.Sink.get(), internals.FirstMesh, internals.Specs, options);
+  return true;
+}
+
+bool vtkDynapackWriter::OpenFile(vtkPolyData* input)
+{
+  vtkInternals& internals = *this->Internals;
+  if (!this->PrepareFile(input) || !this->OpenSink())
+  {
+    return false;
+  }
+  auto encoder = dynapack::Encoder::Open(
+    internals.Sink.get(), internals.FirstMesh, internals.Specs, internals.Options);
   if (!encoder.ok())
   {
     vtkErrorMacro("Cannot write " << this->FileName << ": " << encoder.status().message());
@@ -695,16 +907,112 @@ bool vtkDynapackWriter::OpenFile(vtkPolyData* input)
     return false;
   }
   internals.Encoder = encoder.take();
-  internals.WarnedArrays.clear();
   return true;
+}
+
+bool vtkDynapackWriter::OpenPieces(vtkPolyData* input)
+{
+  vtkInternals& internals = *this->Internals;
+  vtkMultiProcessController* controller = internals.Controller;
+  const int rank = controller->GetLocalProcessId();
+  if (!AllOk(controller, input && this->PrepareFile(input)))
+  {
+    return false;
+  }
+  dynapack::EncoderOptions& options = internals.Options;
+
+  // One quantization for every piece: the first step's box over all
+  // processes (min of the minima, min of the negated maxima), and double
+  // points when any process has them.
+  std::array<double, 7> mine, all;
+  mine.fill(VTK_DOUBLE_MAX);
+  if (internals.FirstMesh.num_points > 0 && input->GetPoints())
+  {
+    double box[6];
+    input->GetPoints()->GetBounds(box);
+    mine = { box[0], box[2], box[4], -box[1], -box[3], -box[5], 0 };
+  }
+  mine[6] = options.point_type == dynapack::PointType::kFloat64 ? -1 : 0;
+  controller->AllReduce(mine.data(), all.data(), 7, vtkCommunicator::MIN_OP);
+  if (all[0] <= -all[3])
+  {
+    dynapack::Bounds bounds;
+    bounds.min = { all[0], all[1], all[2] };
+    bounds.max = { -all[3], -all[4], -all[5] };
+    options.bounds = bounds;
+  }
+  options.point_type = all[6] < 0 ? dynapack::PointType::kFloat64 : dynapack::PointType::kFloat32;
+
+  // The pieces: the processes with points, in order (process 0 alone when
+  // none has any). Process 0 places them in the file and checks that they
+  // code the same arrays.
+  const dynapack::Cells& cells = internals.FirstMesh.cells;
+  vtkMultiProcessStream part;
+  part << vtkTypeUInt64(internals.FirstMesh.num_points) << vtkTypeUInt64(cells.verts.num_cells())
+       << vtkTypeUInt64(cells.lines.num_cells()) << vtkTypeUInt64(cells.polys.num_cells())
+       << vtkTypeUInt64(cells.strips.num_cells()) << SpecsSignature(internals.Specs);
+  std::vector<vtkMultiProcessStream> parts;
+  controller->Gather(part, parts, 0);
+  std::string error;
+  bool sinkFailed = false;
+  int firstPiece = 0;
+  if (rank == 0)
+  {
+    uint32_t numPoints = 0;
+    std::array<uint64_t, 4> cellCounts;
+    std::vector<dynapack::PieceLayout> layouts;
+    error = LayOutPieces(parts, &internals.PieceRanks, &numPoints, &cellCounts, &layouts);
+    firstPiece = internals.PieceRanks.empty() ? 0 : internals.PieceRanks.front();
+    if (error.empty() && this->OpenSink())
+    {
+      auto writer = dynapack::PiecedFileWriter::Open(
+        internals.Sink.get(), numPoints, cellCounts, std::move(layouts));
+      if (writer.ok())
+      {
+        internals.FileWriter = writer.take();
+      }
+      else
+      {
+        error = writer.status().message();
+      }
+    }
+    else if (error.empty())
+    {
+      sinkFailed = true;  // OpenSink said why
+    }
+  }
+  controller->Broadcast(&firstPiece, 1, 0);
+  const bool isPiece = internals.FirstMesh.num_points > 0 || (rank == 0 && firstPiece == 0);
+  internals.HasLooseArrays = rank == firstPiece;
+  if (error.empty() && isPiece)
+  {
+    auto encoder =
+      dynapack::PieceEncoder::Open(internals.FirstMesh, internals.Specs, options);
+    if (encoder.ok())
+    {
+      internals.PieceEncoder = encoder.take();
+    }
+    else
+    {
+      error = "process " + std::to_string(rank) + "'s piece: " + encoder.status().message();
+    }
+  }
+  if (!error.empty())
+  {
+    vtkErrorMacro("Cannot write " << this->FileName << ": " << error);
+  }
+  return AllOk(controller, error.empty() && !sinkFailed);
 }
 
 bool vtkDynapackWriter::AppendFrame(vtkPolyData* input, double time)
 {
   vtkInternals& internals = *this->Internals;
   const int step = this->CurrentTimeIndex;
+  const std::string where = internals.Controller
+    ? " (process " + std::to_string(internals.Controller->GetLocalProcessId()) + "'s part)"
+    : std::string();
   auto fail = [&](const std::string& why) {
-    vtkErrorMacro("Cannot write time step " << step << " (time " << time << ") to "
+    vtkErrorMacro("Cannot write time step " << step << " (time " << time << ")" << where << " to "
                                             << this->FileName << ": " << why);
     this->Abandon();
     return false;
@@ -756,9 +1064,17 @@ bool vtkDynapackWriter::AppendFrame(vtkPolyData* input, double time)
     {
       vtkAbstractArray* array = data->GetAbstractArray(i);
       const std::string name = NameOf(array);
-      if (coded.count({ int(association), name }) ||
-        (association == dynapack::Association::kField && IsReaderReport(name)))
+      if (coded.count({ int(association), name }) || IsReaderReport(association, name))
       {
+        continue;
+      }
+      if (internals.Controller && association != dynapack::Association::kField)
+      {
+        if (internals.WarnedArrays.insert(name).second)
+        {
+          vtkWarningMacro("Array '" << name << "' is stored as it is, which cannot be split into "
+                                    << "pieces under MPI, and is not written.");
+        }
         continue;
       }
       if (!Storable(array))
@@ -776,25 +1092,36 @@ bool vtkDynapackWriter::AppendFrame(vtkPolyData* input, double time)
   };
   loose(input->GetPointData(), dynapack::Association::kPoint);
   loose(input->GetCellData(), dynapack::Association::kCell);
-  loose(input->GetFieldData(), dynapack::Association::kField);
+  if (!internals.Controller || internals.HasLooseArrays)
+  {
+    loose(input->GetFieldData(), dynapack::Association::kField);
+  }
 
+  // The whole file's encoder, or this process's piece's (a process without
+  // points has none under MPI).
+  auto push = [&](const auto* xyz) {
+    return internals.PieceEncoder ? internals.PieceEncoder->PushFrame(xyz, time, attributes)
+                                  : internals.Encoder->PushFrame(xyz, time, attributes);
+  };
+  if (!internals.PieceEncoder && !internals.Encoder)
+  {
+    return true;
+  }
   dynapack::Status pushed;
   vtkPoints* points = input->GetPoints();
   const vtkIdType count = input->GetNumberOfPoints();
   if (count == 0 || !points)
   {
     static const double none = 0;
-    pushed = internals.Encoder->PushFrame(&none, time, attributes);
+    pushed = push(&none);
   }
   else if (points->GetDataType() == VTK_FLOAT)
   {
-    pushed = internals.Encoder->PushFrame(
-      static_cast<const float*>(points->GetData()->GetVoidPointer(0)), time, attributes);
+    pushed = push(static_cast<const float*>(points->GetData()->GetVoidPointer(0)));
   }
   else if (points->GetDataType() == VTK_DOUBLE)
   {
-    pushed = internals.Encoder->PushFrame(
-      static_cast<const double*>(points->GetData()->GetVoidPointer(0)), time, attributes);
+    pushed = push(static_cast<const double*>(points->GetData()->GetVoidPointer(0)));
   }
   else
   {
@@ -803,7 +1130,7 @@ bool vtkDynapackWriter::AppendFrame(vtkPolyData* input, double time)
     {
       points->GetPoint(i, &internals.Coordinates[3 * size_t(i)]);
     }
-    pushed = internals.Encoder->PushFrame(internals.Coordinates.data(), time, attributes);
+    pushed = push(internals.Coordinates.data());
   }
   if (!pushed.ok())
   {
@@ -812,11 +1139,63 @@ bool vtkDynapackWriter::AppendFrame(vtkPolyData* input, double time)
   return true;
 }
 
+bool vtkDynapackWriter::GatherFrame(double time, bool ok)
+{
+  vtkInternals& internals = *this->Internals;
+  vtkMultiProcessController* controller = internals.Controller;
+  if (!AllOk(controller, ok))
+  {
+    return false;
+  }
+  // Every piece's bytes to process 0 (MPI counts are ints: at most 2 GiB a frame).
+  const std::vector<uint8_t> bytes =
+    internals.PieceEncoder ? internals.PieceEncoder->TakeBytes() : std::vector<uint8_t>();
+  const int ranks = controller->GetNumberOfProcesses();
+  const long long length = static_cast<long long>(bytes.size());
+  std::vector<long long> lengths(static_cast<size_t>(ranks));
+  controller->AllGather(&length, lengths.data(), 1);
+  std::vector<vtkIdType> counts(lengths.begin(), lengths.end()), offsets(static_cast<size_t>(ranks));
+  std::partial_sum(counts.begin(), counts.end() - 1, offsets.begin() + 1);
+  if (offsets.back() + counts.back() > std::numeric_limits<int>::max())
+  {
+    vtkErrorMacro("Cannot write time step " << this->CurrentTimeIndex << " to " << this->FileName
+                                            << ": its pieces take more than 2 GiB.");
+    return false;
+  }
+  const bool root = controller->GetLocalProcessId() == 0;
+  std::vector<unsigned char> all(root ? size_t(offsets.back() + counts.back()) + 1 : 1);
+  const unsigned char none = 0;
+  controller->GatherV(bytes.empty() ? &none : bytes.data(), all.data(), length, counts.data(),
+    offsets.data(), 0);
+  if (!root)
+  {
+    return true;
+  }
+  std::vector<std::vector<uint8_t>> pieces;
+  for (int r : internals.PieceRanks)
+  {
+    const unsigned char* begin = all.data() + offsets[size_t(r)];
+    pieces.emplace_back(begin, begin + counts[size_t(r)]);
+  }
+  const dynapack::Status added = internals.FileWriter->AddFrame(time, pieces);
+  if (!added.ok())
+  {
+    vtkErrorMacro("Cannot write time step " << this->CurrentTimeIndex << " (time " << time
+                                            << ") to " << this->FileName << ": "
+                                            << added.message());
+    this->Abandon();
+    return false;
+  }
+  return true;
+}
+
 void vtkDynapackWriter::Abandon()
 {
-  // The encoder refers to the sink: release it first. A sink that was not
+  // The encoders refer to the sink: release them first. A sink that was not
   // committed removes its temporary file, leaving any previous file alone.
   this->Internals->Encoder.reset();
+  this->Internals->PieceEncoder.reset();
+  this->Internals->FileWriter.reset();
   this->Internals->Sink.reset();
 }
 
@@ -831,5 +1210,7 @@ void vtkDynapackWriter::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "ArrayTolerances: " << this->ArrayTolerances << "\n";
   os << indent << "KeyframeInterval: " << this->KeyframeInterval << "\n";
   os << indent << "ReferenceWindow: " << this->ReferenceWindow << "\n";
+  os << indent << "NumberOfPieces: " << this->NumberOfPieces << "\n";
+  os << indent << "NumberOfThreads: " << this->NumberOfThreads << "\n";
   os << indent << "WriteAllTimeSteps: " << this->WriteAllTimeSteps << "\n";
 }

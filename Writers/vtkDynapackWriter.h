@@ -31,15 +31,32 @@
  * complete, so a failed write never leaves a partial file in place of a good
  * one.
  *
- * Under MPI (a global controller with several processes) each process asks
- * for its piece, the pieces are gathered on process 0, which writes the
- * file; every process runs the same time loop and stops when any fails.
+ * NumberOfPieces > 1 splits the mesh into that many spatially coherent
+ * pieces (format 2.2, at most one a cell), each coded on its own in every
+ * step, so that a parallel reader decodes only its pieces and pieces code
+ * and decode on NumberOfThreads threads.
+ *
+ * Under MPI (a global controller with several processes) every process asks
+ * for its part of the data set and codes it as one piece of the file
+ * (NumberOfPieces is not used: one piece per process that holds points);
+ * nothing but the coded bytes travels. The processes first agree on one
+ * quantization: the first step's bounding box and, for relative tolerances,
+ * the arrays' ranges are reduced over all of them, and every process with
+ * points must have the same arrays. Process 0 writes the file, numbering the
+ * points process 0's first, then process 1's, ... and the cells likewise
+ * per kind (every process's verts, then lines, polys, strips, as
+ * vtkAppendPolyData would); the other processes write nothing. Every
+ * process runs the same time loop; a failure on any of them stops all, each
+ * reporting it, and no file replaces the old one. Point and cell arrays
+ * that are stored as they are (strings, arrays only later steps have) cannot
+ * be split into pieces and are left out with a warning; field data is
+ * written from the first process with points.
  */
 #ifndef vtkDynapackWriter_h
 #define vtkDynapackWriter_h
 
 #include "DynapackIOWriterModule.h"  // for export macro
-#include "vtkDynapackLimits.h"  // for the ranges of QuantizationBits and ReferenceWindow
+#include "vtkDynapackLimits.h"  // for the ranges of QuantizationBits, ReferenceWindow, NumberOfPieces
 #include "vtkSmartPointer.h"  // for vtkSmartPointer
 #include "vtkWriter.h"
 
@@ -123,6 +140,21 @@ public:
   ///@}
 
   ///@{
+  /// Pieces the mesh is split into (default 1; 1 to DYNAPACK_VTK_MAX_PIECES,
+  /// and no more than the cells). Under MPI each process's part is one piece
+  /// whatever this says. ParaView's writer proxy also sets it to the number
+  /// of processes when it creates the writer.
+  vtkSetClampMacro(NumberOfPieces, int, 1, DYNAPACK_VTK_MAX_PIECES);
+  vtkGetMacro(NumberOfPieces, int);
+  ///@}
+
+  ///@{
+  /// Threads coding pieces at once (default 0: the machine's cores).
+  vtkSetClampMacro(NumberOfThreads, int, 0, VTK_INT_MAX);
+  vtkGetMacro(NumberOfThreads, int);
+  ///@}
+
+  ///@{
   /// Write every input time step into the file (default on).
   vtkSetMacro(WriteAllTimeSteps, vtkTypeBool);
   vtkGetMacro(WriteAllTimeSteps, vtkTypeBool);
@@ -155,15 +187,27 @@ private:
   vtkDynapackWriter(const vtkDynapackWriter&) = delete;
   void operator=(const vtkDynapackWriter&) = delete;
 
-  // The whole data set on process 0 (the input itself when serial), nullptr
-  // elsewhere.
-  vtkSmartPointer<vtkPolyData> GatherPieces(vtkPolyData* input);
   // The input as a polydata: itself, or its blocks appended and surfaced.
   vtkSmartPointer<vtkPolyData> AsPolyData(vtkDataObject* input);
-  // First pass: the ranges of the arrays a tolerance applies to.
+  // First pass: the ranges of the arrays a tolerance applies to (this
+  // process's part; ReduceRanges makes them every process's).
   void ScanRanges(vtkPolyData* input);
+  void ReduceRanges();
+  // The mesh, the coded arrays and the options from the first step.
+  bool PrepareFile(vtkPolyData* input);
+  bool OpenSink();
   bool OpenFile(vtkPolyData* input);
+  // Under MPI, on every process (input null where it failed): this
+  // process's piece encoder and, on process 0, the file. True when every
+  // process succeeded.
+  bool OpenPieces(vtkPolyData* input);
+  // Codes the step (this process's part under MPI).
   bool AppendFrame(vtkPolyData* input, double time);
+  // Under MPI, on every process: when all are `ok`, the step's bytes of
+  // every piece to process 0, into the file. True when every process was ok.
+  bool GatherFrame(double time, bool ok);
+  // Writes the index and trailer; false (with an error) when that failed.
+  bool FinishFile();
   // Drops the file being written; the temporary file goes with it.
   void Abandon();
 
@@ -175,6 +219,8 @@ private:
   int ReferenceWindow = 1;
   vtkTypeBool Lossless = 0;
   std::string ArrayTolerances;
+  int NumberOfPieces = 1;
+  int NumberOfThreads = 0;
   vtkTypeBool WriteAllTimeSteps = 1;
   int NumberOfTimeSteps = 0;
   int CurrentTimeIndex = 0;
