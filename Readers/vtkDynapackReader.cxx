@@ -68,6 +68,10 @@ vtkSmartPointer<vtkAbstractArray> NewArray(dynapack::ValueType type, uint32_t ap
 // else in the array's own layout.
 void SetValues(vtkAbstractArray* array, const void* values, dynapack::ValueType type)
 {
+  if (array->GetNumberOfValues() == 0)
+  {
+    return;
+  }
   if (vtkBitArray* bits = vtkBitArray::SafeDownCast(array))
   {
     const uint8_t* bytes = static_cast<const uint8_t*>(values);
@@ -149,6 +153,7 @@ void SetCells(const dynapack::CellArray& cells, vtkCellArray* out)
 struct vtkDynapackReader::vtkInternals
 {
   std::unique_ptr<dynapack::Decoder> Decoder;
+  int OpenThreads = 0;  // DecoderOptions::threads it was opened with
   std::string OpenFileName;
   std::string OpenFileStamp;  // see FileStamp
 
@@ -173,6 +178,7 @@ struct vtkDynapackReader::vtkInternals
 
   void Close()
   {
+    this->ClosePieces();
     this->Decoder.reset();
     this->OpenFileName.clear();
     this->Frames.clear();
@@ -347,6 +353,269 @@ struct vtkDynapackReader::vtkInternals
     }
   }
 
+  // Reading pieces (a parallel request): this requester's file pieces
+  // [Begin, End), each with its own decoder kept between steps, joined into
+  // one output whose points are the pieces' points (each once, ascending
+  // file number) and whose cells are theirs in the file's order.
+  struct PieceSet
+  {
+    uint32_t Begin = 0, End = 0;
+    bool Built = false;
+    std::vector<std::unique_ptr<dynapack::Decoder>> Decoders;
+    // Per piece, its local points' and cells' places in the output.
+    std::vector<std::vector<vtkIdType>> PointIndex, CellIndex;
+    vtkNew<vtkCellArray> Verts, Lines, Polys, Strips;
+    vtkNew<vtkIdTypeArray> PointIds, CellIds;  // the file's numbers
+    std::vector<bool> Enabled;
+    long LastFrame = -1;  // the step in Last, -1 when none
+    Frame Last;
+  };
+  PieceSet Pieces;
+
+  void ClosePieces()
+  {
+    this->Pieces.Decoders.clear();  // before the decoder they share the file with
+    this->Pieces.Built = false;
+    this->Pieces.LastFrame = -1;
+    this->Pieces.Last = Frame();
+  }
+
+  // Opens pieces [begin, end) and lays out the output they make.
+  dynapack::Status OpenPieces(uint32_t begin, uint32_t end)
+  {
+    PieceSet& set = this->Pieces;
+    if (set.Built && set.Begin == begin && set.End == end)
+    {
+      return dynapack::Status::Ok();
+    }
+    this->ClosePieces();
+    set.Begin = begin;
+    set.End = end;
+    std::vector<uint32_t> points;
+    for (uint32_t k = begin; k < end; ++k)
+    {
+      auto piece = this->Decoder->OpenPiece(k);
+      if (!piece.ok())
+      {
+        return piece.status();
+      }
+      set.Decoders.push_back(piece.take());
+      const std::vector<uint32_t>& own = this->Decoder->PiecePoints(k);
+      points.insert(points.end(), own.begin(), own.end());
+    }
+    std::sort(points.begin(), points.end());
+    points.erase(std::unique(points.begin(), points.end()), points.end());
+    set.PointIds->SetName("DynapackPointIds");
+    set.PointIds->SetNumberOfValues(vtkIdType(points.size()));
+    std::copy(points.begin(), points.end(), set.PointIds->GetPointer(0));
+    set.PointIndex.assign(set.Decoders.size(), {});
+    for (uint32_t k = begin; k < end; ++k)
+    {
+      std::vector<vtkIdType>& index = set.PointIndex[k - begin];
+      for (uint32_t global : this->Decoder->PiecePoints(k))
+      {
+        index.push_back(vtkIdType(std::lower_bound(points.begin(), points.end(), global) - points.begin()));
+      }
+    }
+
+    // Cells kind by kind, every piece's in the file's order.
+    struct Place
+    {
+      uint64_t Global;
+      size_t Piece;
+      uint64_t Local;  // in the piece's kind
+      uint64_t LocalCell;  // in the piece's cells
+    };
+    using Kind = dynapack::CellArray dynapack::Cells::*;
+    const Kind kinds[] = { &dynapack::Cells::verts, &dynapack::Cells::lines,
+      &dynapack::Cells::polys, &dynapack::Cells::strips };
+    vtkCellArray* outs[] = { set.Verts, set.Lines, set.Polys, set.Strips };
+    std::vector<uint64_t> kindStart(set.Decoders.size(), 0);
+    std::vector<uint64_t> cellIds;
+    set.CellIndex.assign(set.Decoders.size(), {});
+    for (size_t p = 0; p < set.Decoders.size(); ++p)
+    {
+      set.CellIndex[p].resize(size_t(this->Decoder->PieceCells(begin + uint32_t(p)).size()));
+    }
+    for (int kind = 0; kind < 4; ++kind)
+    {
+      std::vector<Place> places;
+      for (size_t p = 0; p < set.Decoders.size(); ++p)
+      {
+        const std::vector<uint64_t>& global = this->Decoder->PieceCells(begin + uint32_t(p));
+        const dynapack::CellArray& cells = set.Decoders[p]->cells().*kinds[kind];
+        for (uint64_t j = 0; j < cells.num_cells(); ++j)
+        {
+          places.push_back({ global[size_t(kindStart[p] + j)], p, j, kindStart[p] + j });
+        }
+        kindStart[p] += cells.num_cells();
+      }
+      std::sort(places.begin(), places.end(),
+        [](const Place& a, const Place& b) { return a.Global < b.Global; });
+      dynapack::CellArray joined;
+      joined.offsets.push_back(0);
+      for (const Place& place : places)
+      {
+        const dynapack::CellArray& cells = set.Decoders[place.Piece]->cells().*kinds[kind];
+        for (uint64_t i = cells.offsets[size_t(place.Local)]; i < cells.offsets[size_t(place.Local) + 1]; ++i)
+        {
+          joined.connectivity.push_back(uint32_t(set.PointIndex[place.Piece][cells.connectivity[size_t(i)]]));
+        }
+        joined.offsets.push_back(joined.connectivity.size());
+        set.CellIndex[place.Piece][size_t(place.LocalCell)] = vtkIdType(cellIds.size());
+        cellIds.push_back(place.Global);
+      }
+      SetCells(joined, outs[kind]);
+    }
+    set.CellIds->SetName("DynapackCellIds");
+    set.CellIds->SetNumberOfValues(vtkIdType(cellIds.size()));
+    std::copy(cellIds.begin(), cellIds.end(), set.CellIds->GetPointer(0));
+    set.Enabled.clear();
+    set.Built = true;
+    return dynapack::Status::Ok();
+  }
+
+  // The enabled attributes in the piece decoders; a change drops the step kept.
+  void ApplyPieceSelection()
+  {
+    const std::vector<dynapack::AttributeInfo>& attributes = this->Decoder->attributes();
+    std::vector<bool> enabled(attributes.size());
+    for (size_t i = 0; i < attributes.size(); ++i)
+    {
+      enabled[i] = this->IsSelected(attributes[i].spec.association, attributes[i].spec.name);
+    }
+    if (enabled == this->Pieces.Enabled)
+    {
+      return;
+    }
+    for (const auto& piece : this->Pieces.Decoders)
+    {
+      for (size_t i = 0; i < attributes.size(); ++i)
+      {
+        piece->SetAttributeEnabled(i, enabled[i]);
+      }
+    }
+    this->Pieces.Enabled = enabled;
+    this->Pieces.LastFrame = -1;
+  }
+
+  // An array of attribute `i` with `tuples` tuples (values not set).
+  vtkSmartPointer<vtkAbstractArray> NewAttributeArray(size_t i, vtkIdType tuples) const
+  {
+    const dynapack::AttributeSpec& spec = this->Decoder->attributes()[i].spec;
+    vtkSmartPointer<vtkAbstractArray> array = NewArray(spec.type, spec.app_type);
+    array->SetName(spec.name.c_str());
+    array->SetNumberOfComponents(int(spec.components));
+    array->SetNumberOfTuples(tuples);
+    return array;
+  }
+
+  // The pieces' step `frame`, joined: each piece decoded into its own
+  // buffer, its tuples scattered to their places in the output.
+  dynapack::Status DecodePieces(uint32_t frame, const Frame** out)
+  {
+    PieceSet& set = this->Pieces;
+    this->ApplyPieceSelection();
+    if (set.LastFrame == long(frame))
+    {
+      *out = &set.Last;
+      return dynapack::Status::Ok();
+    }
+    set.LastFrame = -1;
+    const dynapack::FileInfo& info = this->Decoder->info();
+    const bool isDouble = info.point_type == dynapack::PointType::kFloat64;
+    const vtkIdType numPoints = set.PointIds->GetNumberOfValues();
+    const vtkIdType numCells = set.CellIds->GetNumberOfValues();
+    Frame decoded;
+    decoded.Points = vtkSmartPointer<vtkPoints>::New();
+    decoded.Points->SetDataType(isDouble ? VTK_DOUBLE : VTK_FLOAT);
+    decoded.Points->SetNumberOfPoints(numPoints);
+    const std::vector<dynapack::AttributeInfo>& attributes = this->Decoder->attributes();
+    decoded.Arrays.assign(attributes.size(), nullptr);
+    std::vector<std::vector<uint8_t>> joined(attributes.size());
+    for (size_t i = 0; i < attributes.size(); ++i)
+    {
+      if (set.Enabled[i])
+      {
+        const bool point = attributes[i].spec.association == dynapack::Association::kPoint;
+        decoded.Arrays[i] = this->NewAttributeArray(i, point ? numPoints : numCells);
+        joined[i].resize(size_t(decoded.Arrays[i]->GetNumberOfValues()) *
+          dynapack::ValueTypeSize(attributes[i].spec.type));
+      }
+    }
+    std::vector<uint8_t> buffer;
+    // Copies tuple t of `from` (tuples of `size` bytes) to index[t] of `to`.
+    auto scatter = [](const uint8_t* from, const std::vector<vtkIdType>& index, size_t size, uint8_t* to) {
+      for (size_t t = 0; t < index.size(); ++t)
+      {
+        std::memcpy(to + size_t(index[t]) * size, from + t * size, size);
+      }
+    };
+    for (size_t p = 0; p < set.Decoders.size(); ++p)
+    {
+      dynapack::Decoder& piece = *set.Decoders[p];
+      const size_t pointSize = 3 * (isDouble ? sizeof(double) : sizeof(float));
+      buffer.resize(set.PointIndex[p].size() * pointSize);
+      const dynapack::Status status = isDouble
+        ? piece.DecodeFrame(frame, reinterpret_cast<double*>(buffer.data()))
+        : piece.DecodeFrame(frame, reinterpret_cast<float*>(buffer.data()));
+      if (!status.ok())
+      {
+        return status;
+      }
+      scatter(buffer.data(), set.PointIndex[p], pointSize,
+        static_cast<uint8_t*>(decoded.Points->GetData()->GetVoidPointer(0)));
+      for (size_t i = 0; i < attributes.size(); ++i)
+      {
+        if (!set.Enabled[i])
+        {
+          continue;
+        }
+        const dynapack::AttributeSpec& spec = attributes[i].spec;
+        const std::vector<vtkIdType>& index =
+          spec.association == dynapack::Association::kPoint ? set.PointIndex[p] : set.CellIndex[p];
+        const size_t tupleSize = spec.components * dynapack::ValueTypeSize(spec.type);
+        buffer.resize(index.size() * tupleSize);
+        const dynapack::Status decodedAttribute = piece.DecodeAttribute(frame, i, buffer.data());
+        if (!decodedAttribute.ok())
+        {
+          return decodedAttribute;
+        }
+        scatter(buffer.data(), index, tupleSize, joined[i].data());
+      }
+    }
+    for (size_t i = 0; i < attributes.size(); ++i)
+    {
+      if (decoded.Arrays[i])
+      {
+        SetValues(decoded.Arrays[i], joined[i].data(), attributes[i].spec.type);
+      }
+    }
+    // Loose arrays are piece 0's: its requester gives the field data.
+    if (set.Begin == 0 && !set.Decoders.empty())
+    {
+      auto loose = set.Decoders[0]->DecodeLooseArrays(frame);
+      if (!loose.ok())
+      {
+        return loose.status();
+      }
+      for (dynapack::LooseArray& array : loose.value())
+      {
+        const uint64_t tuples = array.association == dynapack::Association::kPoint ? uint64_t(numPoints)
+          : array.association == dynapack::Association::kCell                     ? uint64_t(numCells)
+                                                                                  : array.tuples;
+        if (array.tuples == tuples)
+        {
+          decoded.Loose.push_back(std::move(array));
+        }
+      }
+    }
+    set.Last = std::move(decoded);
+    set.LastFrame = long(frame);
+    *out = &set.Last;
+    return dynapack::Status::Ok();
+  }
+
   // The stored step nearest to `time` (a tie goes to the earlier step), so
   // floating-point noise in a requested time cannot pick a neighbour.
   uint32_t NearestFrame(double time) const
@@ -480,7 +749,7 @@ bool vtkDynapackReader::OpenIfNeeded()
   }
   const std::string stamp = FileStamp(this->FileName);
   if (internals.Decoder && internals.OpenFileName == this->FileName &&
-    internals.OpenFileStamp == stamp)
+    internals.OpenFileStamp == stamp && internals.OpenThreads == this->NumberOfThreads)
   {
     return true;
   }
@@ -490,6 +759,7 @@ bool vtkDynapackReader::OpenIfNeeded()
   // are intact stay readable.
   dynapack::DecoderOptions options;
   options.salvage = true;
+  options.threads = uint32_t(this->NumberOfThreads);
   auto opened = dynapack::Decoder::OpenFile(this->FileName, options);
   if (!opened.ok())
   {
@@ -532,6 +802,7 @@ bool vtkDynapackReader::OpenIfNeeded()
   internals.ListArrays();
   internals.OpenFileName = this->FileName;
   internals.OpenFileStamp = stamp;
+  internals.OpenThreads = this->NumberOfThreads;
   ++this->NumberOfOpens;
   return true;
 }
@@ -549,6 +820,8 @@ int vtkDynapackReader::RequestInformation(
     static_cast<int>(times.size()));
   const double range[2] = { times.front(), times.back() };
   outInfo->Set(vtkStreamingDemandDrivenPipeline::TIME_RANGE(), range, 2);
+  // Each requester of a parallel update reads its share of the file's pieces.
+  outInfo->Set(vtkAlgorithm::CAN_HANDLE_PIECE_REQUEST(), 1);
   return 1;
 }
 
@@ -563,11 +836,24 @@ int vtkDynapackReader::RequestData(
   vtkInformation* outInfo = outputVector->GetInformationObject(0);
   vtkPolyData* output = vtkPolyData::GetData(outInfo);
 
-  // Pieces other than the first get an empty output: the file is one piece.
-  if (outInfo->Has(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER()) &&
-    outInfo->Get(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER()) > 0)
+  // Requester `piece` of `requesters` gets the file's pieces [begin, end):
+  // a contiguous, balanced share (a file of one piece goes to requester 0).
+  const uint32_t filePieces = internals.Decoder->info().num_pieces;
+  const int piece = outInfo->Has(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER())
+    ? outInfo->Get(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER())
+    : 0;
+  const int requesters = outInfo->Has(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES())
+    ? outInfo->Get(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES())
+    : 1;
+  uint32_t begin = 0, end = filePieces;
+  if (requesters > 1)
   {
-    return 1;
+    auto share = [&](int r) {
+      return uint32_t((uint64_t(r) * filePieces + uint64_t(requesters) - 1) / uint64_t(requesters));
+    };
+    const bool valid = piece >= 0 && piece < requesters;
+    begin = valid ? share(piece) : filePieces;
+    end = valid ? share(piece + 1) : filePieces;
   }
 
   uint32_t frame = 0;
@@ -577,20 +863,28 @@ int vtkDynapackReader::RequestData(
       outInfo->Get(vtkStreamingDemandDrivenPipeline::UPDATE_TIME_STEP()));
   }
   const vtkInternals::Frame* decoded = nullptr;
-  const dynapack::Status status =
-    internals.Get(frame, size_t(this->DecodedFrameCacheSize) << 20, &decoded);
+  const bool whole = begin == 0 && end == filePieces;
+  dynapack::Status status = whole ? dynapack::Status::Ok() : internals.OpenPieces(begin, end);
+  if (status.ok())
+  {
+    status = whole ? internals.Get(frame, size_t(this->DecodedFrameCacheSize) << 20, &decoded)
+                   : internals.DecodePieces(frame, &decoded);
+  }
   if (!status.ok())
   {
-    vtkErrorMacro(
-      "Cannot decode frame " << frame << " of " << this->FileName << ": " << status.message());
+    vtkErrorMacro("Cannot decode frame " << frame << " of " << this->FileName
+                                         << (whole ? "" : " (pieces " + std::to_string(begin) + " to " +
+                                                    std::to_string(end) + ")")
+                                         << ": " << status.message());
     return 0;
   }
 
   output->SetPoints(decoded->Points);
-  output->SetVerts(internals.Verts);
-  output->SetLines(internals.Lines);
-  output->SetPolys(internals.Polys);
-  output->SetStrips(internals.Strips);
+  vtkInternals::PieceSet& set = internals.Pieces;
+  output->SetVerts(whole ? internals.Verts.Get() : set.Verts.Get());
+  output->SetLines(whole ? internals.Lines.Get() : set.Lines.Get());
+  output->SetPolys(whole ? internals.Polys.Get() : set.Polys.Get());
+  output->SetStrips(whole ? internals.Strips.Get() : set.Strips.Get());
   const std::vector<dynapack::AttributeInfo>& attributes = internals.Decoder->attributes();
   for (size_t i = 0; i < attributes.size(); ++i)
   {
@@ -605,6 +899,13 @@ int vtkDynapackReader::RequestData(
     {
       AddArray(output, loose.association, loose.role, ArrayOf(loose));
     }
+  }
+  if (!whole && filePieces > 1)
+  {
+    // The file's numbers of the points and cells, as global ids: points at
+    // the pieces' borders are in several requesters' outputs.
+    output->GetPointData()->SetGlobalIds(set.PointIds);
+    output->GetCellData()->SetGlobalIds(set.CellIds);
   }
   output->GetFieldData()->AddArray(internals.StepArray);
   output->GetFieldData()->AddArray(internals.MaxErrorArray);
@@ -675,9 +976,20 @@ int vtkDynapackReader::GetNumberOfPointsInFile()
   return this->Internals->Decoder ? int(this->Internals->Decoder->info().num_vertices) : 0;
 }
 
+int vtkDynapackReader::GetNumberOfPiecesInFile()
+{
+  return this->Internals->Decoder ? int(this->Internals->Decoder->info().num_pieces) : 0;
+}
+
 vtkIdType vtkDynapackReader::GetNumberOfFramesDecoded()
 {
-  return this->Internals->Decoder ? vtkIdType(this->Internals->Decoder->frames_decoded()) : 0;
+  vtkInternals& internals = *this->Internals;
+  vtkIdType frames = internals.Decoder ? vtkIdType(internals.Decoder->frames_decoded()) : 0;
+  for (const auto& piece : internals.Pieces.Decoders)
+  {
+    frames += vtkIdType(piece->frames_decoded());
+  }
+  return frames;
 }
 
 void vtkDynapackReader::PrintSelf(ostream& os, vtkIndent indent)
@@ -687,4 +999,5 @@ void vtkDynapackReader::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "NumberOfTimeSteps: " << this->GetNumberOfTimeSteps() << "\n";
   os << indent << "MaxError: " << this->GetMaxError() << "\n";
   os << indent << "DecodedFrameCacheSize: " << this->DecodedFrameCacheSize << " MiB\n";
+  os << indent << "NumberOfThreads: " << this->NumberOfThreads << "\n";
 }

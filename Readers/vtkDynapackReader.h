@@ -16,7 +16,23 @@
  * one frame per step and a jump at most a keyframe interval. Decoded frames
  * are kept (up to DecodedFrameCacheSize MiB), so playing backward or going
  * back to a step already seen decodes nothing. The file is re-opened only
- * when FileName or the file's modification time changes.
+ * when FileName, NumberOfThreads or the file's modification time changes.
+ *
+ * Pieces (format 2.2, and MPI): the reader handles piece requests. Requester
+ * r of N (UPDATE_PIECE_NUMBER, UPDATE_NUMBER_OF_PIECES) reads the file's
+ * pieces ceil(r P / N) to ceil((r + 1) P / N) - 1 of its P, so every cell is
+ * read by exactly one requester, and one with no piece gets an empty output
+ * that still has the arrays (no tuples); a file of one piece goes whole to
+ * requester 0. A requester's pieces are decoded each by its own decoder, kept
+ * open between steps (playing forward decodes each step once; the last step
+ * is kept), and joined: their points once each, in the file's order, and
+ * their cells in the file's order, with the point and cell arrays
+ * DynapackPointIds and DynapackCellIds (set as global ids) giving the file's
+ * numbers when the file has several pieces. A point on a border between two
+ * requesters' pieces is in both outputs, with the same value. Field data is
+ * in the output of the requester of piece 0. The request for piece 0 of 1
+ * (and any requester that gets every piece) reads the whole file as above,
+ * in its original point order, the pieces decoded on NumberOfThreads threads.
  */
 #ifndef vtkDynapackReader_h
 #define vtkDynapackReader_h
@@ -46,6 +62,13 @@ public:
   vtkGetMacro(DecodedFrameCacheSize, int);
   ///@}
 
+  ///@{
+  /// Threads decoding the file's pieces at once when the whole file is read
+  /// (default 0: the machine's cores).
+  vtkSetClampMacro(NumberOfThreads, int, 0, VTK_INT_MAX);
+  vtkGetMacro(NumberOfThreads, int);
+  ///@}
+
   /// 1 when the file starts like a Dynapack stream of a version this reader
   /// knows (magic and major version only: cheap; what is wrong with a
   /// damaged file is reported when it is read), 0 otherwise.
@@ -71,10 +94,12 @@ public:
   double GetQuantizationStep();
   double GetMaxError();
   int GetNumberOfPointsInFile();
+  int GetNumberOfPiecesInFile();
   ///@}
 
   /// Frames the codec has run through its entropy decoder since the file was
-  /// opened: one per step when playing forward (tests and benchmarks).
+  /// opened (pieces read apart count once each): one per step and piece when
+  /// playing forward (tests and benchmarks).
   vtkIdType GetNumberOfFramesDecoded();
 
   /// Times the file has been opened (tests: stays 1 while scrubbing).
@@ -96,6 +121,7 @@ private:
 
   char* FileName = nullptr;
   int DecodedFrameCacheSize = 256;
+  int NumberOfThreads = 0;
   int NumberOfOpens = 0;
   struct vtkInternals;
   vtkInternals* Internals;
