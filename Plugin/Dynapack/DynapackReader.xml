@@ -8,7 +8,9 @@
         Reads a Dynapack (.dpk) file: an animated triangle mesh with fixed
         connectivity. Every stored frame is a time step; the output has the
         original points (within the error bound given in the field data
-        DynapackMaxError), cells and data arrays.
+        DynapackMaxError), cells and data arrays. In parallel each process
+        reads its share of the file's pieces; the point and cell arrays
+        DynapackPointIds and DynapackCellIds then give the file's numbers.
       </Documentation>
       <StringVectorProperty name="FileName"
                             animateable="0"
@@ -69,6 +71,17 @@
         <Documentation>
           Memory for decoded frames, in MiB: steps already seen (and those
           decoded on the way to a jump) come back without decoding.
+        </Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="NumberOfThreads"
+                         command="SetNumberOfThreads"
+                         number_of_elements="1"
+                         default_values="0"
+                         panel_visibility="advanced">
+        <IntRangeDomain name="range" min="0"/>
+        <Documentation>
+          Threads decoding a file's pieces at once when one process reads
+          the whole file (0: the machine's cores).
         </Documentation>
       </IntVectorProperty>
       <DoubleVectorProperty name="MaxErrorInfo"
