@@ -2,8 +2,9 @@
 
   mpiexec -n 2 pvbatch --sym test_paraview_mpi.py --plugin Dynapack.so --input chicken.dpk
 
-The reader gives the whole animation to process 0 and nothing to the others;
-SaveData on every process gathers the pieces on process 0, which writes one
+The reader gives the whole animation (a file of one piece) to process 0 and
+nothing to the others; SaveData on every process codes each process's part
+as a piece (here only process 0's has points), and process 0 writes the one
 file. Process 0 then compares the copy with the input at every time. A
 sphere split over the processes is saved too: the file holds every piece.
 """
