@@ -1,7 +1,6 @@
 #include "vtkDynapackWriter.h"
 
 #include "vtkAppendFilter.h"
-#include "vtkAppendPolyData.h"
 #include "vtkBitArray.h"
 #include "vtkCellArray.h"
 #include "vtkCellData.h"

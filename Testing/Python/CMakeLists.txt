@@ -94,6 +94,44 @@ if(DYNAPACK_WITH_PARAVIEW AND DYNAPACK_HAVE_CHICKEN)
       TIMEOUT 300
       ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
   endif()
+  # Pieces (format 2.2) under MPI: a 4-piece file made in serial pvpython
+  # (the writer's NumberOfPieces) with serial reads of it, then read by pvbatch
+  # on 2 processes and by a 2-process pvserver with a pvpython client; and a
+  # redistributed input written by pvbatch on 2 processes, one piece each.
+  set(_dynapack_pieces "${CMAKE_CURRENT_SOURCE_DIR}/test_paraview_pieces.py"
+      --plugin "$<TARGET_FILE:Dynapack>" --work "${CMAKE_CURRENT_BINARY_DIR}/paraview_pieces")
+  add_test(NAME paraview_pieces_make
+    COMMAND ${_dynapack_display_wrapper}
+            "$<TARGET_FILE:ParaView::pvpython>" --force-offscreen-rendering ${_dynapack_pieces} make
+            --input "${DYNAPACK_README_WORK}/chicken.dpk")
+  set_tests_properties(paraview_pieces_make PROPERTIES
+    FIXTURES_REQUIRED readme_chicken
+    FIXTURES_SETUP dynapack_pieces4
+    TIMEOUT 120
+    RESOURCE_LOCK dynapack_virtual_display)
+  if(MPIEXEC_EXECUTABLE)
+    set(_dynapack_mpi_environment "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+    foreach(mode IN ITEMS read write)
+      add_test(NAME paraview_pieces_mpi_${mode}
+        COMMAND "${MPIEXEC_EXECUTABLE}" ${MPIEXEC_NUMPROC_FLAG} 2 ${MPIEXEC_PREFLAGS}
+                "$<TARGET_FILE:ParaView::pvbatch>" --sym ${MPIEXEC_POSTFLAGS} ${_dynapack_pieces} ${mode})
+      set_tests_properties(paraview_pieces_mpi_${mode} PROPERTIES
+        TIMEOUT 120
+        ENVIRONMENT "${_dynapack_mpi_environment}")
+    endforeach()
+    set_tests_properties(paraview_pieces_mpi_read PROPERTIES FIXTURES_REQUIRED dynapack_pieces4)
+    if(TARGET ParaView::pvserver)
+      add_test(NAME paraview_pieces_client_server
+        COMMAND ${_dynapack_display_wrapper}
+                "$<TARGET_FILE:ParaView::pvpython>" --force-offscreen-rendering ${_dynapack_pieces} client
+                --mpiexec "${MPIEXEC_EXECUTABLE}" --pvserver "$<TARGET_FILE:ParaView::pvserver>")
+      set_tests_properties(paraview_pieces_client_server PROPERTIES
+        FIXTURES_REQUIRED dynapack_pieces4
+        TIMEOUT 120
+        RESOURCE_LOCK dynapack_virtual_display
+        ENVIRONMENT "${_dynapack_mpi_environment}")
+    endif()
+  endif()
 elseif(DYNAPACK_VTK_PYTHONPATH)
   add_test(NAME vtk_python_module
     COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/test_vtk_python.py"

@@ -2,7 +2,8 @@
 // a strip, point/cell/field arrays) goes through vtkDynapackWriter and
 // vtkDynapackReader: every step within the bound, times equal, point order,
 // cells and arrays preserved, scrubbing cheap, changed connectivity refused
-// without harm to an existing file.
+// without harm to an existing file; a file of pieces read by several
+// requesters.
 #include "vtkCallbackCommand.h"
 #include "vtkCellArray.h"
 #include "vtkCellData.h"
@@ -768,6 +769,171 @@ void CompositeInput(const std::string& directory)
   vtkDataArray* heat = surface->GetPointData()->GetArray("heat");
   CHECK(heat && heat->GetRange()[1] == 11, "multiblock: point field lost");
 }
+// Every cell of `data` as its point ids, numbered verts, lines, polys, strips.
+std::vector<std::vector<vtkIdType>> CellList(vtkPolyData* data)
+{
+  std::vector<std::vector<vtkIdType>> cells;
+  for (vtkCellArray* kind : { data->GetVerts(), data->GetLines(), data->GetPolys(), data->GetStrips() })
+  {
+    vtkIdType count = 0;
+    const vtkIdType* ids = nullptr;
+    for (kind->InitTraversal(); kind->GetNextCell(count, ids);)
+    {
+      cells.emplace_back(ids, ids + count);
+    }
+  }
+  return cells;
+}
+
+// Tuple `from` of every array of `want` against tuple `at` of the same-named
+// array of `got`; false at the first difference, naming it in `why`.
+bool SameTuples(vtkFieldData* want, vtkIdType from, vtkFieldData* got, vtkIdType at, std::string* why)
+{
+  for (int i = 0; i < want->GetNumberOfArrays(); ++i)
+  {
+    vtkDataArray* a = want->GetArray(i);
+    vtkDataArray* b = a ? got->GetArray(a->GetName()) : nullptr;
+    if (!a)
+    {
+      continue;
+    }
+    if (!b)
+    {
+      *why = std::string("array ") + a->GetName() + " missing";
+      return false;
+    }
+    for (int k = 0; k < a->GetNumberOfComponents(); ++k)
+    {
+      if (a->GetComponent(from, k) != b->GetComponent(at, k))
+      {
+        *why = std::string("array ") + a->GetName() + " differs";
+        return false;
+      }
+    }
+  }
+  return true;
+}
+
+// A file of 4 pieces read whole and by 2, 3 and 6 requesters: each gets a
+// contiguous share of the pieces, together every cell once, every point and
+// cell as the whole read has it (by DynapackPointIds and DynapackCellIds); a
+// requester without pieces an empty output with the arrays; in-order steps
+// decode each frame once a piece; a file of one piece goes whole to
+// requester 0.
+void Pieces(const std::string& directory, const std::string& onePiece)
+{
+  const std::string path = directory + "/pieces.dpk";
+  vtkNew<WavingSheetSource> source;
+  vtkNew<vtkDynapackWriter> writer;
+  MessageLog writerLog(writer);
+  writer->SetInputConnection(source->GetOutputPort());
+  writer->SetFileName(path.c_str());
+  writer->SetMaxError(1e-3);
+  writer->SetNumberOfPieces(4);
+  writer->SetNumberOfThreads(2);
+  CHECK(writer->Write() == 1, "pieces: write failed: " << writerLog.Errors);
+
+  vtkNew<vtkDynapackReader> whole;
+  whole->SetFileName(path.c_str());
+  whole->UpdateInformation();
+  CHECK(whole->GetNumberOfPiecesInFile() == 4, "pieces: " << whole->GetNumberOfPiecesInFile());
+  for (int requesters : { 2, 3, 6 })
+  {
+    std::vector<vtkSmartPointer<vtkDynapackReader>> readers;
+    for (int r = 0; r < requesters; ++r)
+    {
+      readers.push_back(vtkSmartPointer<vtkDynapackReader>::New());
+      readers.back()->SetFileName(path.c_str());
+    }
+    for (int s : { 0, 5, 6, 7 })
+    {
+      whole->UpdateTimeStep(StepTime(s));
+      vtkPolyData* want = whole->GetOutput();
+      const std::vector<std::vector<vtkIdType>> wantCells = CellList(want);
+      std::vector<int> seen(wantCells.size(), 0);
+      const std::string label =
+        "pieces, step " + std::to_string(s) + ", " + std::to_string(requesters) + " requesters";
+      for (int r = 0; r < requesters; ++r)
+      {
+        vtkDynapackReader* reader = readers[size_t(r)];
+        const vtkIdType before = reader->GetNumberOfFramesDecoded();
+        reader->UpdateTimeStep(StepTime(s), r, requesters);
+        vtkPolyData* got = reader->GetOutput();
+        const std::string who = label + ", requester " + std::to_string(r);
+        // Shares ceil(r P / N): with 6 requesters, 2 and 5 get no piece.
+        const int pieces = (4 * (r + 1) + requesters - 1) / requesters - (4 * r + requesters - 1) / requesters;
+        CHECK((got->GetNumberOfCells() > 0) == (pieces > 0), who << ": " << got->GetNumberOfCells() << " cells");
+        CHECK(got->GetPointData()->GetArray("Temperature") && got->GetCellData()->GetArray("Pressure"),
+          who << ": arrays missing");
+        CHECK((got->GetFieldData()->GetArray("SheetVersion") != nullptr) == (r == 0),
+          who << ": field data only with piece 0");
+        if (s == 6 && pieces > 0)
+        {
+          CHECK(reader->GetNumberOfFramesDecoded() - before == pieces,
+            who << ": " << reader->GetNumberOfFramesDecoded() - before << " frames decoded for the next step");
+        }
+        vtkIdTypeArray* pointIds = vtkIdTypeArray::SafeDownCast(got->GetPointData()->GetGlobalIds());
+        vtkIdTypeArray* cellIds = vtkIdTypeArray::SafeDownCast(got->GetCellData()->GetGlobalIds());
+        if (!pointIds || !cellIds)
+        {
+          CHECK(false, who << ": no global ids");
+          continue;
+        }
+        std::string why;
+        for (vtkIdType p = 0; p < got->GetNumberOfPoints() && why.empty(); ++p)
+        {
+          const vtkIdType global = pointIds->GetValue(p);
+          double a[3], b[3];
+          want->GetPoint(global, a);
+          got->GetPoint(p, b);
+          if (a[0] != b[0] || a[1] != b[1] || a[2] != b[2])
+          {
+            why = "point " + std::to_string(global) + " differs";
+          }
+          SameTuples(want->GetPointData(), global, got->GetPointData(), p, &why);
+        }
+        const std::vector<std::vector<vtkIdType>> gotCells = CellList(got);
+        vtkIdType previous = -1;
+        for (size_t c = 0; c < gotCells.size() && why.empty(); ++c)
+        {
+          const vtkIdType global = cellIds->GetValue(vtkIdType(c));
+          std::vector<vtkIdType> points;
+          for (vtkIdType p : gotCells[c])
+          {
+            points.push_back(pointIds->GetValue(p));
+          }
+          if (global <= previous || points != wantCells[size_t(global)])
+          {
+            why = "cell " + std::to_string(global) + " out of order or with other points";
+          }
+          previous = global;
+          ++seen[size_t(global)];
+          SameTuples(want->GetCellData(), global, got->GetCellData(), vtkIdType(c), &why);
+        }
+        CHECK(why.empty(), who << ": " << why);
+      }
+      CHECK(std::all_of(seen.begin(), seen.end(), [](int n) { return n == 1; }),
+        label << ": the requesters do not hold every cell once");
+    }
+  }
+
+  // One piece: requester 0 of 2 reads the whole file, as piece 0 of 1 does.
+  vtkNew<vtkDynapackReader> first, second;
+  whole->SetFileName(onePiece.c_str());
+  whole->UpdateTimeStep(StepTime(3));
+  for (vtkDynapackReader* reader : { first.Get(), second.Get() })
+  {
+    reader->SetFileName(onePiece.c_str());
+    reader->UpdateTimeStep(StepTime(3), reader == first ? 0 : 1, 2);
+  }
+  CHECK(first->GetOutput()->GetNumberOfPoints() == whole->GetOutput()->GetNumberOfPoints() &&
+      !first->GetOutput()->GetPointData()->GetGlobalIds() &&
+      CellList(first->GetOutput()) == CellList(whole->GetOutput()),
+    "one piece: requester 0 of 2 does not read the whole file as it is");
+  CHECK(second->GetOutput()->GetNumberOfPoints() == 0 &&
+      second->GetOutput()->GetPointData()->GetArray("Temperature"),
+    "one piece: requester 1 of 2 is not empty with the arrays");
+}
 } // namespace
 
 // A finished file damaged at frame 3 of 8: the reader reports it as an
@@ -803,6 +969,7 @@ int main(int argc, char* argv[])
   SingleFrame(directory + "/single.dpk");
   Tolerances(directory);
   CompositeInput(directory);
+  Pieces(directory, directory + "/float.dpk");
   const std::string changing = directory + "/changing";
   vtksys::SystemTools::MakeDirectory(changing);
   ChangedConnectivity(changing);
