@@ -399,8 +399,14 @@ struct vtkDynapackReader::vtkInternals
       {
         return piece.status();
       }
-      set.Decoders.push_back(piece.take());
       const std::vector<uint32_t>& own = this->Decoder->PiecePoints(k);
+      if (piece.value()->info().num_vertices != own.size() ||
+        piece.value()->cells().num_cells() != this->Decoder->PieceCells(k).size())
+      {
+        return dynapack::Status(dynapack::StatusCode::kCorruptData,
+          "piece " + std::to_string(k) + " has other points or cells than the file lists for it");
+      }
+      set.Decoders.push_back(piece.take());
       points.insert(points.end(), own.begin(), own.end());
     }
     std::sort(points.begin(), points.end());
@@ -414,7 +420,8 @@ struct vtkDynapackReader::vtkInternals
       std::vector<vtkIdType>& index = set.PointIndex[k - begin];
       for (uint32_t global : this->Decoder->PiecePoints(k))
       {
-        index.push_back(vtkIdType(std::lower_bound(points.begin(), points.end(), global) - points.begin()));
+        const auto place = std::lower_bound(points.begin(), points.end(), global);
+        index.push_back(vtkIdType(place - points.begin()));
       }
     }
 
@@ -457,9 +464,11 @@ struct vtkDynapackReader::vtkInternals
       for (const Place& place : places)
       {
         const dynapack::CellArray& cells = set.Decoders[place.Piece]->cells().*kinds[kind];
-        for (uint64_t i = cells.offsets[size_t(place.Local)]; i < cells.offsets[size_t(place.Local) + 1]; ++i)
+        const std::vector<vtkIdType>& index = set.PointIndex[place.Piece];
+        const size_t local = size_t(place.Local);
+        for (uint64_t i = cells.offsets[local]; i < cells.offsets[local + 1]; ++i)
         {
-          joined.connectivity.push_back(uint32_t(set.PointIndex[place.Piece][cells.connectivity[size_t(i)]]));
+          joined.connectivity.push_back(uint32_t(index[cells.connectivity[size_t(i)]]));
         }
         joined.offsets.push_back(joined.connectivity.size());
         set.CellIndex[place.Piece][size_t(place.LocalCell)] = vtkIdType(cellIds.size());
@@ -545,7 +554,8 @@ struct vtkDynapackReader::vtkInternals
     }
     std::vector<uint8_t> buffer;
     // Copies tuple t of `from` (tuples of `size` bytes) to index[t] of `to`.
-    auto scatter = [](const uint8_t* from, const std::vector<vtkIdType>& index, size_t size, uint8_t* to) {
+    auto scatter = [](const uint8_t* from, const std::vector<vtkIdType>& index, size_t size,
+                     uint8_t* to) {
       for (size_t t = 0; t < index.size(); ++t)
       {
         std::memcpy(to + size_t(index[t]) * size, from + t * size, size);
@@ -601,9 +611,9 @@ struct vtkDynapackReader::vtkInternals
       }
       for (dynapack::LooseArray& array : loose.value())
       {
-        const uint64_t tuples = array.association == dynapack::Association::kPoint ? uint64_t(numPoints)
-          : array.association == dynapack::Association::kCell                     ? uint64_t(numCells)
-                                                                                  : array.tuples;
+        const bool point = array.association == dynapack::Association::kPoint;
+        const bool cell = array.association == dynapack::Association::kCell;
+        const uint64_t tuples = point ? uint64_t(numPoints) : cell ? uint64_t(numCells) : array.tuples;
         if (array.tuples == tuples)
         {
           decoded.Loose.push_back(std::move(array));
@@ -872,10 +882,10 @@ int vtkDynapackReader::RequestData(
   }
   if (!status.ok())
   {
-    vtkErrorMacro("Cannot decode frame " << frame << " of " << this->FileName
-                                         << (whole ? "" : " (pieces " + std::to_string(begin) + " to " +
-                                                    std::to_string(end) + ")")
-                                         << ": " << status.message());
+    const std::string which =
+      whole ? "" : " (pieces " + std::to_string(begin) + " to " + std::to_string(end - 1) + ")";
+    vtkErrorMacro("Cannot decode frame " << frame << " of " << this->FileName << which << ": "
+                                         << status.message());
     return 0;
   }
 

@@ -861,7 +861,8 @@ bool vtkDynapackWriter::PrepareFile(vtkPolyData* input)
   options.lossless = this->Lossless != 0;
   // At most one piece a cell; under MPI each process's part is one piece.
   const uint64_t cells = std::max<uint64_t>(1, internals.FirstMesh.cells.num_cells());
-  options.pieces = internals.Controller ? 1 : uint32_t(std::min<uint64_t>(this->NumberOfPieces, cells));
+  options.pieces =
+    internals.Controller ? 1 : uint32_t(std::min<uint64_t>(this->NumberOfPieces, cells));
   options.threads = static_cast<uint32_t>(this->NumberOfThreads);
   vtkPoints* points = input->GetPoints();
   const bool isDouble = points && points->GetDataType() == VTK_DOUBLE;
@@ -1153,7 +1154,8 @@ bool vtkDynapackWriter::GatherFrame(double time, bool ok)
   const long long length = static_cast<long long>(bytes.size());
   std::vector<long long> lengths(static_cast<size_t>(ranks));
   controller->AllGather(&length, lengths.data(), 1);
-  std::vector<vtkIdType> counts(lengths.begin(), lengths.end()), offsets(static_cast<size_t>(ranks));
+  std::vector<vtkIdType> counts(lengths.begin(), lengths.end());
+  std::vector<vtkIdType> offsets(static_cast<size_t>(ranks));
   std::partial_sum(counts.begin(), counts.end() - 1, offsets.begin() + 1);
   if (offsets.back() + counts.back() > std::numeric_limits<int>::max())
   {
