@@ -386,6 +386,7 @@ struct vtkDynapackWriter::vtkInternals
   std::unique_ptr<dynapack::PiecedFileWriter> FileWriter;
   std::vector<int> PieceRanks;  // process 0: the processes whose parts are the pieces, in order
   bool HasLooseArrays = false;  // this process's piece is the file's piece 0
+  bool ReportedOthers = false;  // said that another process failed
   std::set<std::string> WarnedArrays;
   std::vector<double> Coordinates;  // points of other types, as doubles
 };
@@ -473,6 +474,7 @@ int vtkDynapackWriter::RequestData(
     this->SetErrorCode(vtkErrorCode::NoError);
     this->FileSize = 0;
     internals.Failed = false;
+    internals.ReportedOthers = false;
     this->InvokeEvent(vtkCommand::StartEvent, nullptr);
     std::string error;
     if (!ParseTolerances(
@@ -534,7 +536,7 @@ int vtkDynapackWriter::RequestData(
   // Every process runs the same loop: stop everywhere when one failed.
   if (internals.Controller)
   {
-    internals.Failed = !AllOk(internals.Controller, !internals.Failed);
+    internals.Failed = !this->AllProcessesOk(!internals.Failed);
   }
 
   const int stepsToWrite = this->WriteAllTimeSteps && this->NumberOfTimeSteps > 0
@@ -576,6 +578,21 @@ int vtkDynapackWriter::RequestData(
   return internals.Failed ? 0 : 1;
 }
 
+bool vtkDynapackWriter::AllProcessesOk(bool ok)
+{
+  vtkInternals& internals = *this->Internals;
+  const bool all = AllOk(internals.Controller, ok);
+  if (ok && !all && !internals.ReportedOthers)
+  {
+    // The process that failed said why; this one says that it stopped.
+    vtkErrorMacro("Cannot write " << (this->FileName ? this->FileName : "")
+                                  << ": another process failed (its error says why); this one "
+                                  << "stopped with it and nothing was written.");
+    internals.ReportedOthers = true;
+  }
+  return all;
+}
+
 bool vtkDynapackWriter::FinishFile()
 {
   vtkInternals& internals = *this->Internals;
@@ -603,12 +620,7 @@ bool vtkDynapackWriter::FinishFile()
   vtkTypeUInt64 size = this->FileSize;
   internals.Controller->Broadcast(&size, 1, 0);
   this->FileSize = size;
-  const bool allOk = AllOk(internals.Controller, finished.ok());
-  if (!allOk && finished.ok())
-  {
-    vtkErrorMacro("Cannot finish " << this->FileName << ": process 0 failed to write it.");
-  }
-  return allOk;
+  return this->AllProcessesOk(finished.ok());
 }
 
 vtkSmartPointer<vtkPolyData> vtkDynapackWriter::AsPolyData(vtkDataObject* input)
@@ -915,7 +927,7 @@ bool vtkDynapackWriter::OpenPieces(vtkPolyData* input)
   vtkInternals& internals = *this->Internals;
   vtkMultiProcessController* controller = internals.Controller;
   const int rank = controller->GetLocalProcessId();
-  if (!AllOk(controller, input && this->PrepareFile(input)))
+  if (!this->AllProcessesOk(input && this->PrepareFile(input)))
   {
     return false;
   }
@@ -1001,7 +1013,7 @@ bool vtkDynapackWriter::OpenPieces(vtkPolyData* input)
   {
     vtkErrorMacro("Cannot write " << this->FileName << ": " << error);
   }
-  return AllOk(controller, error.empty() && !sinkFailed);
+  return this->AllProcessesOk(error.empty() && !sinkFailed);
 }
 
 bool vtkDynapackWriter::AppendFrame(vtkPolyData* input, double time)
@@ -1143,7 +1155,7 @@ bool vtkDynapackWriter::GatherFrame(double time, bool ok)
 {
   vtkInternals& internals = *this->Internals;
   vtkMultiProcessController* controller = internals.Controller;
-  if (!AllOk(controller, ok))
+  if (!this->AllProcessesOk(ok))
   {
     return false;
   }

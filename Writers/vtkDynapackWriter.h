@@ -206,6 +206,9 @@ private:
   // Under MPI, on every process: when all are `ok`, the step's bytes of
   // every piece to process 0, into the file. True when every process was ok.
   bool GatherFrame(double time, bool ok);
+  // Under MPI: true when `ok` on every process; an error here when only
+  // another process failed.
+  bool AllProcessesOk(bool ok);
   // Writes the index and trailer; false (with an error) when that failed.
   bool FinishFile();
   // Drops the file being written; the temporary file goes with it.
