@@ -90,6 +90,12 @@
         <SimpleDoubleInformationHelper/>
         <Documentation>Bound on every coordinate's error in the file.</Documentation>
       </DoubleVectorProperty>
+      <IntVectorProperty name="NumberOfPiecesInFile"
+                         command="GetNumberOfPiecesInFile"
+                         information_only="1">
+        <SimpleIntInformationHelper/>
+        <Documentation>Pieces the file is split into (1: none).</Documentation>
+      </IntVectorProperty>
       <IdTypeVectorProperty name="NumberOfFramesDecoded"
                             command="GetNumberOfFramesDecoded"
                             information_only="1">
