@@ -83,8 +83,13 @@ def main():
     SaveData("sphere-mpi.dpk", proxy=sphere, MaxError=1e-4)
     controller.Barrier()
     if rank == 0:
+        # Read whole (piece 0 of 1): under pvbatch the proxy would give this
+        # process its share of the file's pieces only.
         saved = OpenDataFile("sphere-mpi.dpk")
-        points = local_output(saved, 0).GetNumberOfPoints()
+        saved.UpdatePipelineInformation()
+        whole = saved.GetClientSideObject()
+        whole.UpdateTimeStep(0, 0, 1)
+        points = whole.GetOutputDataObject(0).GetNumberOfPoints()
         if points != total.GetValue(0):
             failures.append("sphere file has %d points, the pieces %d" % (points, total.GetValue(0)))
         print("MPI sphere: %d points from %d pieces" % (points, ranks))

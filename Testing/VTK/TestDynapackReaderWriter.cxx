@@ -773,7 +773,8 @@ void CompositeInput(const std::string& directory)
 std::vector<std::vector<vtkIdType>> CellList(vtkPolyData* data)
 {
   std::vector<std::vector<vtkIdType>> cells;
-  for (vtkCellArray* kind : { data->GetVerts(), data->GetLines(), data->GetPolys(), data->GetStrips() })
+  for (vtkCellArray* kind :
+    { data->GetVerts(), data->GetLines(), data->GetPolys(), data->GetStrips() })
   {
     vtkIdType count = 0;
     const vtkIdType* ids = nullptr;
@@ -787,7 +788,8 @@ std::vector<std::vector<vtkIdType>> CellList(vtkPolyData* data)
 
 // Tuple `from` of every array of `want` against tuple `at` of the same-named
 // array of `got`; false at the first difference, naming it in `why`.
-bool SameTuples(vtkFieldData* want, vtkIdType from, vtkFieldData* got, vtkIdType at, std::string* why)
+bool SameTuples(
+  vtkFieldData* want, vtkIdType from, vtkFieldData* got, vtkIdType at, std::string* why)
 {
   for (int i = 0; i < want->GetNumberOfArrays(); ++i)
   {
@@ -861,19 +863,23 @@ void Pieces(const std::string& directory, const std::string& onePiece)
         vtkPolyData* got = reader->GetOutput();
         const std::string who = label + ", requester " + std::to_string(r);
         // Shares ceil(r P / N): with 6 requesters, 2 and 5 get no piece.
-        const int pieces = (4 * (r + 1) + requesters - 1) / requesters - (4 * r + requesters - 1) / requesters;
-        CHECK((got->GetNumberOfCells() > 0) == (pieces > 0), who << ": " << got->GetNumberOfCells() << " cells");
-        CHECK(got->GetPointData()->GetArray("Temperature") && got->GetCellData()->GetArray("Pressure"),
+        auto share = [requesters](int q) { return (4 * q + requesters - 1) / requesters; };
+        const int pieces = share(r + 1) - share(r);
+        CHECK((got->GetNumberOfCells() > 0) == (pieces > 0),
+          who << ": " << got->GetNumberOfCells() << " cells");
+        CHECK(got->GetPointData()->GetArray("Temperature") &&
+            got->GetCellData()->GetArray("Pressure"),
           who << ": arrays missing");
         CHECK((got->GetFieldData()->GetArray("SheetVersion") != nullptr) == (r == 0),
           who << ": field data only with piece 0");
         if (s == 6 && pieces > 0)
         {
           CHECK(reader->GetNumberOfFramesDecoded() - before == pieces,
-            who << ": " << reader->GetNumberOfFramesDecoded() - before << " frames decoded for the next step");
+            who << ": " << reader->GetNumberOfFramesDecoded() - before
+                << " frames decoded for the next step");
         }
-        vtkIdTypeArray* pointIds = vtkIdTypeArray::SafeDownCast(got->GetPointData()->GetGlobalIds());
-        vtkIdTypeArray* cellIds = vtkIdTypeArray::SafeDownCast(got->GetCellData()->GetGlobalIds());
+        auto* pointIds = vtkIdTypeArray::SafeDownCast(got->GetPointData()->GetGlobalIds());
+        auto* cellIds = vtkIdTypeArray::SafeDownCast(got->GetCellData()->GetGlobalIds());
         if (!pointIds || !cellIds)
         {
           CHECK(false, who << ": no global ids");
