@@ -2,8 +2,9 @@
 
   mpiexec -n 2 pvbatch --sym test_paraview_mpi.py --plugin Dynapack.so --input chicken.dpk
 
-The reader gives the whole animation to process 0 and nothing to the others;
-SaveData on every process gathers the pieces on process 0, which writes one
+The reader gives the whole animation (a file of one piece) to process 0 and
+nothing to the others; SaveData on every process codes each process's part
+as a piece (here only process 0's has points), and process 0 writes the one
 file. Process 0 then compares the copy with the input at every time. A
 sphere split over the processes is saved too: the file holds every piece.
 """
@@ -82,8 +83,13 @@ def main():
     SaveData("sphere-mpi.dpk", proxy=sphere, MaxError=1e-4)
     controller.Barrier()
     if rank == 0:
+        # Read whole (piece 0 of 1): under pvbatch the proxy would give this
+        # process its share of the file's pieces only.
         saved = OpenDataFile("sphere-mpi.dpk")
-        points = local_output(saved, 0).GetNumberOfPoints()
+        saved.UpdatePipelineInformation()
+        whole = saved.GetClientSideObject()
+        whole.UpdateTimeStep(0, 0, 1)
+        points = whole.GetOutputDataObject(0).GetNumberOfPoints()
         if points != total.GetValue(0):
             failures.append("sphere file has %d points, the pieces %d" % (points, total.GetValue(0)))
         print("MPI sphere: %d points from %d pieces" % (points, ranks))
