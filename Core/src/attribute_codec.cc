@@ -287,6 +287,9 @@ std::vector<std::vector<uint8_t>> AttributeCodec::Encode(const int64_t* cur, con
     zeros.assign(size_t(components_) * loop_.size(), 0);
     prev = zeros.data();
   }
+  // About a step a value, shared by the streams; a few values take more.
+  const size_t steps = size_t(components_) * loop_.size() / coders_.size();
+  for (RansEncoder& e : coders_) e.Reserve(steps + steps / 8 + 16);
   Dispatch<true>(rule, coders_.data(), const_cast<int64_t*>(cur), prev);
   std::vector<std::vector<uint8_t>> streams;
   for (RansEncoder& e : coders_) streams.push_back(e.Finish());

@@ -111,6 +111,15 @@ Result<CellTriangles> TriangulateCells(const Cells& cells, uint32_t num_points) 
       !(s = CheckArray(cells.strips, num_points, "strip")).ok())
     return s;
   CellTriangles out;
+  // Sized once: a polygon of s points gives s - 2 triangles, a strip too.
+  uint64_t triangles = 0;
+  for (const CellArray* a : {&cells.polys, &cells.strips})
+    for (uint64_t c = 0; c < a->num_cells(); ++c) {
+      const uint64_t size = a->offsets[c + 1] - a->offsets[c];
+      triangles += size > 2 ? size - 2 : 0;
+    }
+  out.triangles.reserve(3 * triangles);
+  out.triangle_cell.reserve(triangles);
   uint64_t cell = cells.verts.num_cells() + cells.lines.num_cells();
   const CellArray& polys = cells.polys;
   for (uint64_t c = 0; c < polys.num_cells(); ++c, ++cell) {

@@ -7,6 +7,7 @@
 #include "corner_table.h"
 #include "edgebreaker.h"
 #include "range_coder.h"
+#include "release.h"
 #include "residual_coder.h"
 #include "symbol_bounds.h"
 
@@ -310,8 +311,8 @@ Result<Connectivity> EncodeConnectivity(const Mesh& mesh, std::vector<uint8_t>* 
     const VertexIndex input = manifold.input_vertex[out.walk.table_vertex[w].value];
     out.walk_input_vertex[w] = input.valid() ? input.value : kDummyVertex;
   }
-  out.walk.table_vertex = {};
-  manifold.input_vertex = {};
+  Release(out.walk.table_vertex);
+  Release(manifold.input_vertex);
   Result<CodingOrder> order = BuildCodingOrder(out.walk, out.walk_input_vertex, mesh.num_vertices);
   if (!order.ok()) return order.status();
   out.order = order.take();
@@ -338,8 +339,8 @@ Result<Connectivity> EncodeConnectivity(const Mesh& mesh, std::vector<uint8_t>* 
   }
   *payload = std::move(best);
   // The serialization's, done; cell orders need the parents alone.
-  out.walk.entry_corner = {};
-  out.walk.faces = {};
+  Release(out.walk.entry_corner);
+  Release(out.walk.faces);
   return out;
 }
 
@@ -581,7 +582,7 @@ Result<Connectivity> DecodeConnectivity(const uint8_t* data, size_t size, uint32
   for (uint32_t t = 0; t < num_triangles; ++t)
     if (!filled[t]) return corrupt("triangles missing");
   if (bad || rc.overran() || bits.overran()) return corrupt("stream damaged");
-  out.walk.faces = {};  // cell orders need the parents alone
+  Release(out.walk.faces);  // cell orders need the parents alone
   return out;
 }
 

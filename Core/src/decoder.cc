@@ -12,11 +12,12 @@
 #include "cell_structure.h"
 #include "connectivity_codec.h"
 #include "container.h"
-#include "pieced_decoder.h"
 #include "format.h"
 #include "frame_codec.h"
 #include "frame_ring.h"
+#include "pieced_decoder.h"
 #include "quantizer.h"
+#include "release.h"
 #include "symbol_bounds.h"
 #include "value_mapping.h"
 
@@ -70,6 +71,7 @@ struct Decoder::Impl {
   std::vector<int32_t> quantized;  // auto: a frame's positions for the quantizer
   std::vector<uint8_t> attribute_table_bytes, cells_bytes;
   bool have_cells = false, have_table = false;
+  bool cells_are_triangles = false;  // `cells` not made yet: one polygon per triangle
   std::vector<LooseArray> legacy_frame_zero;  // format 2.0's VTK arrays of frame 0
   bool legacy_frame_zero_loaded = false;
 
@@ -134,11 +136,15 @@ struct Decoder::Impl {
         header.required_features & format::kFeatureNumberRuns);
     if (!conn.ok()) return conn.status();
     connectivity = conn.take();
-    connectivity_bytes = {};
+    Release(connectivity_bytes);
     if (!(s = ShowUnusedVertices()).ok()) return s;
     AppendUnusedVertices(header.num_vertices, &connectivity.order);
 
     if (!(s = OpenCellsAndAttributes()).ok()) return s;
+    // The walk's parents and maps have served the cell order.
+    Release(connectivity.walk.parent);
+    Release(connectivity.face_triangle);
+    Release(connectivity.walk_input_vertex);
     quantizer.step = header.step;
     quantizer.origin = header.origin;
     codec.reset(new FrameCodec(&connectivity.order.records,
@@ -154,7 +160,7 @@ struct Decoder::Impl {
     info.file_bytes = source->size();
     info.lossless = lossless;
     if (lossless) info.step = info.max_error = 0, info.bits = 0;
-    info.num_cells = cells.num_cells();
+    info.num_cells = cells_are_triangles ? header.num_triangles : cells.num_cells();
     return Status::Ok();
   }
 
@@ -167,7 +173,7 @@ struct Decoder::Impl {
                             });
     if (!p.ok()) return p.status();
     pieced = p.take();
-    piece_table = {};
+    Release(piece_table);
     info = pieced->info();
     return Status::Ok();
   }
@@ -195,15 +201,17 @@ struct Decoder::Impl {
       if (!c.ok()) return c.status();
       cells = c.take();
     } else {
-      cells = CellsOfTriangles(connectivity.triangles);
+      // One polygon per triangle, made when asked for (Decoder::cells):
+      // 40 bytes a triangle that a plain animation's readers rarely want.
+      cells_are_triangles = true;
     }
-    cells_bytes = {};
+    Release(cells_bytes);
     if (!with_attributes) return Status::Ok();
     Result<std::vector<AttributeInfo>> table =
         ParseAttributeTable(attribute_table_bytes.data(), attribute_table_bytes.size());
     if (!table.ok()) return table.status();
     attribute_infos = table.take();
-    attribute_table_bytes = {};
+    Release(attribute_table_bytes);
     const uint32_t window = std::min<uint32_t>(header.reference_window, std::max<size_t>(1, frames.size()));
     if (in_section) {
       const AttributeInfo positions =
@@ -219,6 +227,7 @@ struct Decoder::Impl {
       if (!order.ok()) return order.status();
       cell_order = order.take();
     }
+
     Status s = CheckAttributeClaims();
     if (!s.ok()) return s;
     for (const AttributeInfo& a : attribute_infos) {
@@ -807,8 +816,8 @@ const std::vector<uint64_t>& Decoder::PieceCells(uint32_t piece) const {
     return piece < pieces.size() ? pieces[piece].cells : none;
   }
   if (piece != 0) return none;
-  if (impl_->all_cells.size() != impl_->cells.num_cells()) {
-    impl_->all_cells.resize(impl_->cells.num_cells());
+  if (impl_->all_cells.size() != impl_->info.num_cells) {
+    impl_->all_cells.resize(impl_->info.num_cells);
     for (uint64_t c = 0; c < impl_->all_cells.size(); ++c) impl_->all_cells[c] = c;
   }
   return impl_->all_cells;
@@ -873,7 +882,14 @@ uint64_t Decoder::frames_decoded() const {
   return impl_->pieced ? impl_->pieced->frames_decoded() : impl_->frames_decoded;
 }
 
-const Cells& Decoder::cells() const { return impl_->pieced ? impl_->pieced->cells() : impl_->cells; }
+const Cells& Decoder::cells() const {
+  if (impl_->pieced) return impl_->pieced->cells();
+  if (impl_->cells_are_triangles) {
+    impl_->cells = CellsOfTriangles(impl_->connectivity.triangles);
+    impl_->cells_are_triangles = false;
+  }
+  return impl_->cells;
+}
 const std::vector<AttributeInfo>& Decoder::attributes() const {
   return impl_->pieced ? impl_->pieced->attributes() : impl_->attribute_infos;
 }

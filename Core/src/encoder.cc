@@ -19,6 +19,7 @@
 #include "frame_ring.h"
 #include "partition.h"
 #include "quantizer.h"
+#include "release.h"
 #include "thread_pool.h"
 #include "value_mapping.h"
 
@@ -342,6 +343,12 @@ struct Encoder::Impl {
     for (const auto& [tag, payload] : extra_chunks) AppendChunk(tag, payload, &bytes);
     extra_chunks.clear();
     header_written = true;
+    // What only the chunks and the cell order needed.
+    Release(connectivity_payload);
+    Release(cells_payload);
+    Release(connectivity.walk.parent);
+    Release(connectivity.face_triangle);
+    Release(connectivity.walk_input_vertex);
     return Emit(bytes);
   }
 
@@ -626,7 +633,7 @@ Result<std::unique_ptr<Encoder>> Encoder::Open(Sink* sink, const Mesh& mesh,
   }
   if (!c.ok()) return c.status();
   d.connectivity = c.take();
-  d.connectivity.triangles.clear();  // the encoder needs the order only
+  Release(d.connectivity.triangles);  // the encoder needs the order only
   // (The frame codec is not used for positions in the attribute section.)
   d.codec.reset(new FrameCodec(&d.connectivity.order.records,
                                options.predictor == Predictor::kAuto ? Predictor::kElp : options.predictor));
@@ -675,7 +682,9 @@ Result<std::unique_ptr<Encoder>> Encoder::Open(Sink* sink, const PolyMesh& poly,
   if (options.pieces > 1) return OpenPieced(sink, poly, attributes, specs, options);
   Mesh mesh;
   mesh.num_vertices = poly.num_points;
-  mesh.triangles = cells.value().triangles;
+  mesh.triangles = std::move(cells.value().triangles);
+  // Made again for the cell order, after the connectivity's peak.
+  Release(cells.value().triangle_cell);
   Result<std::unique_ptr<Encoder>> opened = Open(sink, mesh, options);
   if (!opened.ok()) return opened;
   Impl& d = *opened.value()->impl_;
@@ -685,7 +694,7 @@ Result<std::unique_ptr<Encoder>> Encoder::Open(Sink* sink, const PolyMesh& poly,
   if (d.cells_payload.size() > format::kMaxChunkPayload)
     return Status(StatusCode::kInvalidArgument, "too many cells for one file");
   if (any_cell) {
-    Result<CellOrder> order = BuildCellOrder(d.connectivity, cells.value().triangle_cell, d.num_cells);
+    Result<CellOrder> order = BuildCellOrder(d.connectivity, TriangleCells(poly.cells), d.num_cells);
     if (!order.ok()) return order.status();
     d.cell_order = order.take();
   }

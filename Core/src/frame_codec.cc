@@ -113,6 +113,9 @@ bool FrameCodec::Dispatch(Predictor p, Coder* coder, int32_t* cur, const int32_t
 std::vector<std::vector<uint8_t>> FrameCodec::Encode(const int32_t* cur, const int32_t* prev,
                                                      bool keyframe, bool fresh) {
   if (keyframe || fresh) Reset();
+  // About a step a coordinate (a stream an axis); a few take more.
+  const size_t steps = records_->size();
+  for (RansEncoder& e : encoders_) e.Reserve(steps + steps / 8 + 16);
   Dispatch<true>(keyframe ? Predictor::kSpace : predictor_, encoders_, const_cast<int32_t*>(cur),
                  prev);
   std::vector<std::vector<uint8_t>> streams;

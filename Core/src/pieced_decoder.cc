@@ -49,7 +49,7 @@ Result<std::unique_ptr<PiecedDecoder>> PiecedDecoder::Open(std::shared_ptr<ByteS
   d->pool_.reset(new ThreadPool(options.threads, pieces));
   Status s = d->FindFrames(first_frame_offset);
   if (s.ok()) s = d->OpenPieces();
-  if (s.ok()) s = d->AssembleCells();
+  if (s.ok()) s = d->CheckCells();
   if (!s.ok()) return s;
   return d;
 }
@@ -198,11 +198,25 @@ Status PiecedDecoder::OpenPieces() {
   return Status::Ok();
 }
 
-Status PiecedDecoder::AssembleCells() {
+// Each piece's cells must be of the kinds the table gives them: then the
+// whole file's cells can always be made (AssembleCells).
+Status PiecedDecoder::CheckCells() const {
+  const std::array<uint64_t, 4>& counts = table_.cell_counts;
+  const std::array<uint64_t, 4> starts{0, counts[0], counts[0] + counts[1], counts[0] + counts[1] + counts[2]};
+  auto kind_of = [&](uint64_t c) { return c >= starts[3] ? 3 : c >= starts[2] ? 2 : c >= starts[1] ? 1 : 0; };
+  for (uint32_t k = 0; k < pieces_.size(); ++k) {
+    const CellSequence sequence(pieces_[k]->cells());
+    const std::vector<uint64_t>& cells = table_.pieces[k].cells;
+    for (uint64_t i = 0; i < cells.size(); ++i)
+      if (sequence.Kind(i) != kind_of(cells[i]))
+        return Corrupt("piece " + std::to_string(k) + ": cell " + std::to_string(cells[i]) + " is of another kind");
+  }
+  return Status::Ok();
+}
+
+void PiecedDecoder::AssembleCells() const {
   // Every global cell from its piece, its points made global.
   const std::array<uint64_t, 4>& counts = table_.cell_counts;
-  std::array<uint64_t, 5> starts{0, counts[0], counts[0] + counts[1], counts[0] + counts[1] + counts[2],
-                                 table_.num_cells()};
   struct Place {
     uint32_t piece;
     uint64_t local;
@@ -213,15 +227,14 @@ Status PiecedDecoder::AssembleCells() {
   std::vector<CellSequence> sequences;
   for (const auto& p : pieces_) sequences.emplace_back(p->cells());
   CellArray* kinds[4] = {&cells_.verts, &cells_.lines, &cells_.polys, &cells_.strips};
+  uint64_t c = 0;
   for (int kind = 0; kind < 4; ++kind) {
     CellArray& a = *kinds[kind];
     if (counts[kind] == 0) continue;
     a.offsets.reserve(counts[kind] + 1);
     a.offsets.push_back(0);
-    for (uint64_t c = starts[kind]; c < starts[kind + 1]; ++c) {
+    for (uint64_t end = c + counts[kind]; c < end; ++c) {
       const Place& p = where[c];
-      if (sequences[p.piece].Kind(p.local) != kind)
-        return Corrupt("piece " + std::to_string(p.piece) + ": cell " + std::to_string(c) + " is of another kind");
       uint32_t n = 0;
       const uint32_t* points = sequences[p.piece].Points(p.local, &n);
       const std::vector<uint32_t>& global = table_.pieces[p.piece].points;
@@ -229,10 +242,22 @@ Status PiecedDecoder::AssembleCells() {
       a.offsets.push_back(a.connectivity.size());
     }
   }
-  Result<CellTriangles> t = TriangulateCells(cells_, table_.num_points);
-  if (!t.ok()) return t.status();
-  triangles_ = std::move(t.value().triangles);
-  return Status::Ok();
+}
+
+const Cells& PiecedDecoder::cells() const {
+  if (!cells_made_) AssembleCells();
+  cells_made_ = true;
+  return cells_;
+}
+
+const std::vector<uint32_t>& PiecedDecoder::triangles() const {
+  if (!triangles_made_) {
+    // The cells were checked against the points when their pieces opened.
+    Result<CellTriangles> t = TriangulateCells(cells(), table_.num_points);
+    if (t.ok()) triangles_ = std::move(t.value().triangles);
+    triangles_made_ = true;
+  }
+  return triangles_;
 }
 
 Status PiecedDecoder::EachPiece(const std::function<Status(uint32_t)>& task) {

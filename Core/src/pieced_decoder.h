@@ -31,8 +31,9 @@ class PiecedDecoder {
 
   const FileInfo& info() const { return info_; }
   const std::vector<double>& times() const { return times_; }
-  const Cells& cells() const { return cells_; }
-  const std::vector<uint32_t>& triangles() const { return triangles_; }
+  // Made when first asked for (a player of positions needs neither).
+  const Cells& cells() const;
+  const std::vector<uint32_t>& triangles() const;
   const std::vector<AttributeInfo>& attributes() const { return pieces_[0]->attributes(); }
   const PieceTable& table() const { return table_; }
 
@@ -54,7 +55,8 @@ class PiecedDecoder {
   Status FindFrames(uint64_t first_frame_offset);
   Status Scan(uint64_t first_frame_offset, std::string* why);
   Status OpenPieces();
-  Status AssembleCells();
+  Status CheckCells() const;
+  void AssembleCells() const;
   // Runs `decode` on every piece at once, then `scatter` on each.
   Status EachPiece(const std::function<Status(uint32_t)>& task);
 
@@ -69,8 +71,9 @@ class PiecedDecoder {
   std::unique_ptr<ThreadPool> pool_;
   FileInfo info_;
   std::vector<double> times_;
-  Cells cells_;
-  std::vector<uint32_t> triangles_;
+  mutable Cells cells_;
+  mutable std::vector<uint32_t> triangles_;
+  mutable bool cells_made_ = false, triangles_made_ = false;
   // Per piece: its points it owns (the first piece to have a point owns
   // it), as (local, global) numbers: each point is written once.
   std::vector<std::vector<std::pair<uint32_t, uint32_t>>> owned_;

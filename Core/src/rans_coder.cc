@@ -1,4 +1,5 @@
 #include "rans_coder.h"
+#include "release.h"
 
 namespace dynapack {
 
@@ -24,7 +25,7 @@ std::vector<uint8_t> RansEncoder::Finish() {
   // Freed, not kept for the next stream: the coders of a frame's positions
   // and attributes run one after another, and 8 bytes a step in each of
   // them would add up to several frames of memory.
-  steps_ = {};
+  Release(steps_);
   std::vector<uint8_t> out;
   out.reserve(kRansStateBytes + 4 * words.size());
   for (size_t i = 0; i < kRansStateBytes; ++i) out.push_back(uint8_t(x >> (8 * i)));

@@ -46,6 +46,8 @@ class RansEncoder {
   // Codes the recorded steps and returns the stream; the encoder is then
   // empty, ready for the next one.
   std::vector<uint8_t> Finish();
+  // Room for `steps` steps, so that a long stream is not grown by copies.
+  void Reserve(size_t steps) { steps_.reserve(steps); }
 
  private:
   void Record(uint32_t start, uint32_t freq, uint32_t raw, int n) {
