@@ -10,7 +10,11 @@ namespace {
 constexpr uint32_t kComponentBuckets = 4;  // components 0, 1, 2 and the rest share
 constexpr uint32_t kGroupContexts = kComponentBuckets * kComponentContexts;
 constexpr uint32_t kContexts = 2 * kGroupContexts;  // full neighbourhood or not
-constexpr size_t kChooserSamples = 4096;
+// The chooser looks at one element in kChooserStride, and at no fewer than
+// kChooserMinSamples: its cost is then a fixed share of coding's, so time
+// stays linear in elements x frames (a fixed count made small meshes slow).
+constexpr size_t kChooserStride = 16;
+constexpr size_t kChooserMinSamples = 1024;
 
 inline uint64_t U(int64_t v) { return uint64_t(v); }
 inline int64_t S(uint64_t v) { return int64_t(v); }
@@ -136,7 +140,7 @@ ValueRule AttributeCodec::Choose(const int64_t* cur, const int64_t* prev) const 
   const uint32_t C = components_;
   ValueRule best;
   if (n == 0) return best;
-  const size_t stride = std::max<size_t>(1, n / kChooserSamples);
+  const size_t stride = std::max<size_t>(1, n / std::max(kChooserMinSamples, n / kChooserStride));
   // Per sampled value: itself, v', and the space rule now and before.
   struct Sample {
     int64_t value, before, space, space_before;
