@@ -135,9 +135,11 @@ Result<FileHeader> FileHeader::Parse(const std::vector<uint8_t>& payload) {
                           !(h.required_features & format::kFeatureAttributes))))
     return Corrupt("unknown predictor");
   if (point_type > uint8_t(PointType::kFloat64)) return Corrupt("unknown point type");
-  // Number runs code the vertex numbers of the input-order layouts only.
+  // Number runs code the vertex numbers of the input-order layouts only (a
+  // file of pieces shows any piece's runs, and piece 0's layout).
   if ((h.required_features & format::kFeatureNumberRuns) &&
-      !(h.required_features & (format::kFeatureInputOrderMaps | format::kFeatureAdjacentFaceOrder)))
+      !(h.required_features & (format::kFeatureInputOrderMaps | format::kFeatureAdjacentFaceOrder |
+                               format::kFeaturePieces)))
     return Corrupt("number runs without an input-order layout");
   h.predictor = Predictor(predictor);
   h.point_type = PointType(point_type);

@@ -7,9 +7,11 @@
 #include <numeric>
 #include <set>
 
-#include "codec_helpers.h"
-#include "field_case.h"
 #include "cell_structure.h"
+#include "codec_helpers.h"
+#include "container.h"
+#include "field_case.h"
+#include "format.h"
 #include "partition.h"
 #include "test_meshes.h"
 
@@ -397,6 +399,19 @@ TEST(Pieces, AFileWhoseWriterStoppedKeepsItsWholeFramesAndDamageIsFound) {
   EXPECT_FALSE(salvaged.value()->info().damage.empty());
   EXPECT_LT(salvaged.value()->info().num_frames, 6u);
   EXPECT_TRUE(salvaged.value()->Verify().ok());
+}
+
+// A file of pieces shows a piece's number runs in its HEAD even when piece
+// 0's layout has none (walk order); elsewhere runs need such a layout.
+TEST(Pieces, NumberRunsOfAnyPieceShowInTheFilesHeader) {
+  FileHeader h;
+  h.step = 1;
+  h.required_features = format::kFeatureNumberRuns | format::kFeaturePieces;
+  EXPECT_TRUE(FileHeader::Parse(h.Serialize()).ok());
+  h.required_features = format::kFeatureNumberRuns;
+  EXPECT_FALSE(FileHeader::Parse(h.Serialize()).ok());
+  h.required_features = format::kFeatureNumberRuns | format::kFeatureAdjacentFaceOrder;
+  EXPECT_TRUE(FileHeader::Parse(h.Serialize()).ok());
 }
 
 // Damage that the CRCs cannot see never crashes the decoder.
