@@ -72,6 +72,7 @@ struct Decoder::Impl {
   std::vector<uint8_t> attribute_table_bytes, cells_bytes;
   bool have_cells = false, have_table = false;
   bool cells_are_triangles = false;  // `cells` not made yet: one polygon per triangle
+  bool cells_in_chunk = false;       // `cells` not held: CELS (cells_bytes) gives them
   std::vector<LooseArray> legacy_frame_zero;  // format 2.0's VTK arrays of frame 0
   bool legacy_frame_zero_loaded = false;
 
@@ -160,7 +161,13 @@ struct Decoder::Impl {
     info.file_bytes = source->size();
     info.lossless = lossless;
     if (lossless) info.step = info.max_error = 0, info.bits = 0;
-    info.num_cells = cells_are_triangles ? header.num_triangles : cells.num_cells();
+    info.cell_kinds = cells_are_triangles ? std::array<uint64_t, 4>{0, 0, header.num_triangles, 0}
+                                          : std::array<uint64_t, 4>{cells.verts.num_cells(), cells.lines.num_cells(),
+                                                                    cells.polys.num_cells(), cells.strips.num_cells()};
+    info.num_cells = info.cell_kinds[0] + info.cell_kinds[1] + info.cell_kinds[2] + info.cell_kinds[3];
+    // The cells served the cell order; the chunk gives them again when asked
+    // for (Decoder::cells): 40 bytes a triangle a player does not need.
+    if (cells_in_chunk) Release(cells);
     return Status::Ok();
   }
 
@@ -193,6 +200,7 @@ struct Decoder::Impl {
                                      header.num_vertices, false);
       if (!c.ok()) return c.status();
       cells = c.take();
+      cells_in_chunk = true;
     } else if (const std::vector<uint8_t>* legacy = Find(format::kTagLegacyCells)) {
       // Format 2.0's VTK writer: a file of it whose CELL chunk does not fit
       // its triangles gives them as they are.
@@ -205,7 +213,7 @@ struct Decoder::Impl {
       // 40 bytes a triangle that a plain animation's readers rarely want.
       cells_are_triangles = true;
     }
-    Release(cells_bytes);
+    if (!cells_in_chunk) Release(cells_bytes);
     if (!with_attributes) return Status::Ok();
     Result<std::vector<AttributeInfo>> table =
         ParseAttributeTable(attribute_table_bytes.data(), attribute_table_bytes.size());
@@ -884,11 +892,19 @@ uint64_t Decoder::frames_decoded() const {
 
 const Cells& Decoder::cells() const {
   if (impl_->pieced) return impl_->pieced->cells();
-  if (impl_->cells_are_triangles) {
-    impl_->cells = CellsOfTriangles(impl_->connectivity.triangles);
-    impl_->cells_are_triangles = false;
+  Impl& d = *impl_;
+  if (d.cells_are_triangles) {
+    d.cells = CellsOfTriangles(d.connectivity.triangles);
+    d.cells_are_triangles = false;
+  } else if (d.cells_in_chunk) {
+    // Restored once already at open, so it cannot fail now.
+    Result<Cells> c = RestoreCells(d.cells_bytes.data(), d.cells_bytes.size(), d.connectivity.triangles,
+                                   d.info.num_vertices, false);
+    if (c.ok()) d.cells = c.take();
+    Release(d.cells_bytes);
+    d.cells_in_chunk = false;
   }
-  return impl_->cells;
+  return d.cells;
 }
 const std::vector<AttributeInfo>& Decoder::attributes() const {
   return impl_->pieced ? impl_->pieced->attributes() : impl_->attribute_infos;

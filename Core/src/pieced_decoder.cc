@@ -165,51 +165,41 @@ Status PiecedDecoder::OpenPieces() {
   }
   info_.file_bytes = file_->size();
   info_.num_cells = table_.num_cells();
+  info_.cell_kinds = table_.cell_counts;
   info_.num_pieces = pieces;
   uint16_t major = 0, minor = 0;
   CheckPreamble(*file_, &major, &minor);
   info_.version_major = major, info_.version_minor = minor;
   times_.assign(index_.times.begin(), index_.times.begin() + info_.num_frames);
-  std::vector<bool> seen(table_.num_points, false);
-  owned_.resize(pieces);
+  std::vector<bool> seen(table_.num_points, false), shared(table_.num_points, false);
+  owns_.resize(pieces);
   buffers_.resize(pieces);
   info_.shared_points = 0;
   for (uint32_t k = 0; k < pieces; ++k) {
     const std::vector<uint32_t>& points = table_.pieces[k].points;
+    owns_[k].resize(points.size());
     for (uint32_t i = 0; i < points.size(); ++i) {
-      if (!seen[points[i]]) owned_[k].push_back({i, points[i]});
-      seen[points[i]] = true;
-    }
-  }
-  // A point is shared when a piece holds it that does not own it.
-  std::vector<bool> shared(table_.num_points, false);
-  for (uint32_t k = 0; k < pieces; ++k) {
-    size_t o = 0;
-    for (uint32_t i = 0; i < table_.pieces[k].points.size(); ++i) {
-      if (o < owned_[k].size() && owned_[k][o].first == i) {
-        ++o;
-        continue;
-      }
-      const uint32_t g = table_.pieces[k].points[i];
-      info_.shared_points += !shared[g];
-      shared[g] = true;
+      const uint32_t g = points[i];
+      owns_[k][i] = !seen[g];
+      // A point is shared when a piece holds it that does not own it.
+      if (seen[g]) info_.shared_points += !shared[g], shared[g] = true;
+      seen[g] = true;
     }
   }
   return Status::Ok();
 }
 
 // Each piece's cells must be of the kinds the table gives them: then the
-// whole file's cells can always be made (AssembleCells).
+// whole file's cells can always be made (AssembleCells). Both list their
+// cells by kind, so the counts of each kind must agree.
 Status PiecedDecoder::CheckCells() const {
   const std::array<uint64_t, 4>& counts = table_.cell_counts;
   const std::array<uint64_t, 4> starts{0, counts[0], counts[0] + counts[1], counts[0] + counts[1] + counts[2]};
-  auto kind_of = [&](uint64_t c) { return c >= starts[3] ? 3 : c >= starts[2] ? 2 : c >= starts[1] ? 1 : 0; };
   for (uint32_t k = 0; k < pieces_.size(); ++k) {
-    const CellSequence sequence(pieces_[k]->cells());
-    const std::vector<uint64_t>& cells = table_.pieces[k].cells;
-    for (uint64_t i = 0; i < cells.size(); ++i)
-      if (sequence.Kind(i) != kind_of(cells[i]))
-        return Corrupt("piece " + std::to_string(k) + ": cell " + std::to_string(cells[i]) + " is of another kind");
+    std::array<uint64_t, 4> kinds{};
+    for (uint64_t c : table_.pieces[k].cells) ++kinds[c >= starts[3] ? 3 : c >= starts[2] ? 2 : c >= starts[1] ? 1 : 0];
+    if (kinds != pieces_[k]->info().cell_kinds)
+      return Corrupt("piece " + std::to_string(k) + ": its cells are not of the kinds the piece table gives");
   }
   return Status::Ok();
 }
@@ -277,6 +267,14 @@ Status FrameInRange(uint32_t frame, uint32_t frames) {
 }  // namespace
 
 template <typename T>
+void PiecedDecoder::ScatterOwned(uint32_t piece, const T* local, size_t per_point, T* out) const {
+  const std::vector<uint32_t>& points = table_.pieces[piece].points;
+  const std::vector<bool>& owns = owns_[piece];
+  for (size_t i = 0; i < points.size(); ++i)
+    if (owns[i]) std::copy_n(local + i * per_point, per_point, out + size_t(points[i]) * per_point);
+}
+
+template <typename T>
 Status PiecedDecoder::DecodeFrame(uint32_t frame, T* xyz) {
   Status s = FrameInRange(frame, info_.num_frames);
   if (!s.ok()) return s;
@@ -286,7 +284,7 @@ Status PiecedDecoder::DecodeFrame(uint32_t frame, T* xyz) {
     T* local = reinterpret_cast<T*>(buffer.data());
     Status decoded = pieces_[k]->DecodeFrame(frame, local);
     if (!decoded.ok()) return decoded;
-    for (const auto& [i, g] : owned_[k]) std::copy_n(local + 3 * size_t(i), 3, xyz + 3 * size_t(g));
+    ScatterOwned(k, local, 3, xyz);
     return Status::Ok();
   });
 }
@@ -302,7 +300,7 @@ Status PiecedDecoder::DecodeFrameQuantized(uint32_t frame, int32_t* xyz) {
     int32_t* local = reinterpret_cast<int32_t*>(buffer.data());
     Status decoded = pieces_[k]->DecodeFrameQuantized(frame, local);
     if (!decoded.ok()) return decoded;
-    for (const auto& [i, g] : owned_[k]) std::copy_n(local + 3 * size_t(i), 3, xyz + 3 * size_t(g));
+    ScatterOwned(k, local, 3, xyz);
     return Status::Ok();
   });
 }
@@ -324,7 +322,7 @@ Status PiecedDecoder::DecodeAttribute(uint32_t frame, size_t attribute, void* va
     Status decoded = pieces_[k]->DecodeAttribute(frame, attribute, buffer.data());
     if (!decoded.ok()) return decoded;
     if (point) {
-      for (const auto& [i, g] : owned_[k]) std::copy_n(buffer.data() + i * element, element, out + size_t(g) * element);
+      ScatterOwned(k, buffer.data(), element, out);
     } else {
       const std::vector<uint64_t>& cells = table_.pieces[k].cells;
       for (size_t i = 0; i < cells.size(); ++i)

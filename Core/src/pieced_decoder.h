@@ -57,8 +57,11 @@ class PiecedDecoder {
   Status OpenPieces();
   Status CheckCells() const;
   void AssembleCells() const;
-  // Runs `decode` on every piece at once, then `scatter` on each.
+  // Runs `task` on every piece at once.
   Status EachPiece(const std::function<Status(uint32_t)>& task);
+  // The points piece `piece` owns, from its order into the file's.
+  template <typename T>
+  void ScatterOwned(uint32_t piece, const T* local, size_t per_point, T* out) const;
 
   std::shared_ptr<ByteSource> file_;
   DecoderOptions options_;
@@ -74,9 +77,9 @@ class PiecedDecoder {
   mutable Cells cells_;
   mutable std::vector<uint32_t> triangles_;
   mutable bool cells_made_ = false, triangles_made_ = false;
-  // Per piece: its points it owns (the first piece to have a point owns
-  // it), as (local, global) numbers: each point is written once.
-  std::vector<std::vector<std::pair<uint32_t, uint32_t>>> owned_;
+  // Per piece and point: whether the piece owns it (the first piece to
+  // have a point does), so that each point is written once.
+  std::vector<std::vector<bool>> owns_;
   std::vector<std::vector<uint8_t>> buffers_;  // per piece, reused between frames
 };
 

@@ -30,7 +30,11 @@ bool SameCoding(const FileHeader& a, const FileHeader& b) {
 
 struct PiecedFileWriter::Impl {
   Sink* sink = nullptr;
-  PieceTable table;
+  // The piece table, serialized at open (the layouts are not kept), and
+  // each piece's point count, which its HEAD must match.
+  std::vector<uint8_t> table_payload;
+  std::vector<uint64_t> piece_points;
+  uint32_t num_points = 0;
   std::vector<std::pair<uint32_t, std::vector<uint8_t>>> extra_chunks;
   PieceIndex index;
   uint64_t bytes_written = 0;
@@ -78,22 +82,22 @@ struct PiecedFileWriter::Impl {
   // The file's chunks before its first frame, appended to `out`.
   Status HeaderChunks(const std::vector<std::vector<uint8_t>>& piece_bytes, std::vector<size_t>* frame_at,
                       std::vector<uint8_t>* out) {
-    const uint32_t pieces = uint32_t(table.pieces.size());
+    const uint32_t pieces = uint32_t(piece_points.size());
     std::vector<std::vector<uint8_t>> header_chunks(pieces);
     std::vector<FileHeader> headers(pieces);
     frame_at->resize(pieces);
     for (uint32_t k = 0; k < pieces; ++k) {
       Status s = SplitFirst(k, piece_bytes[k], &header_chunks[k], &headers[k], &(*frame_at)[k]);
       if (!s.ok()) return s;
-      if (headers[k].num_vertices != table.pieces[k].points.size())
+      if (headers[k].num_vertices != piece_points[k])
         return Invalid("piece " + std::to_string(k) + " has " + std::to_string(headers[k].num_vertices) +
-                       " points, its layout " + std::to_string(table.pieces[k].points.size()));
+                       " points, its layout " + std::to_string(piece_points[k]));
       if (!SameCoding(headers[k], headers[0]))
         return Invalid("piece " + std::to_string(k) + " is coded with other options than piece 0 (every piece needs the same, bounds included)");
     }
     // HEAD: piece 0's coding, the whole file's counts.
     FileHeader head = headers[0];
-    head.num_vertices = table.num_points;
+    head.num_vertices = num_points;
     uint64_t triangles = 0, components = 0;
     for (const FileHeader& h : headers) triangles += h.num_triangles, components += h.num_components;
     if (triangles > format::kMaxTriangles) return Invalid("the pieces have too many triangles for one file");
@@ -105,7 +109,7 @@ struct PiecedFileWriter::Impl {
     for (const FileHeader& h : headers) head.required_features |= h.required_features & format::kFeatureNumberRuns;
     *out = Preamble(MinorFor(head.required_features));
     AppendChunk(format::kTagHeader, head.Serialize(), out);
-    AppendChunk(format::kTagPieces, SerializePieceTable(table), out);
+    AppendChunk(format::kTagPieces, table_payload, out);
     for (uint32_t k = 0; k < pieces; ++k) {
       std::vector<uint8_t> payload;
       ByteWriter w(&payload);
@@ -119,7 +123,7 @@ struct PiecedFileWriter::Impl {
   }
 
   Status Add(double time, const std::vector<std::vector<uint8_t>>& piece_bytes) {
-    const uint32_t pieces = uint32_t(table.pieces.size());
+    const uint32_t pieces = uint32_t(piece_points.size());
     const uint32_t frame = index.num_frames();
     const std::string at = "frame " + std::to_string(frame) + ": ";
     if (piece_bytes.size() != pieces)
@@ -168,10 +172,15 @@ Result<std::unique_ptr<PiecedFileWriter>> PiecedFileWriter::Open(Sink* sink, uin
   std::unique_ptr<PiecedFileWriter> writer(new PiecedFileWriter());
   Impl& d = *writer->impl_;
   d.sink = sink;
-  d.table.num_points = num_points;
-  d.table.cell_counts = cell_counts;
-  d.table.pieces = std::move(pieces);
-  d.index.num_pieces = uint32_t(d.table.pieces.size());
+  PieceTable table;
+  table.num_points = num_points;
+  table.cell_counts = cell_counts;
+  table.pieces = std::move(pieces);
+  d.table_payload = SerializePieceTable(table);
+  if (d.table_payload.size() > format::kMaxChunkPayload) return Invalid("the piece table is too large for one chunk");
+  for (const PieceLayout& piece : table.pieces) d.piece_points.push_back(piece.points.size());
+  d.num_points = num_points;
+  d.index.num_pieces = uint32_t(table.pieces.size());
   return writer;
 }
 

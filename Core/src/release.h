@@ -4,11 +4,14 @@
 #ifndef DYNAPACK_RELEASE_H_
 #define DYNAPACK_RELEASE_H_
 
+#include <utility>
+
 namespace dynapack {
 
 template <typename Container>
 void Release(Container& c) {
-  Container().swap(c);
+  Container empty;
+  std::swap(c, empty);
 }
 
 }  // namespace dynapack

@@ -412,6 +412,7 @@ struct FileInfo : CodingParameters {
   std::string damage;
   bool lossless = false;  // positions bit-exact (max_error 0)
   uint64_t num_cells = 0;
+  std::array<uint64_t, 4> cell_kinds{};  // of them: verts, lines, polys, strips
   uint32_t num_pieces = 1;     // format 2.2 files may have more
   uint64_t shared_points = 0;  // points coded in more than one piece (each counted once)
   // bits per coordinate = 8 x file bytes / (3 x vertices x frames)
