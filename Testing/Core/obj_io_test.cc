@@ -2,6 +2,7 @@
 // and the line or face, for an input the file could not code faithfully.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <fstream>
 #include <string>
 
@@ -23,6 +24,29 @@ void ExpectRefused(const Status& status, const std::vector<std::string>& named) 
   EXPECT_FALSE(status.ok());
   for (const std::string& part : named)
     EXPECT_NE(status.message().find(part), std::string::npos) << status.message() << " lacks " << part;
+}
+
+// Two archives unpacked into one scratch folder, one after the other: the
+// second's frames are read, not the first's left there.
+TEST(FrameArchive, AnotherArchiveInTheSameFolderIsUnpackedAgain) {
+  const std::string dir = ::testing::TempDir() + "/archives";
+  std::system(("rm -rf '" + dir + "' && mkdir -p '" + dir + "/a' '" + dir + "/b'").c_str());
+  for (int frames : {2, 3}) {
+    const std::string sub = dir + (frames == 2 ? "/a" : "/b");
+    for (int f = 0; f < frames; ++f)
+      std::ofstream(sub + "/frame" + std::to_string(f) + ".obj") << kSquare << "f 1 2 3\n";
+    ASSERT_EQ(0, std::system(("tar -cJf '" + sub + ".tar.xz' -C '" + sub + "' .").c_str()));
+  }
+  const std::string scratch = dir + "/scratch";
+  Result<std::vector<FrameSource>> a = UnpackFrameArchive(dir + "/a.tar.xz", scratch);
+  ASSERT_TRUE(a.ok()) << a.status().message();
+  EXPECT_EQ(a.value().size(), 2u);
+  Result<std::vector<FrameSource>> b = UnpackFrameArchive(dir + "/b.tar.xz", scratch);
+  ASSERT_TRUE(b.ok()) << b.status().message();
+  EXPECT_EQ(b.value().size(), 3u);
+  Result<std::vector<FrameSource>> again = UnpackFrameArchive(dir + "/b.tar.xz", scratch);
+  ASSERT_TRUE(again.ok());
+  EXPECT_EQ(again.value().size(), 3u);
 }
 
 TEST(ObjReader, FaceIndicesOf2To32OrMoreAreRefusedNotWrapped) {

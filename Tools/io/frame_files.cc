@@ -156,13 +156,31 @@ Result<std::vector<FrameSource>> UnpackFrameArchive(const std::string& archive,
   std::error_code ec;
   fs::create_directories(scratch_dir, ec);
   if (ec) return Status(StatusCode::kIoError, "cannot create '" + scratch_dir + "'");
+  // The stamp names the archive unpacked here (its path, size and time):
+  // another archive in the same folder replaces it, never reads its frames.
   const fs::path stamp = fs::path(scratch_dir) / ".unpacked";
-  if (!fs::exists(stamp)) {
+  const fs::path absolute = fs::absolute(archive, ec);
+  const std::string identity = absolute.string() + "\n" + std::to_string(fs::file_size(archive, ec)) + "\n" +
+                               std::to_string(fs::last_write_time(archive, ec).time_since_epoch().count()) + "\n";
+  std::string stamped;
+  bool ours = false;  // a stamp says this folder holds an archive we unpacked
+  if (std::FILE* f = std::fopen(stamp.string().c_str(), "rb")) {
+    char buffer[4096];
+    stamped.assign(buffer, std::fread(buffer, 1, sizeof buffer, f));
+    std::fclose(f);
+    ours = true;
+  }
+  if (stamped != identity) {
+    // Only a folder we unpacked into is emptied first.
+    if (ours)
+      for (const auto& entry : fs::directory_iterator(scratch_dir, ec)) fs::remove_all(entry.path(), ec);
     const std::string command = "tar -xJf '" + archive + "' -C '" + scratch_dir + "'";
     if (std::system(command.c_str()) != 0)
       return Status(StatusCode::kIoError, "cannot unpack '" + archive + "'");
-    std::FILE* f = std::fopen(stamp.string().c_str(), "w");
-    if (f) std::fclose(f);
+    if (std::FILE* f = std::fopen(stamp.string().c_str(), "wb")) {
+      std::fwrite(identity.data(), 1, identity.size(), f);
+      std::fclose(f);
+    }
   }
   // The frames sit in the one folder that holds mesh files.
   for (const auto& entry : fs::recursive_directory_iterator(scratch_dir, ec)) {
