@@ -274,35 +274,31 @@ void PiecedDecoder::ScatterOwned(uint32_t piece, const T* local, size_t per_poin
     if (owns[i]) std::copy_n(local + i * per_point, per_point, out + size_t(points[i]) * per_point);
 }
 
-template <typename T>
-Status PiecedDecoder::DecodeFrame(uint32_t frame, T* xyz) {
+template <typename T, typename Decode>
+Status PiecedDecoder::DecodePositions(uint32_t frame, T* xyz, Decode decode) {
   Status s = FrameInRange(frame, info_.num_frames);
   if (!s.ok()) return s;
   return EachPiece([&](uint32_t k) {
     std::vector<uint8_t>& buffer = buffers_[k];
     buffer.resize(table_.pieces[k].points.size() * 3 * sizeof(T));
     T* local = reinterpret_cast<T*>(buffer.data());
-    Status decoded = pieces_[k]->DecodeFrame(frame, local);
+    Status decoded = decode(*pieces_[k], frame, local);
     if (!decoded.ok()) return decoded;
     ScatterOwned(k, local, 3, xyz);
     return Status::Ok();
   });
 }
+
+template <typename T>
+Status PiecedDecoder::DecodeFrame(uint32_t frame, T* xyz) {
+  return DecodePositions(frame, xyz, [](Decoder& d, uint32_t f, T* out) { return d.DecodeFrame(f, out); });
+}
 template Status PiecedDecoder::DecodeFrame(uint32_t, float*);
 template Status PiecedDecoder::DecodeFrame(uint32_t, double*);
 
 Status PiecedDecoder::DecodeFrameQuantized(uint32_t frame, int32_t* xyz) {
-  Status s = FrameInRange(frame, info_.num_frames);
-  if (!s.ok()) return s;
-  return EachPiece([&](uint32_t k) {
-    std::vector<uint8_t>& buffer = buffers_[k];
-    buffer.resize(table_.pieces[k].points.size() * 3 * sizeof(int32_t));
-    int32_t* local = reinterpret_cast<int32_t*>(buffer.data());
-    Status decoded = pieces_[k]->DecodeFrameQuantized(frame, local);
-    if (!decoded.ok()) return decoded;
-    ScatterOwned(k, local, 3, xyz);
-    return Status::Ok();
-  });
+  return DecodePositions(frame, xyz,
+                         [](Decoder& d, uint32_t f, int32_t* out) { return d.DecodeFrameQuantized(f, out); });
 }
 
 Status PiecedDecoder::DecodeAttribute(uint32_t frame, size_t attribute, void* values) {

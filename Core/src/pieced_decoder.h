@@ -59,6 +59,9 @@ class PiecedDecoder {
   void AssembleCells() const;
   // Runs `task` on every piece at once.
   Status EachPiece(const std::function<Status(uint32_t)>& task);
+  // Every piece's frame through `decode`, scattered into `xyz`.
+  template <typename T, typename Decode>
+  Status DecodePositions(uint32_t frame, T* xyz, Decode decode);
   // The points piece `piece` owns, from its order into the file's.
   template <typename T>
   void ScatterOwned(uint32_t piece, const T* local, size_t per_point, T* out) const;

@@ -27,7 +27,6 @@ import subprocess
 import sys
 import tempfile
 import time
-import zlib
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
@@ -191,18 +190,10 @@ def generated_cases(dynapack, work):
     return out
 
 
-def chunk(tag, payload):
-    head = tag.encode() + struct.pack("<I", len(payload))
-    return head + payload + struct.pack("<I", zlib.crc32(head + payload) & 0xFFFFFFFF)
-
-
-def varint(v):
-    out = bytearray()
-    while v >= 0x80:
-        out.append((v & 0x7F) | 0x80)
-        v >>= 7
-    out.append(v)
-    return bytes(out)
+# The chunk and varint writers of the reference decoder (it builds piece
+# views with them).
+chunk = ref.chunk_bytes
+varint = ref.varint_bytes
 
 
 def legacy_file(source, path):
