@@ -151,18 +151,24 @@ Status PiecedDecoder::OpenPieces() {
     return i;
   }();
   static_cast<CodingParameters&>(info_).num_vertices = table_.num_points;
-  info_.num_triangles = header_.num_triangles;
+  uint64_t triangles = 0;
   info_.num_components = 0;
   info_.connectivity_bytes = 0;
   info_.num_frames = index_.num_frames();
   for (uint32_t k = 0; k < pieces; ++k) {
     const FileInfo& i = pieces_[k]->info();
     info_.num_components += i.num_components;
+    triangles += i.num_triangles;
     info_.connectivity_bytes += i.connectivity_bytes;
     // Salvaged pieces may keep fewer frames: the file has those all keep.
     if (i.num_frames < info_.num_frames) info_.num_frames = i.num_frames;
     if (!i.damage.empty() && info_.damage.empty()) info_.damage = "piece " + std::to_string(k) + ": " + i.damage;
   }
+  // The file's triangles are its pieces', as the header says.
+  if (triangles != header_.num_triangles)
+    return Corrupt("the pieces have " + std::to_string(triangles) + " triangles, the header " +
+                   std::to_string(header_.num_triangles));
+  info_.num_triangles = header_.num_triangles;
   info_.file_bytes = file_->size();
   info_.num_cells = table_.num_cells();
   info_.cell_kinds = table_.cell_counts;

@@ -80,6 +80,8 @@ TEST(Pieces, WholeFileDecodesAsTheOnePieceFile) {
       EXPECT_EQ(info.num_pieces, pieces);
       EXPECT_GT(info.shared_points, 0u);
       EXPECT_EQ(info.num_vertices, f.mesh.num_points);
+      EXPECT_EQ(info.num_triangles, a.value()->info().num_triangles);
+      EXPECT_EQ(info.cell_kinds, a.value()->info().cell_kinds);
       EXPECT_EQ(info.num_cells, f.mesh.cells.num_cells());
       EXPECT_EQ(info.num_frames, 7u);
       EXPECT_EQ(info.lossless, lossless);
