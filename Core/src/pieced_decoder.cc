@@ -30,10 +30,13 @@ Result<std::unique_ptr<PiecedDecoder>> PiecedDecoder::Open(std::shared_ptr<ByteS
   d->options_ = options;
   d->open_ = std::move(open);
   d->header_ = header;
-  Result<PieceTable> table = ParsePieceTable(piece_table);
+  // The counts first; the numbers once the pieces have shown they hold them.
+  std::vector<PieceCounts> counts;
+  Result<PieceTable> table = ParsePieceTable(piece_table, &counts);
   if (!table.ok()) return table.status();
   d->table_ = table.take();
-  const uint32_t pieces = uint32_t(d->table_.pieces.size());
+  d->counts_ = counts;
+  const uint32_t pieces = uint32_t(counts.size());
   if (d->table_.num_points != header.num_vertices) return Corrupt("piece table and header disagree on the points");
   if (piece_headers.size() != pieces)
     return Corrupt(std::to_string(pieces) + " pieces in the table, " + std::to_string(piece_headers.size()) +
@@ -49,6 +52,12 @@ Result<std::unique_ptr<PiecedDecoder>> PiecedDecoder::Open(std::shared_ptr<ByteS
   d->pool_.reset(new ThreadPool(options.threads, pieces));
   Status s = d->FindFrames(first_frame_offset);
   if (s.ok()) s = d->OpenPieces();
+  if (s.ok()) {
+    table = ParsePieceTable(piece_table);
+    if (table.ok()) d->table_ = table.take();
+    else s = table.status();
+  }
+  if (s.ok()) s = d->DescribeFile();
   if (s.ok()) s = d->CheckCells();
   if (!s.ok()) return s;
   return d;
@@ -63,7 +72,7 @@ Status PiecedDecoder::FindFrames(uint64_t first_frame_offset) {
     std::vector<uint8_t> bytes;
     if (c.ok() && c.value().tag == format::kTagPieceIndex && ReadChunkPayload(*file_, c.value(), &bytes).ok()) {
       Result<PieceIndex> index = ParsePieceIndex(bytes, first_frame_offset);
-      if (index.ok() && index.value().num_pieces == table_.pieces.size() &&
+      if (index.ok() && index.value().num_pieces == counts_.size() &&
           (index.value().offsets.empty() ||
            index.value().offsets.back() + index.value().lengths.back() == trailer.index_offset)) {
         index_ = index.take();
@@ -89,7 +98,7 @@ Status PiecedDecoder::FindFrames(uint64_t first_frame_offset) {
 }
 
 Status PiecedDecoder::Scan(uint64_t first_frame_offset, std::string* why) {
-  const uint32_t pieces = uint32_t(table_.pieces.size());
+  const uint32_t pieces = uint32_t(counts_.size());
   index_ = PieceIndex();
   index_.num_pieces = pieces;
   uint64_t offset = first_frame_offset;
@@ -122,7 +131,7 @@ Status PiecedDecoder::Scan(uint64_t first_frame_offset, std::string* why) {
 }
 
 Status PiecedDecoder::OpenPieces() {
-  const uint32_t pieces = uint32_t(table_.pieces.size());
+  const uint32_t pieces = uint32_t(counts_.size());
   pieces_.resize(pieces);
   DecoderOptions piece_options = options_;
   piece_options.threads = 1;
@@ -135,7 +144,7 @@ Status PiecedDecoder::OpenPieces() {
       return;
     }
     const FileInfo& i = d.value()->info();
-    if (i.num_vertices != table_.pieces[k].points.size() || i.num_cells != table_.pieces[k].cells.size())
+    if (i.num_vertices != counts_[k].points || i.num_cells != counts_[k].cells)
       status[k] = Corrupt("its points or cells do not match the piece table");
     else if (i.num_pieces != 1)
       status[k] = Corrupt("is itself made of pieces");
@@ -143,6 +152,11 @@ Status PiecedDecoder::OpenPieces() {
   });
   for (uint32_t k = 0; k < pieces; ++k)
     if (!status[k].ok()) return InPiece(k, status[k]);
+  return Status::Ok();
+}
+
+Status PiecedDecoder::DescribeFile() {
+  const uint32_t pieces = uint32_t(pieces_.size());
   // The file's description: the pieces' coding, the whole's counts.
   info_ = [&] {
     FileInfo i = pieces_[0]->info();

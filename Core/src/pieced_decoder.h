@@ -55,6 +55,7 @@ class PiecedDecoder {
   Status FindFrames(uint64_t first_frame_offset);
   Status Scan(uint64_t first_frame_offset, std::string* why);
   Status OpenPieces();
+  Status DescribeFile();
   Status CheckCells() const;
   void AssembleCells() const;
   // Runs `task` on every piece at once.
@@ -71,6 +72,7 @@ class PiecedDecoder {
   DecoderFactory open_;
   FileHeader header_;
   PieceTable table_;
+  std::vector<PieceCounts> counts_;  // per piece, from the table before its numbers are read
   PieceIndex index_;
   std::vector<std::vector<uint8_t>> piece_headers_;
   std::vector<std::unique_ptr<Decoder>> pieces_;

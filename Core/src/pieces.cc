@@ -31,9 +31,10 @@ void WriteRuns(const std::vector<T>& numbers, ByteWriter* w) {
   }
 }
 
-// The inverse, refusing numbers at or past `limit` before sizing anything.
+// The inverse, refusing numbers at or past `limit`; with `numbers` null it
+// only counts them (`count`), so that counts can be checked before sizing.
 template <typename T>
-bool ReadRuns(ByteReader* r, uint64_t limit, std::vector<T>* numbers) {
+bool ReadRuns(ByteReader* r, uint64_t limit, std::vector<T>* numbers, uint64_t* count) {
   uint64_t runs = 0;
   // A run takes at least two bytes.
   if (!r->VarU64(&runs) || runs > r->remaining() / 2) return false;
@@ -48,6 +49,8 @@ bool ReadRuns(ByteReader* r, uint64_t limit, std::vector<T>* numbers) {
     end = start + length;
     total += length;
   }
+  *count = total;
+  if (!numbers) return true;
   numbers->clear();
   numbers->reserve(total);
   for (const auto& [start, length] : spans)
@@ -70,7 +73,7 @@ std::vector<uint8_t> SerializePieceTable(const PieceTable& table) {
   return out;
 }
 
-Result<PieceTable> ParsePieceTable(const std::vector<uint8_t>& payload) {
+Result<PieceTable> ParsePieceTable(const std::vector<uint8_t>& payload, std::vector<PieceCounts>* counts_only) {
   ByteReader r(payload.data(), payload.size());
   PieceTable table;
   uint32_t pieces = 0;
@@ -86,11 +89,22 @@ Result<PieceTable> ParsePieceTable(const std::vector<uint8_t>& payload) {
     if (c > (uint64_t(1) << 40)) return Corrupt("piece table: cell count out of range");
     cells += c;
   }
-  table.pieces.resize(pieces);
-  for (uint32_t k = 0; k < pieces; ++k)
-    if (!ReadRuns(&r, table.num_points, &table.pieces[k].points) || !ReadRuns(&r, cells, &table.pieces[k].cells))
+  if (counts_only) counts_only->assign(pieces, PieceCounts{});
+  else table.pieces.resize(pieces);
+  uint64_t listed_cells = 0;
+  for (uint32_t k = 0; k < pieces; ++k) {
+    PieceCounts n;
+    if (!ReadRuns(&r, table.num_points, counts_only ? nullptr : &table.pieces[k].points, &n.points) ||
+        !ReadRuns(&r, cells, counts_only ? nullptr : &table.pieces[k].cells, &n.cells))
       return Corrupt("piece table: piece " + std::to_string(k) + " malformed");
+    if (counts_only) (*counts_only)[k] = n;
+    listed_cells += n.cells;
+  }
   if (r.remaining() != 0) return Corrupt("piece table size mismatch");
+  // Every cell is in one piece: the counts must add up (before anything is
+  // sized by them).
+  if (listed_cells != cells) return Corrupt("piece table: the pieces do not hold every cell once");
+  if (counts_only) return table;
   Status s = CheckPieceLayouts(table.pieces, table.num_points, cells);
   if (!s.ok()) return Corrupt("piece table: " + s.message());
   return table;

@@ -24,9 +24,15 @@ struct PieceTable {
 // Numbers as runs of consecutive ones: a patch of a structured mesh is a
 // few runs.
 std::vector<uint8_t> SerializePieceTable(const PieceTable& table);
-// Checks every count against the bytes before sizing, and the layouts
-// (CheckPieceLayouts).
-Result<PieceTable> ParsePieceTable(const std::vector<uint8_t>& payload);
+// Checks the layouts (CheckPieceLayouts). With `counts_only` it gives each
+// piece's point and cell counts instead of their numbers and sizes nothing
+// by the claims: a decoder checks those counts against the pieces' own
+// (which their bytes back) before it reads the numbers.
+struct PieceCounts {
+  uint64_t points = 0, cells = 0;
+};
+Result<PieceTable> ParsePieceTable(const std::vector<uint8_t>& payload,
+                                   std::vector<PieceCounts>* counts_only = nullptr);
 
 // Where every piece's frame chunk is: frames follow each other from the
 // first FRAM, each as its pieces' chunks in piece order.
