@@ -384,14 +384,19 @@ Result<ChunkRef> ReadChunkHeader(ByteSource& source, uint64_t offset) {
   return c;
 }
 
+bool ChunkCrcMatches(const uint8_t* chunk, size_t size) {
+  if (size < format::kChunkOverheadBytes) return false;
+  const uint8_t* crc = chunk + size - 4;
+  const uint32_t stored = uint32_t(crc[0]) | uint32_t(crc[1]) << 8 | uint32_t(crc[2]) << 16 | uint32_t(crc[3]) << 24;
+  return Crc32(chunk, size - 4) == stored;
+}
+
 Status ReadChunkPayload(ByteSource& source, const ChunkRef& c, std::vector<uint8_t>* payload) {
   std::vector<uint8_t> bytes(format::kChunkOverheadBytes + size_t(c.size));
   if (!source.Read(c.offset, bytes.size(), bytes.data()))
     return Corrupt("chunk '" + TagName(c.tag) + "' cannot be read");
   const size_t body = bytes.size() - 4;
-  const uint32_t stored = uint32_t(bytes[body]) | uint32_t(bytes[body + 1]) << 8 |
-                          uint32_t(bytes[body + 2]) << 16 | uint32_t(bytes[body + 3]) << 24;
-  if (Crc32(bytes.data(), body) != stored)
+  if (!ChunkCrcMatches(bytes.data(), bytes.size()))
     return Corrupt("chunk '" + TagName(c.tag) + "' at byte " + std::to_string(c.offset) +
                    " fails its CRC check");
   payload->assign(bytes.begin() + format::kChunkHeaderBytes, bytes.begin() + body);

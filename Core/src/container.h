@@ -110,6 +110,8 @@ struct ChunkRef {
 };
 // Reads a chunk's header at `offset`, checking that the chunk fits the file.
 Result<ChunkRef> ReadChunkHeader(ByteSource& source, uint64_t offset);
+// Whether a whole chunk in memory (header, payload, CRC) passes its CRC.
+bool ChunkCrcMatches(const uint8_t* chunk, size_t size);
 // Reads the payload and checks the CRC.
 Status ReadChunkPayload(ByteSource& source, const ChunkRef& chunk, std::vector<uint8_t>* payload);
 // The trailer at the very end: a finished writer's, pointing at the INDX

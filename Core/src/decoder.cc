@@ -1,5 +1,6 @@
 #include <cstring>
 #include <map>
+#include <numeric>
 #include <new>
 #include <optional>
 #include <stdexcept>
@@ -169,6 +170,24 @@ struct Decoder::Impl {
     // for (Decoder::cells): 40 bytes a triangle a player does not need.
     if (cells_in_chunk) Release(cells);
     return Status::Ok();
+  }
+
+  // Piece k's points or cells (`list`): the piece table's, or for a file
+  // without pieces, piece 0's: all `count` of them (`all`, made once).
+  template <typename T>
+  const std::vector<T>& PieceNumbers(uint32_t piece, std::vector<T> PieceLayout::*list, std::vector<T>* all,
+                                     uint64_t count) const {
+    static const std::vector<T> none;
+    if (pieced) {
+      const auto& pieces = pieced->table().pieces;
+      return piece < pieces.size() ? pieces[piece].*list : none;
+    }
+    if (piece != 0) return none;
+    if (all->size() != count) {
+      all->resize(count);
+      std::iota(all->begin(), all->end(), T(0));
+    }
+    return *all;
   }
 
   Status OpenPieced(uint64_t first_frame_offset) {
@@ -804,31 +823,11 @@ Result<std::unique_ptr<Decoder>> Decoder::OpenBuffer(std::vector<uint8_t> bytes,
 }
 
 const std::vector<uint32_t>& Decoder::PiecePoints(uint32_t piece) const {
-  static const std::vector<uint32_t> none;
-  if (impl_->pieced) {
-    const auto& pieces = impl_->pieced->table().pieces;
-    return piece < pieces.size() ? pieces[piece].points : none;
-  }
-  if (piece != 0) return none;
-  if (impl_->all_points.size() != impl_->info.num_vertices) {
-    impl_->all_points.resize(impl_->info.num_vertices);
-    for (uint32_t v = 0; v < impl_->info.num_vertices; ++v) impl_->all_points[v] = v;
-  }
-  return impl_->all_points;
+  return impl_->PieceNumbers(piece, &PieceLayout::points, &impl_->all_points, impl_->info.num_vertices);
 }
 
 const std::vector<uint64_t>& Decoder::PieceCells(uint32_t piece) const {
-  static const std::vector<uint64_t> none;
-  if (impl_->pieced) {
-    const auto& pieces = impl_->pieced->table().pieces;
-    return piece < pieces.size() ? pieces[piece].cells : none;
-  }
-  if (piece != 0) return none;
-  if (impl_->all_cells.size() != impl_->info.num_cells) {
-    impl_->all_cells.resize(impl_->info.num_cells);
-    for (uint64_t c = 0; c < impl_->all_cells.size(); ++c) impl_->all_cells[c] = c;
-  }
-  return impl_->all_cells;
+  return impl_->PieceNumbers(piece, &PieceLayout::cells, &impl_->all_cells, impl_->info.num_cells);
 }
 
 Result<std::unique_ptr<Decoder>> Decoder::OpenPiece(uint32_t piece) const {

@@ -18,6 +18,7 @@
 #include "frame_codec.h"
 #include "frame_ring.h"
 #include "partition.h"
+#include "pieces.h"
 #include "quantizer.h"
 #include "release.h"
 #include "thread_pool.h"
@@ -191,9 +192,7 @@ struct PiecedEncoding {
       else status[k] = e.status();
       meshes[k] = PolyMesh();
     });
-    for (size_t k = 0; k < n; ++k)
-      if (!status[k].ok()) return Status(status[k].code(), "piece " + std::to_string(k) + ": " + status[k].message());
-    return Status::Ok();
+    return FirstPieceFailure(status);
   }
 
   template <typename T>
@@ -238,9 +237,8 @@ struct PiecedEncoding {
       status[k] = pieces[k]->PushFrame(reinterpret_cast<const T*>(buffer[0].data()), time, share);
       if (status[k].ok()) bytes[k] = pieces[k]->TakeBytes();
     });
-    for (size_t k = 0; k < n; ++k)
-      if (!status[k].ok()) return Status(status[k].code(), "piece " + std::to_string(k) + ": " + status[k].message());
-    return writer->AddFrame(time, bytes);
+    Status failed = FirstPieceFailure(status);
+    return failed.ok() ? writer->AddFrame(time, bytes) : failed;
   }
 };
 

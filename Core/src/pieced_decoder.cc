@@ -4,7 +4,6 @@
 #include <string>
 
 #include "cell_structure.h"
-#include "crc32.h"
 #include "format.h"
 #include "partition.h"
 
@@ -13,10 +12,6 @@ namespace dynapack {
 namespace {
 
 Status Corrupt(const std::string& why) { return Status(StatusCode::kCorruptData, why); }
-
-Status InPiece(uint32_t k, const Status& s) {
-  return s.ok() ? s : Status(s.code(), "piece " + std::to_string(k) + ": " + s.message());
-}
 
 }  // namespace
 
@@ -109,12 +104,9 @@ Status PiecedDecoder::Scan(uint64_t first_frame_offset, std::string* why) {
       Result<ChunkRef> c = ReadChunkHeader(*file_, offset);
       if (!c.ok() || c.value().tag != format::kTagFrame) return Status::Ok();
       chunk.resize(size_t(c.value().end() - offset));
-      uint32_t stored = 0;
       if (!file_->Read(offset, chunk.size(), chunk.data())) return Status::Ok();
-      const uint8_t* crc = chunk.data() + chunk.size() - 4;
-      stored = uint32_t(crc[0]) | uint32_t(crc[1]) << 8 | uint32_t(crc[2]) << 16 | uint32_t(crc[3]) << 24;
       Result<FrameHead> head = ReadFrameHead(chunk.data(), chunk.size());
-      if (Crc32(chunk.data(), chunk.size() - 4) != stored || !head.ok() || head.value().index != frame ||
+      if (!ChunkCrcMatches(chunk.data(), chunk.size()) || !head.ok() || head.value().index != frame ||
           (k > 0 && head.value().time != whole.time)) {
         *why = "frame " + std::to_string(frame) + " of piece " + std::to_string(k) + " is damaged";
         return Status::Ok();
@@ -150,9 +142,7 @@ Status PiecedDecoder::OpenPieces() {
       status[k] = Corrupt("is itself made of pieces");
     pieces_[k] = d.take();
   });
-  for (uint32_t k = 0; k < pieces; ++k)
-    if (!status[k].ok()) return InPiece(k, status[k]);
-  return Status::Ok();
+  return FirstPieceFailure(status);
 }
 
 Status PiecedDecoder::DescribeFile() {
@@ -274,9 +264,7 @@ Status PiecedDecoder::EachPiece(const std::function<Status(uint32_t)>& task) {
   const uint32_t pieces = uint32_t(pieces_.size());
   std::vector<Status> status(pieces);
   pool_->Run(pieces, [&](size_t k) { status[k] = task(uint32_t(k)); });
-  for (uint32_t k = 0; k < pieces; ++k)
-    if (!status[k].ok()) return InPiece(k, status[k]);
-  return Status::Ok();
+  return FirstPieceFailure(status);
 }
 
 namespace {

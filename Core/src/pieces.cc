@@ -60,6 +60,16 @@ bool ReadRuns(ByteReader* r, uint64_t limit, std::vector<T>* numbers, uint64_t* 
 
 }  // namespace
 
+Status InPiece(uint32_t k, const Status& s) {
+  return s.ok() ? s : Status(s.code(), "piece " + std::to_string(k) + ": " + s.message());
+}
+
+Status FirstPieceFailure(const std::vector<Status>& status) {
+  for (uint32_t k = 0; k < status.size(); ++k)
+    if (!status[k].ok()) return InPiece(k, status[k]);
+  return Status::Ok();
+}
+
 std::vector<uint8_t> SerializePieceTable(const PieceTable& table) {
   std::vector<uint8_t> out;
   ByteWriter w(&out);

@@ -59,6 +59,12 @@ struct PieceIndex {
 std::vector<uint8_t> SerializePieceIndex(const PieceIndex& index);
 Result<PieceIndex> ParsePieceIndex(const std::vector<uint8_t>& payload, uint64_t first_frame_offset);
 
+// The first failure of a batch run piece by piece, naming its piece (Ok
+// when every piece succeeded).
+Status FirstPieceFailure(const std::vector<Status>& status);
+// `s` naming piece k (as it is when Ok).
+Status InPiece(uint32_t k, const Status& s);
+
 // A ByteSource several decoders share across threads: reads are serialized.
 class SharedSource : public ByteSource {
  public:

@@ -202,30 +202,27 @@ TEST_P(Version10, FilesStillDecode) {
 // positions) decode to the integers today's encoder gives the same frames.
 class Version20 : public ::testing::TestWithParam<GoldenCase> {};
 
-TEST_P(Version20, FilesStillDecode) {
+// A golden file of format 2.`minor` (in folder v2.`minor`) decodes to what
+// today's encoder gives the same frames.
+void ExpectOldFileDecodes(const GoldenCase& c, int minor) {
   const testing::TestMesh m = testing::ManyComponents();
-  const std::vector<uint8_t> old = ReadFile(GoldenPath(std::string("v2.0/") + GetParam().file));
-  ASSERT_FALSE(old.empty()) << "missing v2.0/" << GetParam().file;
+  const std::string folder = "v2." + std::to_string(minor) + "/";
+  const std::vector<uint8_t> old = ReadFile(GoldenPath(folder + c.file));
+  ASSERT_FALSE(old.empty()) << "missing " << folder << c.file;
   Result<std::unique_ptr<Decoder>> d = Decoder::OpenBuffer(old);
   ASSERT_TRUE(d.ok()) << d.status().message();
   EXPECT_EQ(d.value()->info().version_major, 2);
-  EXPECT_EQ(d.value()->info().version_minor, 0);
-  ExpectSameFrames(old, EncodeCase(GetParam(), m), m);
+  EXPECT_EQ(d.value()->info().version_minor, minor);
+  ExpectSameFrames(old, EncodeCase(c, m), m);
 }
+
+TEST_P(Version20, FilesStillDecode) { ExpectOldFileDecodes(GetParam(), 0); }
 
 // Files that versions 2.1 and 2.2 wrote (before CONN's number runs)
 // decode to what today's files of the same frames do.
 class Version21 : public ::testing::TestWithParam<GoldenCase> {};
 
-TEST_P(Version21, FilesStillDecode) {
-  const testing::TestMesh m = testing::ManyComponents();
-  const std::vector<uint8_t> old = ReadFile(GoldenPath(std::string("v2.1/") + GetParam().file));
-  ASSERT_FALSE(old.empty()) << "missing v2.1/" << GetParam().file;
-  Result<std::unique_ptr<Decoder>> d = Decoder::OpenBuffer(old);
-  ASSERT_TRUE(d.ok()) << d.status().message();
-  EXPECT_EQ(d.value()->info().version_minor, 1);
-  ExpectSameFrames(old, EncodeCase(GetParam(), m), m);
-}
+TEST_P(Version21, FilesStillDecode) { ExpectOldFileDecodes(GetParam(), 1); }
 
 // Every frame's positions and arrays of two files, equal.
 void ExpectSameFields(const std::vector<uint8_t>& a_bytes, const std::vector<uint8_t>& b_bytes) {

@@ -427,16 +427,21 @@ def is_keyframe(h, f):
     return f == 0 or (k > 0 and f % k == 0)
 
 
-def parse_index(payload, first_frame):
-    r = Bytes(payload)
-    n = r.u32()
+def read_times(r, n):
+    """n frame times as INDX and PIDX hold them: a mode byte, then t0 and dt
+    (mode 1) or every time (mode 0)."""
     mode = r.u8()
     check(mode <= 1, "index time mode")
     if mode == 1:
         t0, dt = r.f64(), r.f64()
-        times = [t0 + float(i) * dt for i in range(n)]
-    else:
-        times = [r.f64() for _ in range(n)]
+        return [t0 + float(i) * dt for i in range(n)]
+    return [r.f64() for _ in range(n)]
+
+
+def parse_index(payload, first_frame):
+    r = Bytes(payload)
+    n = r.u32()
+    times = read_times(r, n)
     offsets = []
     at = first_frame
     for _ in range(n):
@@ -1497,13 +1502,7 @@ def read_piece_index(data, P, first_frame):
         x = Bytes(payload)
         check(x.u32() == P, "piece index: pieces")
         F = x.u32()
-        mode = x.u8()
-        check(mode <= 1, "piece index time mode")
-        if mode == 1:
-            t0, dt = x.f64(), x.f64()
-            times = [t0 + float(i) * dt for i in range(F)]
-        else:
-            times = [x.f64() for _ in range(F)]
+        times = read_times(x, F)
         at = first_frame
         for _ in range(F):
             frame = []
