@@ -168,6 +168,13 @@ Status PiecedDecoder::DescribeFile() {
     if (i.num_frames < info_.num_frames) info_.num_frames = i.num_frames;
     if (!i.damage.empty() && info_.damage.empty()) info_.damage = "piece " + std::to_string(k) + ": " + i.damage;
   }
+  // Every piece's frames are the file's: the same times, read from its own
+  // frame chunks when its index was rebuilt.
+  for (uint32_t k = 0; k < pieces; ++k) {
+    const std::vector<double>& t = pieces_[k]->times();
+    if (!std::equal(t.begin(), t.begin() + info_.num_frames, index_.times.begin()))
+      return Corrupt("piece " + std::to_string(k) + "'s frame times are not the file's");
+  }
   // The file's triangles are its pieces', as the header says.
   if (triangles != header_.num_triangles)
     return Corrupt("the pieces have " + std::to_string(triangles) + " triangles, the header " +

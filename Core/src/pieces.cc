@@ -151,6 +151,8 @@ Result<PieceIndex> ParsePieceIndex(const std::vector<uint8_t>& payload, uint64_t
   const size_t chunks = size_t(frames) * index.num_pieces;
   index.times.resize(frames);
   if (!ReadTimes(&r, &index.times)) return Corrupt("piece index malformed");
+  for (size_t f = 1; f < index.times.size(); ++f)
+    if (!(index.times[f] > index.times[f - 1])) return Corrupt("piece index: times do not increase");
   index.offsets.resize(chunks);
   index.lengths.resize(chunks);
   index.copy_of.assign(chunks, format::kNotACopy);
