@@ -31,10 +31,40 @@ struct ConnectivityModels {
   AdaptiveModel<5> cursor[5];
   AdaptiveModel<2> cursor_next[4];
   ClassModel new_run;
+  // Order contexts (2.4): the ranks by the two ranks before (their
+  // RankState), an escape's place in the rings around the recent faces,
+  // and the rotation by the one before and the corners not yet numbered.
+  AdaptiveModel<16> face_rank_after[17 * 17], face_rank_more_after[17];
+  ClassModel ring;
+  AdaptiveModel<3> rotation_after[9];
 };
 constexpr int kRanksPerLevel = 15;
 constexpr int kFaceEscape = 2 * kRanksPerLevel;  // also the most candidates
 constexpr int kFacesLookedBack = 4;
+
+// Order contexts (2.4). Input orders repeat a pattern (the children of a
+// subdivided triangle, the two halves of a split quad, a row of a grid),
+// so the rank that follows two given ranks is much likelier than the rest.
+constexpr int kRankStates = 17;  // ranks 0..14, a second-level rank, an escape
+int RankState(int rank) { return rank < kRanksPerLevel ? rank : rank < kFaceEscape ? kRanksPerLevel : 16; }
+
+struct RankContext {
+  int before = kRankStates - 1, before_that = kRankStates - 1;  // escapes
+  AdaptiveModel<16>& First(ConnectivityModels& m) const { return m.face_rank_after[before * kRankStates + before_that]; }
+  AdaptiveModel<16>& More(ConnectivityModels& m) const { return m.face_rank_more_after[before]; }
+  void Push(int rank) { before_that = before, before = RankState(rank); }
+};
+
+// The rotation's model: by the rotation before and by how many of the
+// triangle's corners have no number yet (which is what RankCorners orders
+// by), with order contexts; else the one model.
+struct RotationContext {
+  bool on = false;
+  int before = 0;
+  AdaptiveModel<3>& Model(ConnectivityModels& m, int unnumbered) const {
+    return on ? m.rotation_after[before * 3 + std::min(unnumbered, 2)] : m.rotation;
+  }
+};
 
 constexpr uint32_t kUnnumbered = 0xfffffffeu;  // not kDummyVertex
 
@@ -150,17 +180,80 @@ void FaceCandidates(const Walk& walk, const FaceIncidence& around, const std::ve
     if (out->size() < size_t(kFaceEscape) && !placed[j] && std::find(out->begin(), out->end(), j) == out->end())
       out->push_back(j);
   };
+  // (Once full, nothing more is added: the scan stops.)
+  auto full = [&] { return out->size() == size_t(kFaceEscape); };
   for (uint32_t prev : recent) {
     const WalkedFace& p = walk.faces[prev];
     const uint32_t corner[3] = {p.tip, p.b, p.a};
     for (int e = 0; e < 3; ++e) {
       const uint32_t u = corner[e], v = corner[(e + 1) % 3];
-      for (uint32_t k = around.start[u]; k < around.start[u + 1]; ++k)
+      for (uint32_t k = around.start[u]; k < around.start[u + 1] && !full(); ++k)
         if (has(around.faces[k], v)) add(around.faces[k]);
     }
     for (uint32_t u : corner)
-      for (uint32_t k = around.start[u]; k < around.start[u + 1]; ++k) add(around.faces[k]);
+      for (uint32_t k = around.start[u]; k < around.start[u + 1] && !full(); ++k) add(around.faces[k]);
   }
+}
+
+// An escaped triangle (not among the candidates) is looked for in rings
+// around the recent faces: breadth first over faces sharing a vertex, from
+// the newest. Its place among the unplaced faces met that are not
+// candidates is coded, or 0 when the search gave up. The search looks at
+// most `reach` times into the faces around a vertex; reach halves after a
+// miss and doubles after a find, and all searches of a chunk look at most
+// kRingWorkPerFace times a face, the same on both sides: orders with no
+// locality, and vertices with thousands of faces, stay fast.
+constexpr uint32_t kMinRingReach = 64, kMaxRingReach = 1 << 16;
+constexpr uint64_t kRingWorkPerFace = 1024;
+
+class RingSearch {
+ public:
+  explicit RingSearch(size_t faces) : budget_(kRingWorkPerFace * faces) {}
+  // Visits unplaced non-candidate faces in ring order until `stop` says so;
+  // true when it did.
+  template <class Stop>
+  bool Walk(const Walk& walk, const FaceIncidence& around, const std::vector<bool>& placed,
+            const std::vector<uint32_t>& recent, const std::vector<uint32_t>& candidates, Stop stop);
+  void Found(bool found) { reach_ = found ? std::min(kMaxRingReach, 2 * reach_) : std::max(kMinRingReach, reach_ / 2); }
+
+ private:
+  std::vector<uint32_t> stamp_, queue_;
+  uint32_t current_ = 0;
+  uint32_t reach_ = kMaxRingReach;
+  uint64_t budget_;
+};
+
+template <class Stop>
+bool RingSearch::Walk(const dynapack::Walk& walk, const FaceIncidence& around, const std::vector<bool>& placed,
+                      const std::vector<uint32_t>& recent, const std::vector<uint32_t>& candidates, Stop stop) {
+  if (stamp_.empty()) stamp_.assign(walk.faces.size(), 0);
+  if (++current_ == 0) std::fill(stamp_.begin(), stamp_.end(), 0), current_ = 1;
+  queue_.clear();
+  for (uint32_t j : recent) stamp_[j] = current_, queue_.push_back(j);
+  const uint64_t limit = std::min<uint64_t>(reach_, budget_);
+  uint64_t looked = 0;
+  bool found = false;
+  for (size_t head = 0; head < queue_.size() && !found && looked < limit; ++head) {
+    const WalkedFace& f = walk.faces[queue_[head]];
+    for (uint32_t u : {f.tip, f.b, f.a}) {
+      for (uint32_t k = around.start[u]; k < around.start[u + 1] && !found && looked < limit; ++k) {
+        ++looked;
+        const uint32_t g = around.faces[k];
+        if (stamp_[g] == current_) continue;
+        stamp_[g] = current_;
+        queue_.push_back(g);
+        found = !placed[g] && std::find(candidates.begin(), candidates.end(), g) == candidates.end() && stop(g);
+      }
+    }
+  }
+  budget_ -= looked;
+  return found;
+}
+
+// How many of a triangle's corners have no number yet.
+int Unnumbered(const std::vector<uint32_t>& numbering, const uint32_t corner[3]) {
+  return (numbering[corner[0]] == kUnnumbered) + (numbering[corner[1]] == kUnnumbered) +
+         (numbering[corner[2]] == kUnnumbered);
 }
 
 // The walk faces of the last kFacesLookedBack triangles, newest first.
@@ -170,7 +263,7 @@ void Remember(std::vector<uint32_t>* recent, uint32_t j) {
 }
 
 void SerializeConnectivity(const Mesh& mesh, const ManifoldMesh& manifold, const EdgebreakerCode& code,
-                           const Connectivity& out, MapLayout layout, bool cursor_numbers,
+                           const Connectivity& out, MapLayout layout, bool cursor_numbers, bool order_contexts,
                            std::vector<uint8_t>* payload) {
   ConnectivityModels models;
   RangeEncoder rc;
@@ -217,15 +310,30 @@ void SerializeConnectivity(const Mesh& mesh, const ManifoldMesh& manifold, const
     std::vector<uint32_t> candidates, recent;
     int64_t previous_face = -1;
     int escaped = 1;
+    RankContext context;
+    RingSearch rings(out.walk.faces.size());
     for (uint32_t j : walk_face) {
       if (j == kUnnumbered) continue;
       FaceCandidates(out.walk, around, placed, recent, &candidates);
       const auto at = std::find(candidates.begin(), candidates.end(), j);
       const int rank = at == candidates.end() ? kFaceEscape : int(at - candidates.begin());
-      rc.Encode(models.face_rank[escaped], std::min(rank, kRanksPerLevel));
-      if (rank >= kRanksPerLevel) rc.Encode(models.face_rank_more, rank - kRanksPerLevel);
-      if (rank == kFaceEscape) EncodeSigned(rc, bits, models.face_delta, int64_t(j) - previous_face - 1);
+      rc.Encode(order_contexts ? context.First(models) : models.face_rank[escaped], std::min(rank, kRanksPerLevel));
+      if (rank >= kRanksPerLevel)
+        rc.Encode(order_contexts ? context.More(models) : models.face_rank_more, rank - kRanksPerLevel);
+      bool delta = rank == kFaceEscape;
+      if (delta && order_contexts) {
+        uint64_t place = 0;
+        const bool found = rings.Walk(out.walk, around, placed, recent, candidates, [&](uint32_t g) {
+          ++place;
+          return g == j;
+        });
+        rings.Found(found);
+        EncodeMagnitude(rc, bits, models.ring, found ? place : 0);
+        delta = !found;
+      }
+      if (delta) EncodeSigned(rc, bits, models.face_delta, int64_t(j) - previous_face - 1);
       escaped = rank == kFaceEscape;
+      context.Push(rank);
       placed[j] = true;
       previous_face = j;
       Remember(&recent, j);
@@ -253,6 +361,7 @@ void SerializeConnectivity(const Mesh& mesh, const ManifoldMesh& manifold, const
     std::vector<uint32_t> numbering(out.walk.num_vertices, kUnnumbered);
     int64_t last_numbered = -1;
     NumberRuns runs;
+    RotationContext rotation_context{order_contexts};
     for (uint32_t j : walk_face) {
       if (j == kUnnumbered) continue;  // degenerate
       const WalkedFace& f = out.walk.faces[j];
@@ -261,7 +370,9 @@ void SerializeConnectivity(const Mesh& mesh, const ManifoldMesh& manifold, const
       RankCorners(numbering, corner, ranked);
       const int rotation = int(out.walk.entry_corner[j].value % 3);
       const int first = (3 - rotation) % 3;
-      rc.Encode(models.rotation, int(std::find(ranked, ranked + 3, first) - ranked));
+      const int rotation_rank = int(std::find(ranked, ranked + 3, first) - ranked);
+      rc.Encode(rotation_context.Model(models, Unnumbered(numbering, corner)), rotation_rank);
+      rotation_context.before = rotation_rank;
       for (int c = 0; c < 3; ++c) {
         const uint32_t w = corner[(c + first) % 3];
         if (numbering[w] != kUnnumbered) continue;
@@ -295,7 +406,7 @@ void SerializeConnectivity(const Mesh& mesh, const ManifoldMesh& manifold, const
 }  // namespace
 
 Result<Connectivity> EncodeConnectivity(const Mesh& mesh, std::vector<uint8_t>* payload,
-                                        std::optional<MapLayout> layout, bool number_runs) {
+                                        std::optional<MapLayout> layout, bool number_runs, bool order_contexts) {
   Result<ManifoldMesh> built = BuildManifold(mesh);
   if (!built.ok()) return built.status();
   ManifoldMesh& manifold = built.value();
@@ -330,11 +441,13 @@ Result<Connectivity> EncodeConnectivity(const Mesh& mesh, std::vector<uint8_t>* 
     std::vector<uint8_t> bytes;
     // Layouts that number the vertices by the triangles do it with runs.
     const bool runs = number_runs && candidate != MapLayout::kWalkOrder;
-    SerializeConnectivity(mesh, manifold, code, out, candidate, runs, &bytes);
+    const bool contexts = order_contexts && candidate != MapLayout::kWalkOrder;
+    SerializeConnectivity(mesh, manifold, code, out, candidate, runs, contexts, &bytes);
     if (best.empty() || bytes.size() < best.size()) {
       best = std::move(bytes);
       out.layout = candidate;
       out.cursor_numbers = runs;
+      out.order_contexts = contexts;
     }
   }
   *payload = std::move(best);
@@ -374,7 +487,8 @@ Status CheckClersString(const uint8_t* data, size_t size, uint64_t num_symbols, 
 }  // namespace
 
 Result<Connectivity> DecodeConnectivity(const uint8_t* data, size_t size, uint32_t num_vertices,
-                                        uint32_t num_triangles, MapLayout layout, bool cursor_numbers) {
+                                        uint32_t num_triangles, MapLayout layout, bool cursor_numbers,
+                                        bool order_contexts) {
   auto corrupt = [](const char* why) {
     return Status(StatusCode::kCorruptData, std::string("connectivity: ") + why);
   };
@@ -478,13 +592,32 @@ Result<Connectivity> DecodeConnectivity(const uint8_t* data, size_t size, uint32
     std::vector<uint32_t> candidates, recent;
     int64_t previous_face = -1;
     int escaped = 1;
+    RankContext context;
+    RingSearch rings(out.walk.faces.size());
     for (uint32_t t = 0; t < num_triangles; ++t) {
       if (degenerate[t]) continue;
-      int rank = rc.Decode(models.face_rank[escaped]);
-      if (rank == kRanksPerLevel) rank += rc.Decode(models.face_rank_more);
-      int64_t j;
+      int rank = rc.Decode(order_contexts ? context.First(models) : models.face_rank[escaped]);
+      if (rank == kRanksPerLevel) rank += rc.Decode(order_contexts ? context.More(models) : models.face_rank_more);
+      context.Push(rank);
+      int64_t j = -1;
       if (rank == kFaceEscape) {
-        j = previous_face + 1 + DecodeSigned(rc, bits, models.face_delta, &cls, &bad);
+        uint64_t place = 0;
+        if (order_contexts) {
+          place = DecodeMagnitude(rc, bits, models.ring, &cls, &bad);
+          if (place > kMaxRingReach) return corrupt("triangle order out of range");  // more than it looks at
+        }
+        if (place > 0) {
+          FaceCandidates(out.walk, around, placed, recent, &candidates);
+          const bool found = rings.Walk(out.walk, around, placed, recent, candidates, [&](uint32_t g) {
+            j = g;
+            return --place == 0;
+          });
+          rings.Found(found);
+          if (!found) return corrupt("triangle order out of range");
+        } else {
+          if (order_contexts) rings.Found(false);
+          j = previous_face + 1 + DecodeSigned(rc, bits, models.face_delta, &cls, &bad);
+        }
       } else {
         FaceCandidates(out.walk, around, placed, recent, &candidates);
         if (size_t(rank) >= candidates.size()) return corrupt("triangle order out of range");
@@ -515,14 +648,16 @@ Result<Connectivity> DecodeConnectivity(const uint8_t* data, size_t size, uint32
     // The mirror of the encoder's pass (SerializeConnectivity).
     int64_t last_numbered = -1;
     NumberRuns runs;
+    RotationContext rotation_context{order_contexts};
     for (uint32_t j : walk_face) {
       if (j == kUnnumbered) continue;
       const WalkedFace& f = out.walk.faces[j];
       const uint32_t corner[3] = {f.tip, f.b, f.a};
       int ranked[3];
       RankCorners(out.walk_input_vertex, corner, ranked);
-      const int rank = rc.Decode(models.rotation);
+      const int rank = rc.Decode(rotation_context.Model(models, Unnumbered(out.walk_input_vertex, corner)));
       if (rank > 2) return corrupt("rotation out of range");
+      rotation_context.before = rank;
       const int first = ranked[rank];
       rotation[j] = int8_t((3 - first) % 3);
       for (int c = 0; c < 3; ++c) {

@@ -42,19 +42,23 @@ struct Connectivity {
   // The vertex numbers of layouts kInputOrder and kAdjacentFaces are coded
   // by runs (format 2.3, HEAD feature bit 8).
   bool cursor_numbers = false;
+  // Their triangle order and rotations are coded with order contexts, and
+  // escaped triangles by rings (format 2.4, HEAD feature bit 9).
+  bool order_contexts = false;
 };
 
 // Builds the manifold, walks it and serializes everything into `payload`, in
 // `layout`, or in the smaller one when none is given.
 Result<Connectivity> EncodeConnectivity(const Mesh& mesh, std::vector<uint8_t>* payload,
                                         std::optional<MapLayout> layout = std::nullopt,
-                                        bool number_runs = true);
+                                        bool number_runs = true, bool order_contexts = true);
 
 // The coding order it gives stops after the vertices faces use: those no
 // face uses are a bare claim of the header until the frames show them
 // (AppendUnusedVertices).
 Result<Connectivity> DecodeConnectivity(const uint8_t* data, size_t size, uint32_t num_vertices,
-                                        uint32_t num_triangles, MapLayout layout, bool cursor_numbers = false);
+                                        uint32_t num_triangles, MapLayout layout, bool cursor_numbers = false,
+                                        bool order_contexts = false);
 
 }  // namespace dynapack
 

@@ -135,12 +135,12 @@ Result<FileHeader> FileHeader::Parse(const std::vector<uint8_t>& payload) {
                           !(h.required_features & format::kFeatureAttributes))))
     return Corrupt("unknown predictor");
   if (point_type > uint8_t(PointType::kFloat64)) return Corrupt("unknown point type");
-  // Number runs code the vertex numbers of the input-order layouts only (a
-  // file of pieces shows any piece's runs, and piece 0's layout).
-  if ((h.required_features & format::kFeatureNumberRuns) &&
+  // Number runs and order contexts code the input-order layouts only (a
+  // file of pieces shows any piece's, and piece 0's layout).
+  if ((h.required_features & format::kConnectivityCodingFeatures) &&
       !(h.required_features & (format::kFeatureInputOrderMaps | format::kFeatureAdjacentFaceOrder |
                                format::kFeaturePieces)))
-    return Corrupt("number runs without an input-order layout");
+    return Corrupt("number runs or order contexts without an input-order layout");
   h.predictor = Predictor(predictor);
   h.point_type = PointType(point_type);
   if (h.num_vertices > format::kMaxVertices || h.num_triangles > format::kMaxTriangles)
@@ -313,6 +313,7 @@ Result<std::vector<IndexEntry>> ParseIndex(const std::vector<uint8_t>& payload,
 }
 
 uint16_t MinorFor(uint32_t required_features) {
+  if (required_features & format::kFeatureOrderContexts) return format::kVersionMinorOrderContexts;
   if (required_features & format::kFeatureNumberRuns) return format::kVersionMinorNumberRuns;
   if (required_features & format::kFeaturePieces) return format::kVersionMinorPieces;
   return format::kVersionMinorBase;

@@ -135,7 +135,7 @@ struct Decoder::Impl {
         header.required_features & format::kFeatureAdjacentFaceOrder ? MapLayout::kAdjacentFaces
         : header.required_features & format::kFeatureInputOrderMaps  ? MapLayout::kInputOrder
                                                                      : MapLayout::kWalkOrder,
-        header.required_features & format::kFeatureNumberRuns);
+        header.required_features & format::kFeatureNumberRuns, header.required_features & format::kFeatureOrderContexts);
     if (!conn.ok()) return conn.status();
     connectivity = conn.take();
     Release(connectivity_bytes);

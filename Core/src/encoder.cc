@@ -322,6 +322,7 @@ struct Encoder::Impl {
     if (connectivity.layout == MapLayout::kInputOrder) h.required_features |= format::kFeatureInputOrderMaps;
     if (connectivity.layout == MapLayout::kAdjacentFaces) h.required_features |= format::kFeatureAdjacentFaceOrder;
     if (connectivity.cursor_numbers) h.required_features |= format::kFeatureNumberRuns;
+    if (connectivity.order_contexts) h.required_features |= format::kFeatureOrderContexts;
     if (with_attributes) h.required_features |= format::kFeatureCells;
     if (with_attributes || PositionsInSection()) h.required_features |= format::kFeatureAttributes;
     if (options.predictor == Predictor::kAuto && !options.lossless) h.required_features |= format::kFeatureAutoPositions;

@@ -13,7 +13,7 @@ namespace {
 using testing::TestMesh;
 
 void ExpectRoundTrip(const TestMesh& m, MapLayout layout);
-void ExpectRoundTrip(const TestMesh& m, MapLayout layout, bool number_runs);
+void ExpectRoundTrip(const TestMesh& m, MapLayout layout, bool number_runs, bool order_contexts);
 
 // Encodes and decodes the connectivity in each layout of the maps; the
 // triangles must come back exactly.
@@ -23,15 +23,18 @@ void ExpectRoundTrip(const TestMesh& m) {
 }
 
 void ExpectRoundTrip(const TestMesh& m, MapLayout layout) {
-  for (bool runs : {false, true}) ExpectRoundTrip(m, layout, runs);
+  // 2.1's coding, 2.3's runs, 2.4's order contexts (and contexts alone).
+  for (bool runs : {false, true})
+    for (bool contexts : {false, true}) ExpectRoundTrip(m, layout, runs, contexts);
 }
 
-void ExpectRoundTrip(const TestMesh& m, MapLayout layout, bool number_runs) {
+void ExpectRoundTrip(const TestMesh& m, MapLayout layout, bool number_runs, bool order_contexts) {
   std::vector<uint8_t> payload;
-  Result<Connectivity> encoded = EncodeConnectivity(m.mesh, &payload, layout, number_runs);
+  Result<Connectivity> encoded = EncodeConnectivity(m.mesh, &payload, layout, number_runs, order_contexts);
   ASSERT_TRUE(encoded.ok()) << m.name << ": " << encoded.status().message();
-  Result<Connectivity> decoded = DecodeConnectivity(payload.data(), payload.size(), m.mesh.num_vertices,
-                                                    m.mesh.num_triangles(), layout, encoded.value().cursor_numbers);
+  Result<Connectivity> decoded =
+      DecodeConnectivity(payload.data(), payload.size(), m.mesh.num_vertices, m.mesh.num_triangles(), layout,
+                         encoded.value().cursor_numbers, encoded.value().order_contexts);
   ASSERT_TRUE(decoded.ok()) << m.name << ": " << decoded.status().message();
   EXPECT_EQ(decoded.value().triangles, m.mesh.triangles) << m.name;
   EXPECT_EQ(decoded.value().num_components, encoded.value().num_components) << m.name;
@@ -113,6 +116,43 @@ Mesh RecursivelySplitOctahedron(int levels) {
     m.triangles = finer;
   }
   return m;
+}
+
+// A subdivision's triangle order repeats (the children of each parent in
+// turn): order contexts learn it, and each next parent's first child,
+// which touches none of the last faces, is found in the rings around them.
+TEST(Edgebreaker, OrderContextsLearnASubdivisionsTriangleOrder) {
+  TestMesh m;
+  m.name = "split octahedron";
+  m.mesh = RecursivelySplitOctahedron(5);
+  std::vector<uint8_t> runs, contexts;
+  ASSERT_TRUE(EncodeConnectivity(m.mesh, &runs, MapLayout::kAdjacentFaces, true, false).ok());
+  Result<Connectivity> c = EncodeConnectivity(m.mesh, &contexts, MapLayout::kAdjacentFaces);
+  ASSERT_TRUE(c.ok());
+  EXPECT_TRUE(c.value().order_contexts);
+  EXPECT_LT(double(contexts.size()), 0.8 * double(runs.size())) << contexts.size() << " vs " << runs.size() << " bytes";
+  ExpectRoundTrip(m, MapLayout::kAdjacentFaces);
+}
+
+// A grid's triangles tile by tile: every tile's first triangle lies a few
+// rings from the last tile's last ones.
+TEST(Edgebreaker, TiledTriangleOrdersRoundTrip) {
+  const int n = 24, tile = 6;
+  TestMesh m;
+  m.name = "tiled grid";
+  m.mesh.num_vertices = uint32_t((n + 1) * (n + 1));
+  for (int ty = 0; ty < n; ty += tile)
+    for (int tx = 0; tx < n; tx += tile)
+      for (int y = ty; y < ty + tile; ++y)
+        for (int x = tx; x < tx + tile; ++x) {
+          const uint32_t a = uint32_t(y * (n + 1) + x), b = a + 1, c = a + uint32_t(n + 1), d = c + 1;
+          m.mesh.triangles.insert(m.mesh.triangles.end(), {a, b, d, a, d, c});
+        }
+  std::vector<uint8_t> runs, contexts;
+  ASSERT_TRUE(EncodeConnectivity(m.mesh, &runs, MapLayout::kAdjacentFaces, true, false).ok());
+  ASSERT_TRUE(EncodeConnectivity(m.mesh, &contexts, MapLayout::kAdjacentFaces).ok());
+  EXPECT_LT(contexts.size(), runs.size());
+  ExpectRoundTrip(m, MapLayout::kAdjacentFaces);
 }
 
 TEST(Edgebreaker, NumberRunsFollowInterleavedNumberings) {

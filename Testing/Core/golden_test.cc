@@ -172,7 +172,7 @@ TEST(Golden, PiecesBytesAreUnchanged) {
   auto whole = Decoder::OpenBuffer(ReadFile(GoldenPath("golden-fields.dpk")));
   ASSERT_TRUE(pieces.ok() && whole.ok()) << pieces.status().message();
   EXPECT_EQ(pieces.value()->info().num_pieces, 3u);
-  EXPECT_EQ(pieces.value()->info().version_minor, 3);
+  EXPECT_EQ(pieces.value()->info().version_minor, 4);
   for (uint32_t f : {0u, 5u, 2u}) {
     std::vector<float> a(3 * 63), b(3 * 63);
     ASSERT_TRUE(pieces.value()->DecodeFrame(f, a.data()).ok());
@@ -259,6 +259,23 @@ TEST(Version21, FieldsAndPiecesStillDecode) {
   ExpectSameFields(pieces, ReadFile(GoldenPath("golden-fields-pieces.dpk")));
 }
 
+// Files that version 2.3 wrote (before CONN's order contexts) decode to
+// what today's files of the same frames do.
+class Version23 : public ::testing::TestWithParam<GoldenCase> {};
+
+TEST_P(Version23, FilesStillDecode) { ExpectOldFileDecodes(GetParam(), 3); }
+
+TEST(Version23, FieldsAndPiecesStillDecode) {
+  for (const char* name : {"golden-fields.dpk", "golden-fields-lossless.dpk", "golden-fields-pieces.dpk"}) {
+    SCOPED_TRACE(name);
+    const std::vector<uint8_t> old = ReadFile(GoldenPath(std::string("v2.3/") + name));
+    auto d = Decoder::OpenBuffer(old);
+    ASSERT_TRUE(d.ok()) << d.status().message();
+    EXPECT_EQ(d.value()->info().version_minor, 3);
+    ExpectSameFields(old, ReadFile(GoldenPath(name)));
+  }
+}
+
 std::string CaseName(const ::testing::TestParamInfo<GoldenCase>& info) {
   std::string name = info.param.file;
   name = name.substr(7, name.size() - 11);  // golden-X.dpk -> X
@@ -280,6 +297,11 @@ INSTANTIATE_TEST_SUITE_P(Format, Golden,
                          CaseName);
 INSTANTIATE_TEST_SUITE_P(Format, Version10, ::testing::ValuesIn(kVersion10Cases), CaseName);
 INSTANTIATE_TEST_SUITE_P(Format, Version21,
+                         ::testing::Values(kVersion10Cases[0], kVersion10Cases[1], kVersion10Cases[2],
+                                           kVersion10Cases[3],
+                                           GoldenCase{"golden-elp-w4.dpk", Predictor::kElp, 0, 4}),
+                         CaseName);
+INSTANTIATE_TEST_SUITE_P(Format, Version23,
                          ::testing::Values(kVersion10Cases[0], kVersion10Cases[1], kVersion10Cases[2],
                                            kVersion10Cases[3],
                                            GoldenCase{"golden-elp-w4.dpk", Predictor::kElp, 0, 4}),

@@ -75,8 +75,8 @@ TEST(Pieces, WholeFileDecodesAsTheOnePieceFile) {
       auto b = Decoder::OpenBuffer(many);
       ASSERT_TRUE(a.ok() && b.ok()) << b.status().message();
       const FileInfo& info = b.value()->info();
-      EXPECT_EQ(info.version_minor, 3);  // pieces, their numbers by runs
-      EXPECT_EQ(a.value()->info().version_minor, 3);
+      EXPECT_EQ(info.version_minor, 4);  // pieces, their order by contexts
+      EXPECT_EQ(a.value()->info().version_minor, 4);
       EXPECT_EQ(info.num_pieces, pieces);
       EXPECT_GT(info.shared_points, 0u);
       EXPECT_EQ(info.num_vertices, f.mesh.num_points);
@@ -403,8 +403,9 @@ TEST(Pieces, AFileWhoseWriterStoppedKeepsItsWholeFramesAndDamageIsFound) {
   EXPECT_TRUE(salvaged.value()->Verify().ok());
 }
 
-// A file of pieces shows a piece's number runs in its HEAD even when piece
-// 0's layout has none (walk order); elsewhere runs need such a layout.
+// A file of pieces shows a piece's number runs and order contexts in its
+// HEAD even when piece 0's layout has none (walk order); elsewhere they need
+// an input-order layout.
 TEST(Pieces, NumberRunsOfAnyPieceShowInTheFilesHeader) {
   FileHeader h;
   h.step = 1;
@@ -413,6 +414,13 @@ TEST(Pieces, NumberRunsOfAnyPieceShowInTheFilesHeader) {
   h.required_features = format::kFeatureNumberRuns;
   EXPECT_FALSE(FileHeader::Parse(h.Serialize()).ok());
   h.required_features = format::kFeatureNumberRuns | format::kFeatureAdjacentFaceOrder;
+  EXPECT_TRUE(FileHeader::Parse(h.Serialize()).ok());
+  // Order contexts (2.4) likewise.
+  h.required_features = format::kFeatureOrderContexts;
+  EXPECT_FALSE(FileHeader::Parse(h.Serialize()).ok());
+  h.required_features = format::kFeatureOrderContexts | format::kFeaturePieces;
+  EXPECT_TRUE(FileHeader::Parse(h.Serialize()).ok());
+  h.required_features = format::kFeatureOrderContexts | format::kFeatureInputOrderMaps;
   EXPECT_TRUE(FileHeader::Parse(h.Serialize()).ok());
 }
 

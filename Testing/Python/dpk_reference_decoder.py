@@ -410,7 +410,7 @@ def parse_head(payload):
     h["components"] = r.u32()
     h["window"] = r.u32() if h["features"] & 1 else 1
     f = h["features"]
-    check(not f & ~0x1FF, "unknown required feature")
+    check(not f & ~0x3FF, "unknown required feature")
     check(1 <= h["window"] <= 255, "reference window out of range")
     p = h["predictor"]
     check(p <= 4, "unknown predictor")
@@ -595,9 +595,61 @@ class ConnModels:
         self.new_run = ClassModel()
         self.rank = [Model(16), Model(16)]
         self.rank_more = Model(16)
+        # feature bit 9, order contexts: by the two rank states before, by
+        # the one before, and the rotation by the one before and the
+        # corners without a number
+        self.rank_after = [Model(16) for _ in range(17 * 17)]
+        self.rank_more_after = [Model(16) for _ in range(17)]
+        self.ring = ClassModel()
+        self.rotation_after = [Model(3) for _ in range(9)]
 
 
-def decode_conn(payload, num_vertices, num_triangles, layout, runs=False):
+def rank_state(rank):
+    return rank if rank < 15 else (15 if rank < 30 else 16)
+
+
+class Rings:
+    """Feature bit 9: an escaped triangle's place in the rings around the
+    recent faces (breadth first over faces sharing a vertex). A search looks
+    into the faces around a vertex at most `reach` times (halved after a
+    miss, doubled after a find) and all of a chunk's at most 1024 times a
+    walk face."""
+
+    def __init__(self, faces):
+        self.reach = 1 << 16
+        self.budget = 1024 * faces
+
+    def nth(self, faces, around, placed, recent, cands, n):
+        seen = set(recent)
+        queue = list(recent)
+        limit = min(self.reach, self.budget)
+        looked = 0
+        found = None
+        head = 0
+        while head < len(queue) and found is None and looked < limit:
+            f = faces[queue[head]]
+            head += 1
+            for u in f[:3]:
+                for g in around[u]:
+                    if found is not None or looked >= limit:
+                        break
+                    looked += 1
+                    if g in seen:
+                        continue
+                    seen.add(g)
+                    queue.append(g)
+                    if not placed[g] and g not in cands:
+                        n -= 1
+                        if n == 0:
+                            found = g
+        self.budget -= looked
+        return found
+
+    def found(self, yes):
+        self.reach = min(1 << 16, 2 * self.reach) if yes else max(64, self.reach // 2)
+
+
+def decode_conn(payload, num_vertices, num_triangles, layout, runs=False, contexts=False):
     """layout: 'walk', 'input' (bit 1) or 'adjacent' (bit 5)."""
     r = Bytes(payload)
     F, W, nsym, ns, A = (r.varint() for _ in range(5))
@@ -656,13 +708,25 @@ def decode_conn(payload, num_vertices, num_triangles, layout, runs=False):
         recent = []
         previous = -1
         escaped = 1
+        before = before_that = 16
+        rings = Rings(len(faces))
         for t in range(num_triangles):
             if t in degenerate:
                 continue
-            rank = rc.decode(m.rank[escaped])
-            if rank >= 15:
-                rank = 15 + rc.decode(m.rank_more)
-            if rank == 30:
+            if contexts:
+                rank = rc.decode(m.rank_after[before * 17 + before_that])
+                if rank >= 15:
+                    rank = 15 + rc.decode(m.rank_more_after[before])
+                before_that, before = before, rank_state(rank)
+            else:
+                rank = rc.decode(m.rank[escaped])
+                if rank >= 15:
+                    rank = 15 + rc.decode(m.rank_more)
+            place = m.ring.magnitude(rc, bits) if contexts and rank == 30 else 0
+            check(place <= 1 << 16, "triangle order out of range")
+            if rank == 30 and place == 0:
+                if contexts:
+                    rings.found(False)
                 j = previous + 1 + m.face.signed(rc, bits)
             else:
                 cands = []
@@ -681,8 +745,13 @@ def decode_conn(payload, num_vertices, num_triangles, layout, runs=False):
                     for u in corner:
                         for k in around[u]:
                             add(k)
-                check(rank < len(cands), "triangle order out of range")
-                j = cands[rank]
+                if rank == 30:
+                    j = rings.nth(faces, around, placed, recent, cands, place)
+                    rings.found(j is not None)
+                    check(j is not None, "triangle order out of range")
+                else:
+                    check(rank < len(cands), "triangle order out of range")
+                    j = cands[rank]
             check(0 <= j < len(faces) and real[j] and not placed[j], "triangle order out of range")
             placed[j] = True
             walk_face[t] = j
@@ -704,6 +773,7 @@ def decode_conn(payload, num_vertices, num_triangles, layout, runs=False):
     if layout != "walk":
         last = -1
         run_last, previous = [], 4
+        rotation_before = 0
         for t in range(num_triangles):
             j = walk_face[t]
             if j is None:
@@ -711,8 +781,13 @@ def decode_conn(payload, num_vertices, num_triangles, layout, runs=False):
             corner = faces[j][:3]
             key = [number[corner[k]] if number[corner[k]] is not None else (1 << 32) + k for k in range(3)]
             ranked = sorted(range(3), key=lambda k: key[k])
-            rank = rc.decode(m.rotation)
+            if contexts:
+                unnumbered = sum(number[corner[k]] is None for k in range(3))
+                rank = rc.decode(m.rotation_after[rotation_before * 3 + min(unnumbered, 2)])
+            else:
+                rank = rc.decode(m.rotation)
             check(rank <= 2, "rotation out of range")
+            rotation_before = rank
             first = ranked[rank]
             rotation[j] = (3 - first) % 3
             for c in range(3):
@@ -1314,8 +1389,9 @@ def decode(data):
             check(not is_keyframe(head, g) and frames[src]["copy_of"] is None, "copy malformed")
 
     layout = "adjacent" if features & 32 else "input" if features & 2 else "walk"
-    check(not features & 256 or features & (2 | 32), "number runs without an input-order layout")
-    conn = decode_conn(conn_payload, head["vertices"], head["triangles"], layout, bool(features & 256))
+    check(not features & (256 | 512) or features & (2 | 32), "number runs or order contexts without an input-order layout")
+    conn = decode_conn(conn_payload, head["vertices"], head["triangles"], layout, bool(features & 256),
+                       bool(features & 512))
     order, records = coding_order(conn, head["vertices"])
     triangles = conn["triangles"]
 

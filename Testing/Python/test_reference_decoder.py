@@ -39,6 +39,9 @@ GOLDEN = [
     "v2.1/golden-space.dpk", "v2.1/golden-time.dpk", "v2.1/golden-elp.dpk", "v2.1/golden-elp-w4.dpk",
     "v2.1/golden-replica-k4.dpk", "v2.1/golden-fields.dpk", "v2.1/golden-fields-lossless.dpk",
     "v2.2/golden-fields-pieces.dpk",
+    "v2.3/golden-space.dpk", "v2.3/golden-time.dpk", "v2.3/golden-elp.dpk", "v2.3/golden-elp-w4.dpk",
+    "v2.3/golden-replica-k4.dpk", "v2.3/golden-fields.dpk", "v2.3/golden-fields-lossless.dpk",
+    "v2.3/golden-fields-pieces.dpk",
     "v1.0/golden-space.dpk", "v1.0/golden-time.dpk", "v1.0/golden-elp.dpk", "v1.0/golden-replica-k4.dpk",
     "v2.0/golden-space.dpk", "v2.0/golden-time.dpk", "v2.0/golden-elp.dpk", "v2.0/golden-elp-w4.dpk",
     "v2.0/golden-replica-k4.dpk",
@@ -130,6 +133,20 @@ def grid_mesh(nx, ny, shuffle=False):
     return n, pts, tris
 
 
+def tiled_mesh(n, tile):
+    """An n x n grid whose triangles go tile by tile: each tile's first lies
+    a few rings from the last tile's last ones (CONN's rings, bit 9)."""
+    pts = [(float(i), float(j)) for j in range(n + 1) for i in range(n + 1)]
+    tris = []
+    for ty in range(0, n, tile):
+        for tx in range(0, n, tile):
+            for y in range(ty, ty + tile):
+                for x in range(tx, tx + tile):
+                    a = y * (n + 1) + x
+                    tris += [(a, a + 1, a + n + 2), (a, a + n + 2, a + n + 1)]
+    return len(pts), pts, tris
+
+
 def frames_of(pts, phases):
     out = []
     for t in phases:
@@ -174,13 +191,18 @@ def generated_cases(dynapack, work):
     # 10^4 vertices numbered at random: vertex deltas above 8192 take CONN's
     # Elias-gamma escape (walk-order maps).
     cases.append(("big-shuffled", True, "big", []))
+    # Triangles tile by tile: order contexts and rings (2.4, feature bit 9).
+    cases.append(("elp-tiled", False, "tiles", []))
     out = []
     for name, shuffle, phases, options in cases:
-        n, pts, tris = grid_mesh(100, 100, shuffle) if phases == "big" else grid_mesh(7, 5, shuffle)
+        if phases == "tiles":
+            n, pts, tris = tiled_mesh(24, 6)
+        else:
+            n, pts, tris = grid_mesh(100, 100, shuffle) if phases == "big" else grid_mesh(7, 5, shuffle)
         if phases == "noisy":
             frames = noisy_frames(pts, 6)
         else:
-            frames = frames_of(pts, [0, 1] if phases == "big" else phases)
+            frames = frames_of(pts, [0, 1] if phases in ("big", "tiles") else phases)
         directory = os.path.join(work, name)
         write_obj_frames(directory, n, tris, frames)
         path = os.path.join(work, name + ".dpk")
