@@ -67,7 +67,8 @@ bool ReadList(ByteReader* in, uint32_t num_points, bool legacy, CellArray* cells
     for (uint64_t i = 0; i < size; ++i) {
       uint64_t v;
       if (!in->VarU64(&v)) return false;
-      const int64_t id = legacy ? int64_t(v) : last + UnZigZag(v);
+      // Wrapping, so a corrupt difference is refused below, not an overflow.
+      const int64_t id = legacy ? int64_t(v) : int64_t(uint64_t(last) + uint64_t(UnZigZag(v)));
       if (id < 0 || id >= int64_t(num_points)) return false;
       cells->connectivity.push_back(uint32_t(id));
       last = id;

@@ -68,6 +68,10 @@ struct RotationContext {
 
 constexpr uint32_t kUnnumbered = 0xfffffffeu;  // not kDummyVertex
 
+// a + b wrapping around: a corrupt difference gives a number the range
+// checks refuse, never a signed overflow.
+int64_t WrappingAdd(int64_t a, int64_t b) { return int64_t(uint64_t(a) + uint64_t(b)); }
+
 // Cursor numbers (format 2.3): meshes are often numbered in several
 // interleaved runs (a mesher's corner, edge and face nodes; the levels of a
 // recursive subdivision), so the number of each newly met vertex is coded
@@ -545,7 +549,7 @@ Result<Connectivity> DecodeConnectivity(const uint8_t* data, size_t size, uint32
       continue;
     }
     if (layout != MapLayout::kWalkOrder) continue;  // numbered with the triangles
-    const int64_t v = last + 1 + DecodeSigned(rc, bits, models.vertex_delta, &cls, &bad);
+    const int64_t v = WrappingAdd(last + 1, DecodeSigned(rc, bits, models.vertex_delta, &cls, &bad));
     if (v < 0 || v >= int64_t(num_vertices)) return corrupt("vertex map out of range");
     input = uint32_t(v);
     last = v;
@@ -569,7 +573,7 @@ Result<Connectivity> DecodeConnectivity(const uint8_t* data, size_t size, uint32
     if (count > num_triangles) return corrupt("degenerate count out of range");
     int64_t before = -1;
     for (uint64_t i = 0; i < count; ++i) {
-      const int64_t t = before + 1 + int64_t(DecodeMagnitude(rc, bits, models.face_delta, &cls, &bad));
+      const int64_t t = WrappingAdd(before + 1, int64_t(DecodeMagnitude(rc, bits, models.face_delta, &cls, &bad)));
       std::array<uint32_t, 3> v;
       for (uint32_t& x : v) {
         const uint64_t value = DecodeMagnitude(rc, bits, models.count, &cls, &bad);
@@ -616,7 +620,7 @@ Result<Connectivity> DecodeConnectivity(const uint8_t* data, size_t size, uint32
           if (!found) return corrupt("triangle order out of range");
         } else {
           if (order_contexts) rings.Found(false);
-          j = previous_face + 1 + DecodeSigned(rc, bits, models.face_delta, &cls, &bad);
+          j = WrappingAdd(previous_face + 1, DecodeSigned(rc, bits, models.face_delta, &cls, &bad));
         }
       } else {
         FaceCandidates(out.walk, around, placed, recent, &candidates);
@@ -636,7 +640,7 @@ Result<Connectivity> DecodeConnectivity(const uint8_t* data, size_t size, uint32
   } else {
     for (size_t j = 0; j < out.walk.faces.size(); ++j) {
       if (!real[j]) continue;
-      const int64_t t = last + 1 + DecodeSigned(rc, bits, models.face_delta, &cls, &bad);
+      const int64_t t = WrappingAdd(last + 1, DecodeSigned(rc, bits, models.face_delta, &cls, &bad));
       if (t < 0 || t >= int64_t(num_triangles) || walk_face[t] != kUnnumbered)
         return corrupt("triangle order out of range");
       walk_face[t] = uint32_t(j);
@@ -668,14 +672,15 @@ Result<Connectivity> DecodeConnectivity(const uint8_t* data, size_t size, uint32
           const int run = rc.Decode(models.cursor[runs.previous]);
           if (run != kNewRun && run >= runs.count) return corrupt("vertex run out of range");
           if (run == kNewRun) {
-            v = runs.NewRunBase() + 1 + DecodeSigned(rc, bits, models.new_run, &cls, &bad);
+            v = WrappingAdd(runs.NewRunBase() + 1, DecodeSigned(rc, bits, models.new_run, &cls, &bad));
           } else {
             v = runs.last[run] + 1;
-            if (!rc.Decode(models.cursor_next[run])) v += DecodeSigned(rc, bits, models.vertex_delta, &cls, &bad);
+            if (!rc.Decode(models.cursor_next[run]))
+              v = WrappingAdd(v, DecodeSigned(rc, bits, models.vertex_delta, &cls, &bad));
           }
           if (v >= 0 && v < int64_t(num_vertices)) runs.Use(run, v);
         } else if (!rc.Decode(models.next_vertex)) {
-          v += DecodeSigned(rc, bits, models.vertex_delta, &cls, &bad);
+          v = WrappingAdd(v, DecodeSigned(rc, bits, models.vertex_delta, &cls, &bad));
         }
         if (v < 0 || v >= int64_t(num_vertices)) return corrupt("vertex map out of range");
         input = uint32_t(v);

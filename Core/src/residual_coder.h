@@ -120,8 +120,9 @@ inline int EncodeSigned(RangeEncoder& rc, BitWriter& bits, ClassModel& model, in
 inline int64_t DecodeSigned(RangeDecoder& rc, BitReader& bits, ClassModel& model, int* cls,
                             bool* corrupt) {
   const uint64_t m = DecodeMagnitude(rc, bits, model, cls, corrupt);
-  const int64_t negative = -int64_t(bits.Get(m != 0));  // 0 or all ones
-  return (int64_t(m) ^ negative) - negative;
+  const uint64_t negative = uint64_t(0) - bits.Get(m != 0);  // 0 or all ones
+  // In unsigned arithmetic: a corrupt 2^63 must not overflow.
+  return int64_t((m ^ negative) - negative);
 }
 
 // Residuals of the frame coder, on its rANS streams. Small residuals carry
