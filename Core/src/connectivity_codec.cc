@@ -172,65 +172,110 @@ struct FaceIncidence {
 // triangles before it in the input (`recent`, newest first), in rank order:
 // for each of them in turn, the unplaced real faces sharing an edge with it
 // (edges tip-b, b-a, a-tip), then those sharing a vertex (tip, b, a), each
-// group in walk order. At most kFaceEscape of them.
-void FaceCandidates(const Walk& walk, const FaceIncidence& around, const std::vector<bool>& placed,
-                    const std::vector<uint32_t>& recent, std::vector<uint32_t>* out) {
-  out->clear();
-  auto has = [&](uint32_t j, uint32_t v) {
-    const WalkedFace& f = walk.faces[j];
-    return f.tip == v || f.b == v || f.a == v;
-  };
-  auto add = [&](uint32_t j) {
-    if (out->size() < size_t(kFaceEscape) && !placed[j] && std::find(out->begin(), out->end(), j) == out->end())
-      out->push_back(j);
-  };
-  // (Once full, nothing more is added: the scan stops.)
-  auto full = [&] { return out->size() == size_t(kFaceEscape); };
-  for (uint32_t prev : recent) {
-    const WalkedFace& p = walk.faces[prev];
-    const uint32_t corner[3] = {p.tip, p.b, p.a};
-    for (int e = 0; e < 3; ++e) {
-      const uint32_t u = corner[e], v = corner[(e + 1) % 3];
-      for (uint32_t k = around.start[u]; k < around.start[u + 1] && !full(); ++k)
-        if (has(around.faces[k], v)) add(around.faces[k]);
+// group in walk order. At most kFaceEscape of them. A stamp per face marks
+// the candidates, so that adding one and asking whether a face is one cost
+// the same whatever the count.
+class Candidates {
+ public:
+  const std::vector<uint32_t>& faces() const { return faces_; }
+  bool Has(uint32_t j) const { return stamp_[j] == current_; }
+
+  void Find(const Walk& walk, const FaceIncidence& around, const std::vector<bool>& placed,
+            const std::vector<uint32_t>& recent) {
+    if (stamp_.empty()) stamp_.assign(walk.faces.size(), 0);
+    if (++current_ == 0) std::fill(stamp_.begin(), stamp_.end(), 0), current_ = 1;
+    faces_.clear();
+    auto has = [&](uint32_t j, uint32_t v) {
+      const WalkedFace& f = walk.faces[j];
+      return f.tip == v || f.b == v || f.a == v;
+    };
+    auto add = [&](uint32_t j) {
+      if (!placed[j] && stamp_[j] != current_) stamp_[j] = current_, faces_.push_back(j);
+    };
+    // Once full, nothing more is added: the scan stops.
+    auto full = [&] { return faces_.size() == size_t(kFaceEscape); };
+    for (uint32_t prev : recent) {
+      const WalkedFace& p = walk.faces[prev];
+      const uint32_t corner[3] = {p.tip, p.b, p.a};
+      for (int e = 0; e < 3; ++e) {
+        const uint32_t u = corner[e], v = corner[(e + 1) % 3];
+        for (uint32_t k = around.start[u]; k < around.start[u + 1] && !full(); ++k)
+          if (has(around.faces[k], v)) add(around.faces[k]);
+      }
+      for (uint32_t u : corner)
+        for (uint32_t k = around.start[u]; k < around.start[u + 1] && !full(); ++k) add(around.faces[k]);
     }
-    for (uint32_t u : corner)
-      for (uint32_t k = around.start[u]; k < around.start[u + 1] && !full(); ++k) add(around.faces[k]);
   }
-}
+
+ private:
+  std::vector<uint32_t> faces_, stamp_;
+  uint32_t current_ = 0;
+};
 
 // An escaped triangle (not among the candidates) is looked for in rings
-// around the recent faces: breadth first over faces sharing a vertex, from
-// the newest. Its place among the unplaced faces met that are not
-// candidates is coded, or 0 when the search gave up. The search looks at
-// most `reach` times into the faces around a vertex; reach halves after a
-// miss and doubles after a find, and all searches of a chunk look at most
-// kRingWorkPerFace times a face, the same on both sides: orders with no
-// locality, and vertices with thousands of faces, stay fast.
-constexpr uint32_t kMinRingReach = 64, kMaxRingReach = 1 << 16;
-constexpr uint64_t kRingWorkPerFace = 1024;
+// around the recent faces: breadth first over the faces across each face's
+// edges, from the newest. Its place among the unplaced faces met that are
+// not candidates is coded, or 0 when the search gave up. The search looks
+// across at most `reach` edges; reach halves after a miss and doubles
+// after a find, and all searches of a chunk look across at most
+// kRingLooksPerFace edges a face, the same on both sides, so that orders
+// with no locality stay fast.
+constexpr uint32_t kMinRingReach = 64, kMaxRingReach = 1 << 14;
+constexpr uint64_t kRingLooksPerFace = 256;
+constexpr uint32_t kNoFace = 0xffffffffu;
 
 class RingSearch {
  public:
-  explicit RingSearch(size_t faces) : budget_(kRingWorkPerFace * faces) {}
+  explicit RingSearch(size_t faces) : budget_(kRingLooksPerFace * faces) {}
   // Visits unplaced non-candidate faces in ring order until `stop` says so;
   // true when it did.
   template <class Stop>
   bool Walk(const Walk& walk, const FaceIncidence& around, const std::vector<bool>& placed,
-            const std::vector<uint32_t>& recent, const std::vector<uint32_t>& candidates, Stop stop);
+            const std::vector<uint32_t>& recent, const Candidates& candidates, Stop stop);
   void Found(bool found) { reach_ = found ? std::min(kMaxRingReach, 2 * reach_) : std::max(kMinRingReach, reach_ / 2); }
 
  private:
-  std::vector<uint32_t> stamp_, queue_;
+  // Per real face and edge (tip-b, b-a, a-tip), the first other real face
+  // around the edge's first corner that has its second, or kNoFace. Made
+  // at the first search: orders without escapes never pay for it.
+  void FindAcross(const dynapack::Walk& walk, const FaceIncidence& around);
+
+  std::vector<uint32_t> across_, stamp_, queue_;
   uint32_t current_ = 0;
   uint32_t reach_ = kMaxRingReach;
   uint64_t budget_;
 };
 
+void RingSearch::FindAcross(const dynapack::Walk& walk, const FaceIncidence& around) {
+  across_.assign(3 * walk.faces.size(), kNoFace);
+  // The faces around a walk vertex are the real ones: only they are listed.
+  std::vector<bool> listed(walk.faces.size(), false);
+  for (uint32_t j : around.faces) listed[j] = true;
+  for (uint32_t j = 0; j < walk.faces.size(); ++j) {
+    if (!listed[j]) continue;
+    const WalkedFace& f = walk.faces[j];
+    const uint32_t corner[3] = {f.tip, f.b, f.a};
+    for (int e = 0; e < 3; ++e) {
+      const uint32_t u = corner[e], v = corner[(e + 1) % 3];
+      for (uint32_t k = around.start[u]; k < around.start[u + 1]; ++k) {
+        const uint32_t g = around.faces[k];
+        const WalkedFace& h = walk.faces[g];
+        if (g != j && (h.tip == v || h.b == v || h.a == v)) {
+          across_[3 * j + e] = g;
+          break;
+        }
+      }
+    }
+  }
+}
+
 template <class Stop>
 bool RingSearch::Walk(const dynapack::Walk& walk, const FaceIncidence& around, const std::vector<bool>& placed,
-                      const std::vector<uint32_t>& recent, const std::vector<uint32_t>& candidates, Stop stop) {
-  if (stamp_.empty()) stamp_.assign(walk.faces.size(), 0);
+                      const std::vector<uint32_t>& recent, const Candidates& candidates, Stop stop) {
+  if (stamp_.empty()) {
+    stamp_.assign(walk.faces.size(), 0);
+    FindAcross(walk, around);
+  }
   if (++current_ == 0) std::fill(stamp_.begin(), stamp_.end(), 0), current_ = 1;
   queue_.clear();
   for (uint32_t j : recent) stamp_[j] = current_, queue_.push_back(j);
@@ -238,16 +283,14 @@ bool RingSearch::Walk(const dynapack::Walk& walk, const FaceIncidence& around, c
   uint64_t looked = 0;
   bool found = false;
   for (size_t head = 0; head < queue_.size() && !found && looked < limit; ++head) {
-    const WalkedFace& f = walk.faces[queue_[head]];
-    for (uint32_t u : {f.tip, f.b, f.a}) {
-      for (uint32_t k = around.start[u]; k < around.start[u + 1] && !found && looked < limit; ++k) {
-        ++looked;
-        const uint32_t g = around.faces[k];
-        if (stamp_[g] == current_) continue;
-        stamp_[g] = current_;
-        queue_.push_back(g);
-        found = !placed[g] && std::find(candidates.begin(), candidates.end(), g) == candidates.end() && stop(g);
-      }
+    const uint32_t f = queue_[head];
+    for (int e = 0; e < 3 && !found && looked < limit; ++e) {
+      ++looked;
+      const uint32_t g = across_[3 * f + e];
+      if (g == kNoFace || stamp_[g] == current_) continue;
+      stamp_[g] = current_;
+      queue_.push_back(g);
+      found = !placed[g] && !candidates.Has(g) && stop(g);
     }
   }
   budget_ -= looked;
@@ -311,16 +354,17 @@ void SerializeConnectivity(const Mesh& mesh, const ManifoldMesh& manifold, const
       if (input.valid()) walk_face[input.value] = uint32_t(j);
     }
     const FaceIncidence around(out.walk, real);
-    std::vector<uint32_t> candidates, recent;
+    Candidates candidates;
+    std::vector<uint32_t> recent;
     int64_t previous_face = -1;
     int escaped = 1;
     RankContext context;
     RingSearch rings(out.walk.faces.size());
     for (uint32_t j : walk_face) {
       if (j == kUnnumbered) continue;
-      FaceCandidates(out.walk, around, placed, recent, &candidates);
-      const auto at = std::find(candidates.begin(), candidates.end(), j);
-      const int rank = at == candidates.end() ? kFaceEscape : int(at - candidates.begin());
+      candidates.Find(out.walk, around, placed, recent);
+      const std::vector<uint32_t>& listed = candidates.faces();
+      const int rank = candidates.Has(j) ? int(std::find(listed.begin(), listed.end(), j) - listed.begin()) : kFaceEscape;
       rc.Encode(order_contexts ? context.First(models) : models.face_rank[escaped], std::min(rank, kRanksPerLevel));
       if (rank >= kRanksPerLevel)
         rc.Encode(order_contexts ? context.More(models) : models.face_rank_more, rank - kRanksPerLevel);
@@ -593,7 +637,8 @@ Result<Connectivity> DecodeConnectivity(const uint8_t* data, size_t size, uint32
     if (!(s = read_degenerates()).ok()) return s;
     std::vector<bool> placed(out.walk.faces.size(), false);
     const FaceIncidence around(out.walk, real);
-    std::vector<uint32_t> candidates, recent;
+    Candidates candidates;
+    std::vector<uint32_t> recent;
     int64_t previous_face = -1;
     int escaped = 1;
     RankContext context;
@@ -611,7 +656,7 @@ Result<Connectivity> DecodeConnectivity(const uint8_t* data, size_t size, uint32
           if (place > kMaxRingReach) return corrupt("triangle order out of range");  // more than it looks at
         }
         if (place > 0) {
-          FaceCandidates(out.walk, around, placed, recent, &candidates);
+          candidates.Find(out.walk, around, placed, recent);
           const bool found = rings.Walk(out.walk, around, placed, recent, candidates, [&](uint32_t g) {
             j = g;
             return --place == 0;
@@ -623,9 +668,9 @@ Result<Connectivity> DecodeConnectivity(const uint8_t* data, size_t size, uint32
           j = WrappingAdd(previous_face + 1, DecodeSigned(rc, bits, models.face_delta, &cls, &bad));
         }
       } else {
-        FaceCandidates(out.walk, around, placed, recent, &candidates);
-        if (size_t(rank) >= candidates.size()) return corrupt("triangle order out of range");
-        j = candidates[rank];
+        candidates.Find(out.walk, around, placed, recent);
+        if (size_t(rank) >= candidates.faces().size()) return corrupt("triangle order out of range");
+        j = candidates.faces()[rank];
       }
       if (j < 0 || j >= int64_t(out.walk.faces.size()) || !real[j] || placed[j])
         return corrupt("triangle order out of range");

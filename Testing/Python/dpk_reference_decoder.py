@@ -610,16 +610,29 @@ def rank_state(rank):
 
 class Rings:
     """Feature bit 9: an escaped triangle's place in the rings around the
-    recent faces (breadth first over faces sharing a vertex). A search looks
-    into the faces around a vertex at most `reach` times (halved after a
-    miss, doubled after a find) and all of a chunk's at most 1024 times a
-    walk face."""
+    recent faces, breadth first over the faces across each face's edges. A
+    search looks across at most `reach` edges (halved after a miss, doubled
+    after a find), and all of a chunk's at most 256 edges a walk face."""
 
     def __init__(self, faces):
-        self.reach = 1 << 16
-        self.budget = 1024 * faces
+        self.reach = 1 << 14
+        self.budget = 256 * faces
+        self.across = None
+
+    def find_across(self, faces, around):
+        listed = set(j for fs in around for j in fs)
+        self.across = {}
+        for j in listed:
+            c = faces[j][:3]
+            row = []
+            for e in range(3):
+                u, v = c[e], c[(e + 1) % 3]
+                row.append(next((g for g in around[u] if g != j and v in faces[g][:3]), None))
+            self.across[j] = row
 
     def nth(self, faces, around, placed, recent, cands, n):
+        if self.across is None:
+            self.find_across(faces, around)
         seen = set(recent)
         queue = list(recent)
         limit = min(self.reach, self.budget)
@@ -627,26 +640,25 @@ class Rings:
         found = None
         head = 0
         while head < len(queue) and found is None and looked < limit:
-            f = faces[queue[head]]
+            f = queue[head]
             head += 1
-            for u in f[:3]:
-                for g in around[u]:
-                    if found is not None or looked >= limit:
-                        break
-                    looked += 1
-                    if g in seen:
-                        continue
-                    seen.add(g)
-                    queue.append(g)
-                    if not placed[g] and g not in cands:
-                        n -= 1
-                        if n == 0:
-                            found = g
+            for g in self.across[f]:
+                if found is not None or looked >= limit:
+                    break
+                looked += 1
+                if g is None or g in seen:
+                    continue
+                seen.add(g)
+                queue.append(g)
+                if not placed[g] and g not in cands:
+                    n -= 1
+                    if n == 0:
+                        found = g
         self.budget -= looked
         return found
 
     def found(self, yes):
-        self.reach = min(1 << 16, 2 * self.reach) if yes else max(64, self.reach // 2)
+        self.reach = min(1 << 14, 2 * self.reach) if yes else max(64, self.reach // 2)
 
 
 def decode_conn(payload, num_vertices, num_triangles, layout, runs=False, contexts=False):
@@ -723,7 +735,7 @@ def decode_conn(payload, num_vertices, num_triangles, layout, runs=False, contex
                 if rank >= 15:
                     rank = 15 + rc.decode(m.rank_more)
             place = m.ring.magnitude(rc, bits) if contexts and rank == 30 else 0
-            check(place <= 1 << 16, "triangle order out of range")
+            check(place <= 1 << 14, "triangle order out of range")
             if rank == 30 and place == 0:
                 if contexts:
                     rings.found(False)
