@@ -248,6 +248,20 @@ int Encode(const EncodeArgs& args) {
                                                  : Encoder::Open(sink.value().get(), mesh, options);
   if (!encoder.ok()) return Fail("'" + frames[0].path + "': " + encoder.status().message());
   Progress progress("encode", frames.size(), args.quiet);
+  // Points a file stored as float32 are pushed as floats (exactly the read
+  // values): lossless positions keep the first frame's type, and float32
+  // is half the bytes of float64. A later frame of doubles goes as doubles,
+  // which the encoder refuses unless each is a float32 value.
+  std::vector<float> narrowed;
+  auto push = [&](const io::MeshFrame& frame, double time, const FrameAttributes* attributes) {
+    if (options.point_type == PointType::kFloat64 || frame.is_double) {
+      return attributes ? encoder.value()->PushFrame(frame.xyz.data(), time, *attributes)
+                        : encoder.value()->PushFrame(frame.xyz.data(), time);
+    }
+    narrowed.assign(frame.xyz.begin(), frame.xyz.end());
+    return attributes ? encoder.value()->PushFrame(narrowed.data(), time, *attributes)
+                      : encoder.value()->PushFrame(narrowed.data(), time);
+  };
   const auto start = std::chrono::steady_clock::now();
   for (size_t f = 0; f < frames.size(); ++f) {
     Result<io::MeshFrame> frame = read_frame(f);
@@ -266,9 +280,9 @@ int Encode(const EncodeArgs& args) {
       }
       for (size_t i = 0; i < coded.size(); ++i)
         if (!coded[i]) attributes.loose.push_back(frame.value().arrays[i]);
-      s = encoder.value()->PushFrame(frame.value().xyz.data(), frames[f].time, attributes);
+      s = push(frame.value(), frames[f].time, &attributes);
     } else {
-      s = encoder.value()->PushFrame(frame.value().xyz.data(), frames[f].time);
+      s = push(frame.value(), frames[f].time, nullptr);
     }
     if (!s.ok()) return Fail("'" + frames[f].path + "': " + s.message());
     progress.Update(f + 1);
