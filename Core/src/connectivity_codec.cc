@@ -166,6 +166,51 @@ struct FaceIncidence {
       if (real[j])
         for (uint32_t v : {walk.faces[j].tip, walk.faces[j].b, walk.faces[j].a}) faces[fill[v]++] = uint32_t(j);
   }
+  uint32_t count(uint32_t v) const { return start[v + 1] - start[v]; }
+};
+
+// The unplaced faces around each walk vertex, in walk order. Placed ones
+// are skipped in amortized constant time (each entry points at the next
+// that may be unplaced, path-halved), so a vertex with thousands of faces
+// (a fan's hub) costs its unplaced faces at each triangle, not all of them:
+// the scans below would otherwise be quadratic in its faces. Which faces
+// they give is unchanged.
+class UnplacedAround {
+ public:
+  UnplacedAround(const FaceIncidence& around, size_t num_faces)
+      : around_(around), next_(around.faces.size() + 1), entries_(3 * num_faces, 0) {
+    for (size_t p = 0; p < next_.size(); ++p) next_[p] = uint32_t(p);
+    std::vector<uint8_t> seen(num_faces, 0);
+    for (size_t p = 0; p < around.faces.size(); ++p) {
+      const uint32_t j = around.faces[p];
+      entries_[3 * size_t(j) + seen[j]++] = uint32_t(p);  // a real face is listed three times
+    }
+  }
+  void Place(uint32_t j) {
+    for (int c = 0; c < 3; ++c) {
+      const uint32_t p = entries_[3 * size_t(j) + c];
+      next_[p] = p + 1;
+    }
+  }
+  // Calls visit(face) for the unplaced faces around v, in order, while it
+  // returns true.
+  template <class Visit>
+  void ForEach(uint32_t v, Visit visit) {
+    const uint32_t end = around_.start[v + 1];
+    for (uint32_t p = Next(around_.start[v]); p < end; p = Next(p + 1))
+      if (!visit(around_.faces[p])) return;
+  }
+
+ private:
+  uint32_t Next(uint32_t p) {
+    while (next_[p] != p) {
+      next_[p] = next_[next_[p]];
+      p = next_[p];
+    }
+    return p;
+  }
+  const FaceIncidence& around_;
+  std::vector<uint32_t> next_, entries_;
 };
 
 // The faces a triangle is looked for among, given the walk faces of the
@@ -180,7 +225,7 @@ class Candidates {
   const std::vector<uint32_t>& faces() const { return faces_; }
   bool Has(uint32_t j) const { return stamp_[j] == current_; }
 
-  void Find(const Walk& walk, const FaceIncidence& around, const std::vector<bool>& placed,
+  void Find(const Walk& walk, const FaceIncidence& around, UnplacedAround& unplaced, const std::vector<bool>& placed,
             const std::vector<uint32_t>& recent) {
     if (stamp_.empty()) stamp_.assign(walk.faces.size(), 0);
     if (++current_ == 0) std::fill(stamp_.begin(), stamp_.end(), 0), current_ = 1;
@@ -190,20 +235,29 @@ class Candidates {
       return f.tip == v || f.b == v || f.a == v;
     };
     auto add = [&](uint32_t j) {
-      if (!placed[j] && stamp_[j] != current_) stamp_[j] = current_, faces_.push_back(j);
+      if (faces_.size() < size_t(kFaceEscape) && !placed[j] && stamp_[j] != current_)
+        stamp_[j] = current_, faces_.push_back(j);
     };
     // Once full, nothing more is added: the scan stops.
     auto full = [&] { return faces_.size() == size_t(kFaceEscape); };
+    // The faces with both corners of an edge, in walk order, are the same
+    // around either corner: the shorter list is scanned.
     for (uint32_t prev : recent) {
       const WalkedFace& p = walk.faces[prev];
       const uint32_t corner[3] = {p.tip, p.b, p.a};
       for (int e = 0; e < 3; ++e) {
         const uint32_t u = corner[e], v = corner[(e + 1) % 3];
-        for (uint32_t k = around.start[u]; k < around.start[u + 1] && !full(); ++k)
-          if (has(around.faces[k], v)) add(around.faces[k]);
+        const uint32_t scanned = around.count(u) <= around.count(v) ? u : v, other = scanned == u ? v : u;
+        unplaced.ForEach(scanned, [&](uint32_t g) {
+          if (has(g, other)) add(g);
+          return !full();
+        });
       }
       for (uint32_t u : corner)
-        for (uint32_t k = around.start[u]; k < around.start[u + 1] && !full(); ++k) add(around.faces[k]);
+        unplaced.ForEach(u, [&](uint32_t g) {
+          add(g);
+          return !full();
+        });
     }
   }
 
@@ -256,11 +310,14 @@ void RingSearch::FindAcross(const dynapack::Walk& walk, const FaceIncidence& aro
     const WalkedFace& f = walk.faces[j];
     const uint32_t corner[3] = {f.tip, f.b, f.a};
     for (int e = 0; e < 3; ++e) {
+      // The first such face is the same around either corner (both lists
+      // are in walk order): the shorter is scanned.
       const uint32_t u = corner[e], v = corner[(e + 1) % 3];
-      for (uint32_t k = around.start[u]; k < around.start[u + 1]; ++k) {
+      const uint32_t scanned = around.count(u) <= around.count(v) ? u : v, other = scanned == u ? v : u;
+      for (uint32_t k = around.start[scanned]; k < around.start[scanned + 1]; ++k) {
         const uint32_t g = around.faces[k];
         const WalkedFace& h = walk.faces[g];
-        if (g != j && (h.tip == v || h.b == v || h.a == v)) {
+        if (g != j && (h.tip == other || h.b == other || h.a == other)) {
           across_[3 * j + e] = g;
           break;
         }
@@ -354,6 +411,7 @@ void SerializeConnectivity(const Mesh& mesh, const ManifoldMesh& manifold, const
       if (input.valid()) walk_face[input.value] = uint32_t(j);
     }
     const FaceIncidence around(out.walk, real);
+    UnplacedAround unplaced(around, out.walk.faces.size());
     Candidates candidates;
     std::vector<uint32_t> recent;
     int64_t previous_face = -1;
@@ -362,7 +420,7 @@ void SerializeConnectivity(const Mesh& mesh, const ManifoldMesh& manifold, const
     RingSearch rings(out.walk.faces.size());
     for (uint32_t j : walk_face) {
       if (j == kUnnumbered) continue;
-      candidates.Find(out.walk, around, placed, recent);
+      candidates.Find(out.walk, around, unplaced, placed, recent);
       const std::vector<uint32_t>& listed = candidates.faces();
       const int rank = candidates.Has(j) ? int(std::find(listed.begin(), listed.end(), j) - listed.begin()) : kFaceEscape;
       rc.Encode(order_contexts ? context.First(models) : models.face_rank[escaped], std::min(rank, kRanksPerLevel));
@@ -383,6 +441,7 @@ void SerializeConnectivity(const Mesh& mesh, const ManifoldMesh& manifold, const
       escaped = rank == kFaceEscape;
       context.Push(rank);
       placed[j] = true;
+      unplaced.Place(j);
       previous_face = j;
       Remember(&recent, j);
     }
@@ -637,6 +696,7 @@ Result<Connectivity> DecodeConnectivity(const uint8_t* data, size_t size, uint32
     if (!(s = read_degenerates()).ok()) return s;
     std::vector<bool> placed(out.walk.faces.size(), false);
     const FaceIncidence around(out.walk, real);
+    UnplacedAround unplaced(around, out.walk.faces.size());
     Candidates candidates;
     std::vector<uint32_t> recent;
     int64_t previous_face = -1;
@@ -656,7 +716,7 @@ Result<Connectivity> DecodeConnectivity(const uint8_t* data, size_t size, uint32
           if (place > kMaxRingReach) return corrupt("triangle order out of range");  // more than it looks at
         }
         if (place > 0) {
-          candidates.Find(out.walk, around, placed, recent);
+          candidates.Find(out.walk, around, unplaced, placed, recent);
           const bool found = rings.Walk(out.walk, around, placed, recent, candidates, [&](uint32_t g) {
             j = g;
             return --place == 0;
@@ -668,13 +728,14 @@ Result<Connectivity> DecodeConnectivity(const uint8_t* data, size_t size, uint32
           j = WrappingAdd(previous_face + 1, DecodeSigned(rc, bits, models.face_delta, &cls, &bad));
         }
       } else {
-        candidates.Find(out.walk, around, placed, recent);
+        candidates.Find(out.walk, around, unplaced, placed, recent);
         if (size_t(rank) >= candidates.faces().size()) return corrupt("triangle order out of range");
         j = candidates.faces()[rank];
       }
       if (j < 0 || j >= int64_t(out.walk.faces.size()) || !real[j] || placed[j])
         return corrupt("triangle order out of range");
       placed[j] = true;
+      unplaced.Place(j);
       walk_face[t] = uint32_t(j);
       previous_face = j;
       escaped = rank == kFaceEscape;

@@ -155,6 +155,23 @@ TEST(Edgebreaker, TiledTriangleOrdersRoundTrip) {
   ExpectRoundTrip(m, MapLayout::kAdjacentFaces);
 }
 
+// A fan of thousands of triangles around one vertex, in order and in an
+// interleaved order: the candidates skip the hub's placed faces (their
+// scan was quadratic in the hub's faces), and every layout round-trips.
+TEST(Edgebreaker, LargeFansRoundTrip) {
+  const uint32_t n = 3000;
+  for (bool interleaved : {false, true}) {
+    TestMesh m;
+    m.name = interleaved ? "interleaved fan" : "fan";
+    m.mesh.num_vertices = n + 1;
+    for (uint32_t k = 0; k < n - 1; ++k) {
+      const uint32_t i = interleaved ? (k % 2 ? n / 2 + k / 2 : k / 2) : k;
+      m.mesh.triangles.insert(m.mesh.triangles.end(), {0, i + 1, i + 2});
+    }
+    ExpectRoundTrip(m);
+  }
+}
+
 TEST(Edgebreaker, NumberRunsFollowInterleavedNumberings) {
   TestMesh m;
   m.name = "split octahedron";
