@@ -254,13 +254,12 @@ int Encode(const EncodeArgs& args) {
   // which the encoder refuses unless each is a float32 value.
   std::vector<float> narrowed;
   auto push = [&](const io::MeshFrame& frame, double time, const FrameAttributes* attributes) {
-    if (options.point_type == PointType::kFloat64 || frame.is_double) {
-      return attributes ? encoder.value()->PushFrame(frame.xyz.data(), time, *attributes)
-                        : encoder.value()->PushFrame(frame.xyz.data(), time);
-    }
+    auto push_points = [&](const auto* xyz) {
+      return attributes ? encoder.value()->PushFrame(xyz, time, *attributes) : encoder.value()->PushFrame(xyz, time);
+    };
+    if (options.point_type == PointType::kFloat64 || frame.is_double) return push_points(frame.xyz.data());
     narrowed.assign(frame.xyz.begin(), frame.xyz.end());
-    return attributes ? encoder.value()->PushFrame(narrowed.data(), time, *attributes)
-                      : encoder.value()->PushFrame(narrowed.data(), time);
+    return push_points(narrowed.data());
   };
   const auto start = std::chrono::steady_clock::now();
   for (size_t f = 0; f < frames.size(); ++f) {

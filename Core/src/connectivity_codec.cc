@@ -48,10 +48,15 @@ constexpr int kFacesLookedBack = 4;
 constexpr int kRankStates = 17;  // ranks 0..14, a second-level rank, an escape
 int RankState(int rank) { return rank < kRanksPerLevel ? rank : rank < kFaceEscape ? kRanksPerLevel : 16; }
 
+// The rank's models: by the two rank states before with order contexts,
+// else (2.1) by whether the one before escaped.
 struct RankContext {
+  bool on = false;
   int before = kRankStates - 1, before_that = kRankStates - 1;  // escapes
-  AdaptiveModel<16>& First(ConnectivityModels& m) const { return m.face_rank_after[before * kRankStates + before_that]; }
-  AdaptiveModel<16>& More(ConnectivityModels& m) const { return m.face_rank_more_after[before]; }
+  AdaptiveModel<16>& First(ConnectivityModels& m) const {
+    return on ? m.face_rank_after[before * kRankStates + before_that] : m.face_rank[before == kRankStates - 1];
+  }
+  AdaptiveModel<16>& More(ConnectivityModels& m) const { return on ? m.face_rank_more_after[before] : m.face_rank_more; }
   void Push(int rank) { before_that = before, before = RankState(rank); }
 };
 
@@ -167,6 +172,32 @@ struct FaceIncidence {
         for (uint32_t v : {walk.faces[j].tip, walk.faces[j].b, walk.faces[j].a}) faces[fill[v]++] = uint32_t(j);
   }
   uint32_t count(uint32_t v) const { return start[v + 1] - start[v]; }
+  // The faces with both corners of edge u-v, in walk order, are the same
+  // around either corner: the one with fewer faces (its list is scanned),
+  // and the other in *other.
+  uint32_t Shorter(uint32_t u, uint32_t v, uint32_t* other) const {
+    const bool u_first = count(u) <= count(v);
+    *other = u_first ? v : u;
+    return u_first ? u : v;
+  }
+};
+
+bool HasCorner(const WalkedFace& f, uint32_t v) { return f.tip == v || f.b == v || f.a == v; }
+
+// A mark per walk face that a new round clears at once (a counter bumped,
+// the marks refilled only when it wraps).
+class FaceStamps {
+ public:
+  void NewRound(size_t num_faces) {
+    if (stamp_.empty()) stamp_.assign(num_faces, 0);
+    if (++current_ == 0) std::fill(stamp_.begin(), stamp_.end(), 0), current_ = 1;
+  }
+  void Mark(uint32_t j) { stamp_[j] = current_; }
+  bool Marked(uint32_t j) const { return stamp_[j] == current_; }
+
+ private:
+  std::vector<uint32_t> stamp_;
+  uint32_t current_ = 0;
 };
 
 // The unplaced faces around each walk vertex, in walk order. Placed ones
@@ -217,39 +248,32 @@ class UnplacedAround {
 // triangles before it in the input (`recent`, newest first), in rank order:
 // for each of them in turn, the unplaced real faces sharing an edge with it
 // (edges tip-b, b-a, a-tip), then those sharing a vertex (tip, b, a), each
-// group in walk order. At most kFaceEscape of them. A stamp per face marks
+// group in walk order. At most kFaceEscape of them. A mark per face tells
 // the candidates, so that adding one and asking whether a face is one cost
 // the same whatever the count.
 class Candidates {
  public:
   const std::vector<uint32_t>& faces() const { return faces_; }
-  bool Has(uint32_t j) const { return stamp_[j] == current_; }
+  bool Has(uint32_t j) const { return listed_.Marked(j); }
 
-  void Find(const Walk& walk, const FaceIncidence& around, UnplacedAround& unplaced, const std::vector<bool>& placed,
+  // (UnplacedAround gives unplaced faces only.)
+  void Find(const Walk& walk, const FaceIncidence& around, UnplacedAround& unplaced,
             const std::vector<uint32_t>& recent) {
-    if (stamp_.empty()) stamp_.assign(walk.faces.size(), 0);
-    if (++current_ == 0) std::fill(stamp_.begin(), stamp_.end(), 0), current_ = 1;
+    listed_.NewRound(walk.faces.size());
     faces_.clear();
-    auto has = [&](uint32_t j, uint32_t v) {
-      const WalkedFace& f = walk.faces[j];
-      return f.tip == v || f.b == v || f.a == v;
-    };
     auto add = [&](uint32_t j) {
-      if (faces_.size() < size_t(kFaceEscape) && !placed[j] && stamp_[j] != current_)
-        stamp_[j] = current_, faces_.push_back(j);
+      if (faces_.size() < size_t(kFaceEscape) && !listed_.Marked(j)) listed_.Mark(j), faces_.push_back(j);
     };
     // Once full, nothing more is added: the scan stops.
     auto full = [&] { return faces_.size() == size_t(kFaceEscape); };
-    // The faces with both corners of an edge, in walk order, are the same
-    // around either corner: the shorter list is scanned.
     for (uint32_t prev : recent) {
       const WalkedFace& p = walk.faces[prev];
       const uint32_t corner[3] = {p.tip, p.b, p.a};
       for (int e = 0; e < 3; ++e) {
-        const uint32_t u = corner[e], v = corner[(e + 1) % 3];
-        const uint32_t scanned = around.count(u) <= around.count(v) ? u : v, other = scanned == u ? v : u;
+        uint32_t other;
+        const uint32_t scanned = around.Shorter(corner[e], corner[(e + 1) % 3], &other);
         unplaced.ForEach(scanned, [&](uint32_t g) {
-          if (has(g, other)) add(g);
+          if (HasCorner(walk.faces[g], other)) add(g);
           return !full();
         });
       }
@@ -262,8 +286,8 @@ class Candidates {
   }
 
  private:
-  std::vector<uint32_t> faces_, stamp_;
-  uint32_t current_ = 0;
+  std::vector<uint32_t> faces_;
+  FaceStamps listed_;
 };
 
 // An escaped triangle (not among the candidates) is looked for in rings
@@ -294,8 +318,8 @@ class RingSearch {
   // at the first search: orders without escapes never pay for it.
   void FindAcross(const dynapack::Walk& walk, const FaceIncidence& around);
 
-  std::vector<uint32_t> across_, stamp_, queue_;
-  uint32_t current_ = 0;
+  std::vector<uint32_t> across_, queue_;
+  FaceStamps met_;
   uint32_t reach_ = kMaxRingReach;
   uint64_t budget_;
 };
@@ -310,14 +334,11 @@ void RingSearch::FindAcross(const dynapack::Walk& walk, const FaceIncidence& aro
     const WalkedFace& f = walk.faces[j];
     const uint32_t corner[3] = {f.tip, f.b, f.a};
     for (int e = 0; e < 3; ++e) {
-      // The first such face is the same around either corner (both lists
-      // are in walk order): the shorter is scanned.
-      const uint32_t u = corner[e], v = corner[(e + 1) % 3];
-      const uint32_t scanned = around.count(u) <= around.count(v) ? u : v, other = scanned == u ? v : u;
+      uint32_t other;
+      const uint32_t scanned = around.Shorter(corner[e], corner[(e + 1) % 3], &other);
       for (uint32_t k = around.start[scanned]; k < around.start[scanned + 1]; ++k) {
         const uint32_t g = around.faces[k];
-        const WalkedFace& h = walk.faces[g];
-        if (g != j && (h.tip == other || h.b == other || h.a == other)) {
+        if (g != j && HasCorner(walk.faces[g], other)) {
           across_[3 * j + e] = g;
           break;
         }
@@ -329,13 +350,10 @@ void RingSearch::FindAcross(const dynapack::Walk& walk, const FaceIncidence& aro
 template <class Stop>
 bool RingSearch::Walk(const dynapack::Walk& walk, const FaceIncidence& around, const std::vector<bool>& placed,
                       const std::vector<uint32_t>& recent, const Candidates& candidates, Stop stop) {
-  if (stamp_.empty()) {
-    stamp_.assign(walk.faces.size(), 0);
-    FindAcross(walk, around);
-  }
-  if (++current_ == 0) std::fill(stamp_.begin(), stamp_.end(), 0), current_ = 1;
+  if (across_.empty()) FindAcross(walk, around);
+  met_.NewRound(walk.faces.size());
   queue_.clear();
-  for (uint32_t j : recent) stamp_[j] = current_, queue_.push_back(j);
+  for (uint32_t j : recent) met_.Mark(j), queue_.push_back(j);
   const uint64_t limit = std::min<uint64_t>(reach_, budget_);
   uint64_t looked = 0;
   bool found = false;
@@ -344,8 +362,8 @@ bool RingSearch::Walk(const dynapack::Walk& walk, const FaceIncidence& around, c
     for (int e = 0; e < 3 && !found && looked < limit; ++e) {
       ++looked;
       const uint32_t g = across_[3 * f + e];
-      if (g == kNoFace || stamp_[g] == current_) continue;
-      stamp_[g] = current_;
+      if (g == kNoFace || met_.Marked(g)) continue;
+      met_.Mark(g);
       queue_.push_back(g);
       found = !placed[g] && !candidates.Has(g) && stop(g);
     }
@@ -415,17 +433,15 @@ void SerializeConnectivity(const Mesh& mesh, const ManifoldMesh& manifold, const
     Candidates candidates;
     std::vector<uint32_t> recent;
     int64_t previous_face = -1;
-    int escaped = 1;
-    RankContext context;
+    RankContext context{order_contexts};
     RingSearch rings(out.walk.faces.size());
     for (uint32_t j : walk_face) {
       if (j == kUnnumbered) continue;
-      candidates.Find(out.walk, around, unplaced, placed, recent);
+      candidates.Find(out.walk, around, unplaced, recent);
       const std::vector<uint32_t>& listed = candidates.faces();
       const int rank = candidates.Has(j) ? int(std::find(listed.begin(), listed.end(), j) - listed.begin()) : kFaceEscape;
-      rc.Encode(order_contexts ? context.First(models) : models.face_rank[escaped], std::min(rank, kRanksPerLevel));
-      if (rank >= kRanksPerLevel)
-        rc.Encode(order_contexts ? context.More(models) : models.face_rank_more, rank - kRanksPerLevel);
+      rc.Encode(context.First(models), std::min(rank, kRanksPerLevel));
+      if (rank >= kRanksPerLevel) rc.Encode(context.More(models), rank - kRanksPerLevel);
       bool delta = rank == kFaceEscape;
       if (delta && order_contexts) {
         uint64_t place = 0;
@@ -438,7 +454,6 @@ void SerializeConnectivity(const Mesh& mesh, const ManifoldMesh& manifold, const
         delta = !found;
       }
       if (delta) EncodeSigned(rc, bits, models.face_delta, int64_t(j) - previous_face - 1);
-      escaped = rank == kFaceEscape;
       context.Push(rank);
       placed[j] = true;
       unplaced.Place(j);
@@ -700,13 +715,12 @@ Result<Connectivity> DecodeConnectivity(const uint8_t* data, size_t size, uint32
     Candidates candidates;
     std::vector<uint32_t> recent;
     int64_t previous_face = -1;
-    int escaped = 1;
-    RankContext context;
+    RankContext context{order_contexts};
     RingSearch rings(out.walk.faces.size());
     for (uint32_t t = 0; t < num_triangles; ++t) {
       if (degenerate[t]) continue;
-      int rank = rc.Decode(order_contexts ? context.First(models) : models.face_rank[escaped]);
-      if (rank == kRanksPerLevel) rank += rc.Decode(order_contexts ? context.More(models) : models.face_rank_more);
+      int rank = rc.Decode(context.First(models));
+      if (rank == kRanksPerLevel) rank += rc.Decode(context.More(models));
       context.Push(rank);
       int64_t j = -1;
       if (rank == kFaceEscape) {
@@ -716,7 +730,7 @@ Result<Connectivity> DecodeConnectivity(const uint8_t* data, size_t size, uint32
           if (place > kMaxRingReach) return corrupt("triangle order out of range");  // more than it looks at
         }
         if (place > 0) {
-          candidates.Find(out.walk, around, unplaced, placed, recent);
+          candidates.Find(out.walk, around, unplaced, recent);
           const bool found = rings.Walk(out.walk, around, placed, recent, candidates, [&](uint32_t g) {
             j = g;
             return --place == 0;
@@ -728,7 +742,7 @@ Result<Connectivity> DecodeConnectivity(const uint8_t* data, size_t size, uint32
           j = WrappingAdd(previous_face + 1, DecodeSigned(rc, bits, models.face_delta, &cls, &bad));
         }
       } else {
-        candidates.Find(out.walk, around, unplaced, placed, recent);
+        candidates.Find(out.walk, around, unplaced, recent);
         if (size_t(rank) >= candidates.faces().size()) return corrupt("triangle order out of range");
         j = candidates.faces()[rank];
       }
@@ -738,7 +752,6 @@ Result<Connectivity> DecodeConnectivity(const uint8_t* data, size_t size, uint32
       unplaced.Place(j);
       walk_face[t] = uint32_t(j);
       previous_face = j;
-      escaped = rank == kFaceEscape;
       Remember(&recent, uint32_t(j));
     }
     for (size_t j = 0; j < placed.size(); ++j)
