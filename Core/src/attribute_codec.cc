@@ -44,9 +44,15 @@ inline int64_t BlendRule(int64_t before, int64_t space, int64_t space_before, in
 // Prediction of element i, component k (C components), modulo 2^64.
 template <ValuePredictor kPredictor>
 inline int64_t Predict(Neighbourhood level, uint32_t a, uint32_t b, uint32_t o, const int64_t* cur,
-                       const int64_t* prev, size_t i, uint32_t k, uint32_t C, const ValueRule& rule) {
+                       const int64_t* prev, size_t i, uint32_t k, uint32_t C, const ValueRule& rule,
+                       FloatBits float_bits) {
   const size_t ia = size_t(a) * C + k, ib = size_t(b) * C + k, io = size_t(o) * C + k;
-  if constexpr (kPredictor == ValuePredictor::kTime) {
+  if constexpr (kPredictor == ValuePredictor::kRatio) {
+    const int64_t space = SpaceRule(level, ia, ib, io, cur, i, k, C);
+    return level == Neighbourhood::kTriangle && float_bits != FloatBits::kNone
+               ? RatioRule(float_bits, cur[ia], cur[ib], cur[io], space)
+               : space;
+  } else if constexpr (kPredictor == ValuePredictor::kTime) {
     return prev[i * C + k];
   } else if constexpr (kPredictor == ValuePredictor::kSpace) {
     return SpaceRule(level, ia, ib, io, cur, i, k, C);
@@ -79,15 +85,24 @@ inline int CostOf(int64_t r) {
 }  // namespace
 
 AttributeStream::AttributeStream(const AttributeInfo& attribute, const std::vector<uint32_t>* coding_order,
-                                 const std::vector<VertexRecord>* records, uint32_t window)
+                                 const std::vector<VertexRecord>* records, uint32_t window,
+                                 bool neighbour_contexts, bool ratio_rule)
     : info(attribute),
       order(coding_order),
-      codec(new AttributeCodec(records, attribute.spec.components)),
+      codec(new AttributeCodec(records, attribute.spec.components, neighbour_contexts,
+                               ratio_rule ? RatioRuleFloats(attribute) : FloatBits::kNone)),
       values(size_t(attribute.spec.components) * coding_order->size()),
       held(window, values) {
   mapping.type = attribute.spec.type;
   mapping.step = attribute.step;
   mapping.tolerance = attribute.max_error;
+}
+
+FloatBits RatioRuleFloats(const AttributeInfo& attribute) {
+  if (attribute.step > 0) return FloatBits::kNone;  // quantized: integers
+  return attribute.spec.type == ValueType::kFloat32   ? FloatBits::k32
+         : attribute.spec.type == ValueType::kFloat64 ? FloatBits::k64
+                                                      : FloatBits::kNone;
 }
 
 AttributeInfo PositionsAttribute(ValueType type) {
@@ -105,12 +120,14 @@ const char* ValuePredictorName(ValuePredictor p) {
     case ValuePredictor::kElp: return "elp";
     case ValuePredictor::kMean: return "mean";
     case ValuePredictor::kBlend: return "blend";
+    case ValuePredictor::kRatio: return "ratio";
   }
   return "unknown";
 }
 
-AttributeCodec::AttributeCodec(const std::vector<VertexRecord>* records, uint32_t components)
-    : components_(components) {
+AttributeCodec::AttributeCodec(const std::vector<VertexRecord>* records, uint32_t components,
+                               bool neighbour_contexts, FloatBits ratio_rule)
+    : components_(components), neighbour_contexts_(neighbour_contexts), float_bits_(ratio_rule) {
   const uint32_t n = uint32_t(records->size());
   loop_.resize(n);
   for (uint32_t i = 0; i < n; ++i) {
@@ -130,9 +147,25 @@ void AttributeCodec::Reset() {
   low_models_.assign(kContexts, ResidualLowModel());
   high_models_.assign(kContexts, ResidualHighModel());
   previous_class_.assign(size_t(components_) * (loop_.size() + 1), ClassMemory{0});
-  length_models_.assign(size_t(kLengthContexts) * kComponentBuckets, LengthModel());
+  length_models_.assign(size_t(kLengthRows) * kLengthContexts * kComponentBuckets, LengthModel());
   top_bit_models_.assign(kComponentBuckets, TopBitModels());
-  last_length_.assign(size_t(components_) * loop_.size(), 0);
+  sign_models_.assign(neighbour_contexts_ ? kComponentBuckets * 2 * kSignContexts : 0, AdaptiveModel<2>());
+  last_length_.assign(size_t(components_) * (loop_.size() + 1), 0);  // and the sentinel's
+}
+
+uint32_t AttributeCodec::LengthContext(uint32_t own, uint32_t a, uint32_t b) const {
+  if (!neighbour_contexts_) return own;
+  const uint32_t near = std::max(a, b);
+  if (own == 0) return near;  // row 0: the neighbours' length
+  if (near == 0) return kLengthContexts + own;  // row 1: own, small neighbours
+  const int d = std::clamp(int(near) - int(own), -6, 6);
+  return uint32_t(2 + d + 6) * kLengthContexts + own;  // rows 2..14
+}
+
+uint32_t AttributeCodec::SignContext(uint32_t side, uint32_t own, uint32_t a, uint32_t b) {
+  // Per class memory: still, positive or negative.
+  auto way = [](uint32_t m) { return (m & 15) == 0 ? 0u : 1u + (m >> 4); };
+  return side * 27 + way(own) * 9 + way(a) * 3 + way(b);
 }
 
 ValueRule AttributeCodec::Choose(const int64_t* cur, const int64_t* prev) const {
@@ -147,24 +180,29 @@ ValueRule AttributeCodec::Choose(const int64_t* cur, const int64_t* prev) const 
   };
   std::vector<Sample> samples;
   samples.reserve(C * (n / stride + 1));
-  uint64_t cost_fixed[kNumValuePredictors] = {0, 0, 0, 0, 0};
+  uint64_t cost_fixed[kNumValuePredictors] = {0, 0, 0, 0, 0, 0};
   const ValueRule none;
   for (size_t i = 0; i < n; i += stride) {
     const LoopElement& e = loop_[i];
     for (uint32_t k = 0; k < C; ++k) {
       const int64_t v = cur[i * C + k];
       auto residual = [&](int64_t p) { return S(U(v) - U(p)); };
-      cost_fixed[0] += CostOf(residual(Predict<ValuePredictor::kSpace>(e.level, e.a, e.b, e.o, cur, prev, i, k, C, none)));
+      cost_fixed[0] += CostOf(residual(Predict<ValuePredictor::kSpace>(e.level, e.a, e.b, e.o, cur, prev, i, k, C, none, float_bits_)));
+      if (float_bits_ != FloatBits::kNone)
+        cost_fixed[5] += CostOf(residual(Predict<ValuePredictor::kRatio>(e.level, e.a, e.b, e.o, cur, prev, i, k, C, none, float_bits_)));
       if (!prev) continue;
-      cost_fixed[2] += CostOf(residual(Predict<ValuePredictor::kElp>(e.level, e.a, e.b, e.o, cur, prev, i, k, C, none)));
-      cost_fixed[3] += CostOf(residual(Predict<ValuePredictor::kMean>(e.level, e.a, e.b, e.o, cur, prev, i, k, C, none)));
+      cost_fixed[2] += CostOf(residual(Predict<ValuePredictor::kElp>(e.level, e.a, e.b, e.o, cur, prev, i, k, C, none, float_bits_)));
+      cost_fixed[3] += CostOf(residual(Predict<ValuePredictor::kMean>(e.level, e.a, e.b, e.o, cur, prev, i, k, C, none, float_bits_)));
       const size_t ia = size_t(e.a) * C + k, ib = size_t(e.b) * C + k, io = size_t(e.o) * C + k;
       samples.push_back({v, prev[i * C + k], SpaceRule(e.level, ia, ib, io, cur, i, k, C),
                          SpaceRule(e.level, ia, ib, io, prev, i, k, C)});
     }
   }
+  // The ratio rule, a space rule for lossless floats, wins only where it
+  // leaves smaller residuals (it decodes more slowly).
+  auto ratio_wins = [&](uint64_t cost) { return float_bits_ != FloatBits::kNone && cost_fixed[5] < cost; };
   if (!prev) {
-    best.predictor = ValuePredictor::kSpace;
+    best.predictor = ratio_wins(cost_fixed[0]) ? ValuePredictor::kRatio : ValuePredictor::kSpace;
     return best;
   }
   // The blend's weights on a grid (time, ELP and space among them); the
@@ -204,6 +242,7 @@ ValueRule AttributeCodec::Choose(const int64_t* cur, const int64_t* prev) const 
       best_cost = cost_fixed[int(p)];
       best = ValueRule{p, 0, 0};
     }
+  if (ratio_wins(best_cost)) best = ValueRule{ValuePredictor::kRatio, 0, 0};
   return best;
 }
 
@@ -221,22 +260,43 @@ bool AttributeCodec::Run(Coder* coders, int64_t* cur, const int64_t* prev, const
   auto value = [&](Coder& coder, uint32_t i, uint32_t k) {
     const LoopElement& e = loop[i];
     const uint32_t group = e.level == Neighbourhood::kTriangle ? 0 : kGroupContexts;
-    const int64_t predicted = Predict<kPredictor>(e.level, e.a, e.b, e.o, cur, prev, i, k, C, rule);
+    const int64_t predicted = Predict<kPredictor>(e.level, e.a, e.b, e.o, cur, prev, i, k, C, rule, float_bits_);
     const size_t at = size_t(i) * C + k;
     const uint32_t own = uint32_t(previous_class[at]);
     const uint32_t a = uint32_t(previous_class[size_t(e.a) * C + k]);
     const uint32_t b = uint32_t(previous_class[size_t(e.b) * C + k]);
     const uint32_t bucket = std::min(k, kComponentBuckets - 1);
     const uint32_t context = group + bucket * kComponentContexts + ContextWithin(own, a, b);
-    LengthModel* lengths = &length_models_[bucket * kLengthContexts];
+    // A large residual's models; looked up only when one comes.
+    auto large_models = [&]() -> LargeResidualModels {
+      LengthModel* length = &length_models_[bucket * kLengthRows * kLengthContexts +
+                                            LengthContext(last_length[at], last_length[size_t(e.a) * C + k],
+                                                          last_length[size_t(e.b) * C + k])];
+      if (!neighbour_contexts_) return {length, nullptr};
+      // The side of the prediction the alternative lies on: the space rule,
+      // or for the space predictor the element's value in the reference;
+      // none for an element without neighbours (whose keyframe residuals
+      // ShowKeyframeTail reads without their values).
+      int64_t side = 0;
+      if (e.level != Neighbourhood::kNone) {
+        const int64_t alternative =
+            kPredictor == ValuePredictor::kSpace
+                ? prev[at]
+                : SpaceRule(e.level, size_t(e.a) * C + k, size_t(e.b) * C + k, size_t(e.o) * C + k, cur, i, k, C);
+        side = S(U(alternative) - U(predicted));
+      }
+      const uint32_t context = SignContext(side == 0 ? 0 : side > 0 ? 1 : 2, own, a, b);
+      return {length, &sign_models_[(bucket * 2 + (group ? 1 : 0)) * kSignContexts + context]};
+    };
     TopBitModels* top = &top_bit_models_[bucket];
     uint8_t class_and_sign;
     if constexpr (kEncode) {
-      class_and_sign = EncodeAttributeResidual(coder, low_models[context], high_models[context], lengths, top,
+      class_and_sign = EncodeAttributeResidual(coder, low_models[context], high_models[context], large_models, top,
                                                &last_length[at], S(U(cur[at]) - U(predicted)));
     } else {
-      const int64_t residual = DecodeAttributeResidual(coder, low_models[context], high_models[context], lengths,
-                                                       top, &last_length[at], &class_and_sign, &corrupt);
+      const int64_t residual = DecodeAttributeResidual(coder, low_models[context], high_models[context],
+                                                       large_models, top, &last_length[at], &class_and_sign,
+                                                       &corrupt);
       cur[at] = S(U(predicted) + U(residual));
     }
     previous_class[at] = ClassMemory(class_and_sign);
@@ -278,6 +338,7 @@ bool AttributeCodec::Dispatch(const ValueRule& rule, Coder* coders, int64_t* cur
     case ValuePredictor::kElp: return Run<kEncode, ValuePredictor::kElp>(coders, cur, prev, rule);
     case ValuePredictor::kMean: return Run<kEncode, ValuePredictor::kMean>(coders, cur, prev, rule);
     case ValuePredictor::kBlend: return Run<kEncode, ValuePredictor::kBlend>(coders, cur, prev, rule);
+    case ValuePredictor::kRatio: return Run<kEncode, ValuePredictor::kRatio>(coders, cur, prev, rule);
   }
   return false;
 }
@@ -305,7 +366,7 @@ Status AttributeCodec::Decode(const ByteSpan* streams, size_t num_streams, const
   if (num_streams != coders_.size())
     return Status(StatusCode::kCorruptData, "wrong number of attribute streams");
   if (int(rule.predictor) >= kNumValuePredictors || rule.change_weight > 2 * kBlendOne ||
-      rule.space_weight > 2 * kBlendOne)
+      rule.space_weight > 2 * kBlendOne || (rule.predictor == ValuePredictor::kRatio && float_bits_ == FloatBits::kNone))
     return Status(StatusCode::kCorruptData, "unknown attribute predictor");
   std::vector<int64_t> zeros;  // as in Encode
   if (!prev) {
@@ -329,7 +390,8 @@ std::vector<RansDecoder> AttributeCodec::Decoders(const ByteSpan* streams, size_
 Status AttributeCodec::ShowKeyframeTail(const ByteSpan* streams, size_t num_streams, const ValueRule& rule,
                                         uint64_t unused) {
   const uint32_t n = uint32_t(loop_.size()), C = components_;
-  if (num_streams != coders_.size() || int(rule.predictor) >= kNumValuePredictors)
+  if (num_streams != coders_.size() || int(rule.predictor) >= kNumValuePredictors ||
+      (rule.predictor == ValuePredictor::kRatio && float_bits_ == FloatBits::kNone))
     return Status(StatusCode::kCorruptData, "wrong number of attribute streams");
   Reset();
   std::vector<int64_t> cur(size_t(C) * (n + 1)), zeros(size_t(C) * n, 0);
@@ -348,8 +410,12 @@ Status AttributeCodec::ShowKeyframeTail(const ByteSpan* streams, size_t num_stre
       const uint32_t bucket = std::min(k, kComponentBuckets - 1);
       const uint32_t context = kGroupContexts + bucket * kComponentContexts + within;
       uint8_t last_length = 0;
+      // No neighbours: the sentinel's memories (0), and no side.
+      const LargeResidualModels models = {
+          &length_models_[bucket * kLengthRows * kLengthContexts + LengthContext(0, 0, 0)],
+          neighbour_contexts_ ? &sign_models_[(bucket * 2 + 1) * kSignContexts + SignContext(0, 0, 0, 0)] : nullptr};
       DecodeAttributeResidual(decoders[C == 1 ? i % 2 : k], low_models_[context], high_models_[context],
-                              &length_models_[bucket * kLengthContexts], &top_bit_models_[bucket], &last_length,
+                              [&]() { return models; }, &top_bit_models_[bucket], &last_length,
                               &class_and_sign, &corrupt);
     }
   }

@@ -18,6 +18,7 @@
 #include "frame_ring.h"
 #include "rans_coder.h"
 #include "attribute_residuals.h"
+#include "ratio_rule.h"
 #include "residual_coder.h"
 #include "traversal.h"
 #include "value_mapping.h"
@@ -36,8 +37,11 @@ enum class ValuePredictor : uint8_t {
   // this frame and the reference frame: time (A = B = 0), ELP (16, 0) and
   // space (0, 16) are its corners; the encoder fits A and B to the frame.
   kBlend = 4,
+  // Lossless floats (format 2.5, kFeatureRatioRule): a * b / o on the float
+  // values (ratio_rule.h); the space rule elsewhere.
+  kRatio = 5,
 };
-constexpr int kNumValuePredictors = 5;
+constexpr int kNumValuePredictors = 6;
 constexpr int kBlendOne = 16;  // the weights' unit
 const char* ValuePredictorName(ValuePredictor p);
 
@@ -54,7 +58,11 @@ constexpr uint32_t AttributeStreams(uint32_t components) { return components == 
 class AttributeCodec {
  public:
   // records: per coding index, its neighbours (coding indices).
-  AttributeCodec(const std::vector<VertexRecord>* records, uint32_t components);
+  // neighbour_contexts: format 2.5's contexts of large residuals
+  // (kFeatureNeighbourContexts); ratio_rule: the floats of kRatio, when the
+  // file has kFeatureRatioRule and the integers are a float's ordered bits.
+  AttributeCodec(const std::vector<VertexRecord>* records, uint32_t components, bool neighbour_contexts,
+                 FloatBits ratio_rule);
   // Fresh models and class memory: at a keyframe or a fresh start.
   void Reset();
 
@@ -88,7 +96,19 @@ class AttributeCodec {
   bool Dispatch(const ValueRule& rule, Coder* coders, int64_t* cur, const int64_t* prev);
   static std::vector<RansDecoder> Decoders(const ByteSpan* streams, size_t num_streams);
 
+  // The model row and column of a residual's length: its own last length,
+  // and in format 2.5 its neighbours' (a noisy region is noisy around).
+  uint32_t LengthContext(uint32_t own, uint32_t a, uint32_t b) const;
+  static constexpr uint32_t kLengthRows = 15;
+  // 2.5: the sign model of a large residual, from the side of the
+  // prediction its alternative lies on (0 on it, 1 above, 2 below) and the
+  // class memories of the element and of a and b.
+  static uint32_t SignContext(uint32_t side, uint32_t own, uint32_t a, uint32_t b);
+  static constexpr uint32_t kSignContexts = 81;
+
   uint32_t components_;
+  bool neighbour_contexts_ = false;
+  FloatBits float_bits_ = FloatBits::kNone;  // kNone: no ratio rule
   std::vector<LoopElement> loop_;
   std::vector<ResidualLowModel> low_models_;
   std::vector<ResidualHighModel> high_models_;
@@ -96,6 +116,7 @@ class AttributeCodec {
   std::vector<ClassMemory> previous_class_;  // per element and component, then the sentinel's
   std::vector<LengthModel> length_models_;   // per kLengthContexts, per component bucket
   std::vector<TopBitModels> top_bit_models_;  // per component bucket
+  std::vector<AdaptiveModel<2>> sign_models_;  // 2.5: per component bucket, group and SignContext
   std::vector<uint8_t> last_length_;         // per element and component
   std::vector<RansEncoder> coders_;
 };
@@ -105,7 +126,8 @@ class AttributeCodec {
 // reference may reach.
 struct AttributeStream {
   AttributeStream(const AttributeInfo& info, const std::vector<uint32_t>* order,
-                  const std::vector<VertexRecord>* records, uint32_t window);
+                  const std::vector<VertexRecord>* records, uint32_t window, bool neighbour_contexts,
+                  bool ratio_rule);
   AttributeInfo info;
   ValueMapping mapping;
   const std::vector<uint32_t>* order;  // coding index -> point or cell
@@ -113,6 +135,10 @@ struct AttributeStream {
   size_t values;  // per frame
   BasicFrameRing<int64_t> held;
 };
+
+// The floats whose ordered bits an attribute's integers are (lossless
+// float32 and float64), which the ratio rule reads; none otherwise.
+FloatBits RatioRuleFloats(const AttributeInfo& attribute);
 
 // Attribute 0 when the positions are coded in the attribute section:
 // lossless (float32 or float64) or "auto" (the quantizer's integers, int32).

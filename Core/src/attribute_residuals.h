@@ -5,7 +5,12 @@
 // the cost of a lossless float field, whose residuals are mostly that
 // large. Here the length is an adaptive symbol instead, in the context of
 // the length this element and component had last time (0: its residual was
-// not that large), since a field's noise level per value persists.
+// not that large), since a field's noise level per value persists, and from
+// format 2.5 of the longer of its neighbours a and b this frame, since a
+// noisy region is noisy around (AttributeCodec::LengthContext). From 2.5
+// the sign of a large residual is an adaptive symbol too, in the context of
+// its neighbours' signs and of the side of the prediction the space rule
+// lies on (AttributeCodec::SignContext): a field that rises, rises around.
 #ifndef DYNAPACK_ATTRIBUTE_RESIDUALS_H_
 #define DYNAPACK_ATTRIBUTE_RESIDUALS_H_
 
@@ -30,56 +35,80 @@ struct TopBitModels {
 };
 constexpr int kLengthContexts = 65;  // the last length, 0..64
 
+// The models of a residual past the low model, chosen by the codec's
+// contexts: its length's (from *last_length, and from format 2.5 also the
+// neighbours'), and from 2.5 its sign's (null: the sign is a raw bit).
+struct LargeResidualModels {
+  LengthModel* length;
+  AdaptiveModel<2>* sign;
+};
+
+// large_models: a callable giving the LargeResidualModels of this residual,
+// called only for a residual past the low model (the contexts cost a
+// little, and most residuals at a tolerance are small).
+template <typename LargeModelsOf>
 inline uint8_t EncodeAttributeResidual(RansEncoder& rc, ResidualLowModel& low, ResidualHighModel& high,
-                                       LengthModel* lengths, TopBitModels* top, uint8_t* last_length,
-                                       int64_t r) {
+                                       const LargeModelsOf& large_models, TopBitModels* top,
+                                       uint8_t* last_length, int64_t r) {
   const uint64_t m = r < 0 ? uint64_t(0) - uint64_t(r) : uint64_t(r);
   if (m <= 4) {
     *last_length = 0;
     return EncodeResidual(rc, low, high, r);
   }
+  const LargeResidualModels models = large_models();
+  const bool negative = r < 0;
+  rc.Encode(low, kLowLarger);
   if (m <= kEscapeBase) {
-    // Classes 4..14: the raw bits but the top one and the sign in the
-    // class's step, then the top one as a symbol of the class.
+    // Classes 4..14: the raw bits but the top one (and the sign, when it is
+    // raw) in the class's step, then the top one as a symbol of the class.
     *last_length = 0;
-    rc.Encode(low, kLowLarger);
     const int cls = ClassOf(m), bits = cls - 2;
     const uint32_t offset = uint32_t(m - 1 - (uint64_t(1) << bits));
     const uint32_t below = offset & ((1u << (bits - 1)) - 1);
-    rc.Encode(high, cls - kFirstHighClass, below | uint32_t(r < 0) << (bits - 1), bits);
-    rc.Encode(top->by_class[cls], int(offset >> (bits - 1)));
-    return ClassAndSign(cls, r < 0);
+    if (models.sign) {
+      rc.Encode(high, cls - kFirstHighClass, below, bits - 1);
+      rc.Encode(top->by_class[cls], int(offset >> (bits - 1)));
+      rc.Encode(*models.sign, negative);
+    } else {
+      rc.Encode(high, cls - kFirstHighClass, below | uint32_t(negative) << (bits - 1), bits);
+      rc.Encode(top->by_class[cls], int(offset >> (bits - 1)));
+    }
+    return ClassAndSign(cls, negative);
   }
-  rc.Encode(low, kLowLarger);
   rc.Encode(high, kEscapeClass - kFirstHighClass);
   const uint64_t x = m - kEscapeBase;
   const int n = BitLength(x);
-  LengthModel& model = lengths[*last_length];
-  rc.Encode(model.quarter, (n - 1) >> 4);
-  rc.Encode(model.within[(n - 1) >> 4], (n - 1) & 15);
+  LengthModel& length = *models.length;
+  rc.Encode(length.quarter, (n - 1) >> 4);
+  rc.Encode(length.within[(n - 1) >> 4], (n - 1) & 15);
   const uint64_t rest = x - (uint64_t(1) << (n - 1));
   int raw = n - 1;
   if (raw > 0) rc.Encode(top->by_length[n], int(rest >> --raw) & 1);
   for (int done = 0; done < raw; done += kRansMaxRawBits)
     rc.Put(uint32_t(rest >> done), std::min(raw - done, kRansMaxRawBits));
-  rc.Put(r < 0, 1);
+  if (models.sign)
+    rc.Encode(*models.sign, negative);
+  else
+    rc.Put(negative, 1);
   *last_length = uint8_t(n);
-  return ClassAndSign(kEscapeClass, r < 0);
+  return ClassAndSign(kEscapeClass, negative);
 }
 
 // The rare path of DecodeAttributeResidual.
-int64_t DecodeLargeAttributeResidual(RansDecoder& rc, ResidualHighModel& high, LengthModel* lengths,
+int64_t DecodeLargeAttributeResidual(RansDecoder& rc, ResidualHighModel& high, const LargeResidualModels& models,
                                      TopBitModels* top, uint8_t* last_length, uint8_t* class_and_sign,
                                      bool* corrupt);
 
+template <typename LargeModelsOf>
 inline int64_t DecodeAttributeResidual(RansDecoder& rc, ResidualLowModel& low, ResidualHighModel& high,
-                                       LengthModel* lengths, TopBitModels* top, uint8_t* last_length,
-                                       uint8_t* class_and_sign, bool* corrupt) {
+                                       const LargeModelsOf& large_models, TopBitModels* top,
+                                       uint8_t* last_length, uint8_t* class_and_sign, bool* corrupt) {
   const int s = rc.DecodeSymbol(low);
   if (__builtin_expect(s == kLowLarger, 0)) {
     rc.EndStep(0);
     RansDecoder slow = rc;
-    const int64_t r = DecodeLargeAttributeResidual(slow, high, lengths, top, last_length, class_and_sign, corrupt);
+    const int64_t r =
+        DecodeLargeAttributeResidual(slow, high, large_models(), top, last_length, class_and_sign, corrupt);
     rc = slow;
     return r;
   }

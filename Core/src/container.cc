@@ -141,6 +141,10 @@ Result<FileHeader> FileHeader::Parse(const std::vector<uint8_t>& payload) {
       !(h.required_features & (format::kFeatureInputOrderMaps | format::kFeatureAdjacentFaceOrder |
                                format::kFeaturePieces)))
     return Corrupt("number runs or order contexts without an input-order layout");
+  // Neighbour contexts code attributes (a file of pieces shows its pieces').
+  if ((h.required_features & (format::kFeatureNeighbourContexts | format::kFeatureRatioRule)) &&
+      !(h.required_features & (format::kFeatureAttributes | format::kFeaturePieces)))
+    return Corrupt("neighbour contexts or the ratio rule without attributes");
   h.predictor = Predictor(predictor);
   h.point_type = PointType(point_type);
   if (h.num_vertices > format::kMaxVertices || h.num_triangles > format::kMaxTriangles)
@@ -313,6 +317,8 @@ Result<std::vector<IndexEntry>> ParseIndex(const std::vector<uint8_t>& payload,
 }
 
 uint16_t MinorFor(uint32_t required_features) {
+  if (required_features & (format::kFeatureNeighbourContexts | format::kFeatureRatioRule))
+    return format::kVersionMinorNeighbourContexts;
   if (required_features & format::kFeatureOrderContexts) return format::kVersionMinorOrderContexts;
   if (required_features & format::kFeatureNumberRuns) return format::kVersionMinorNumberRuns;
   if (required_features & format::kFeaturePieces) return format::kVersionMinorPieces;

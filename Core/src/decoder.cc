@@ -292,7 +292,8 @@ struct Decoder::Impl {
 
   void AddCoded(const AttributeInfo& info, const std::vector<uint32_t>* order,
                 const std::vector<VertexRecord>* records, uint32_t window) {
-    coded.emplace_back(info, order, records, window);
+    coded.emplace_back(info, order, records, window, header.required_features & format::kFeatureNeighbourContexts,
+                       header.required_features & format::kFeatureRatioRule);
   }
 
   const std::vector<uint8_t>* Find(uint32_t tag) const {
@@ -522,7 +523,8 @@ struct Decoder::Impl {
     if (section.value().coded.empty() || section.value().coded[0].storage != AttributeStorage::kCoded)
       return Status(StatusCode::kCorruptData, "frame 0 holds no points");
     const CodedAttribute& points = section.value().coded[0];
-    return AttributeCodec(&connectivity.order.records, 3)
+    return AttributeCodec(&connectivity.order.records, 3, header.required_features & format::kFeatureNeighbourContexts,
+                          FloatBits::kNone)
         .ShowKeyframeTail(points.streams.data(), points.streams.size(),
                           ValueRule{ValuePredictor(points.predictor), points.weights[0], points.weights[1]}, unused);
   }

@@ -293,7 +293,8 @@ struct Encoder::Impl {
 
   void AddCoded(const AttributeInfo& info, const std::vector<uint32_t>* order,
                 const std::vector<VertexRecord>* records) {
-    coded.emplace_back(info, order, records, options.reference_window);
+    coded.emplace_back(info, order, records, options.reference_window, /*neighbour_contexts=*/true,
+                       /*ratio_rule=*/true);
   }
 
   Status Emit(const std::vector<uint8_t>& bytes) {
@@ -325,6 +326,11 @@ struct Encoder::Impl {
     if (connectivity.order_contexts) h.required_features |= format::kFeatureOrderContexts;
     if (with_attributes) h.required_features |= format::kFeatureCells;
     if (with_attributes || PositionsInSection()) h.required_features |= format::kFeatureAttributes;
+    // Only a file with coded values uses the neighbour contexts.
+    if (!coded.empty()) h.required_features |= format::kFeatureNeighbourContexts;
+    // The ratio rule may code lossless floats.
+    for (const AttributeStream& a : coded)
+      if (RatioRuleFloats(a.info) != FloatBits::kNone) h.required_features |= format::kFeatureRatioRule;
     if (options.predictor == Predictor::kAuto && !options.lossless) h.required_features |= format::kFeatureAutoPositions;
     if (options.lossless) {
       h.required_features |= format::kFeatureLosslessPositions;

@@ -13,14 +13,16 @@ namespace dynapack::format {
 // mangling of the file.
 constexpr uint8_t kMagic[8] = {0x89, 'D', 'P', 'K', '\r', '\n', 0x1a, '\n'};
 constexpr uint16_t kVersionMajor = 2;  // what this writer writes
-constexpr uint16_t kVersionMinor = 4;  // readers accept any minor
+constexpr uint16_t kVersionMinor = 5;  // readers accept any minor
 // A file says the oldest minor that has what it uses: 2.1, 2.2 with
 // pieces (kFeaturePieces), 2.3 with number runs (kFeatureNumberRuns), 2.4
-// with order contexts (kFeatureOrderContexts).
+// with order contexts (kFeatureOrderContexts), 2.5 with the neighbour
+// contexts of attribute residuals (kFeatureNeighbourContexts).
 constexpr uint16_t kVersionMinorBase = 1;
 constexpr uint16_t kVersionMinorPieces = 2;
 constexpr uint16_t kVersionMinorNumberRuns = 3;
 constexpr uint16_t kVersionMinorOrderContexts = 4;
+constexpr uint16_t kVersionMinorNeighbourContexts = 5;
 // Files of major 1 are read too: their frames are on the 1.0 range coder
 // (Core/src/frame_codec_v1.cc).
 constexpr uint16_t kVersionMajorRangeCodedFrames = 1;
@@ -79,14 +81,25 @@ constexpr uint32_t kFeatureNumberRuns = 256;
 // 2.4: CONN codes the triangle order of bit 5 and the rotations of bits 1
 // and 5 with order contexts, and bit 5's escaped triangles by rings.
 constexpr uint32_t kFeatureOrderContexts = 512;
-// The features of CONN's input-order layouts, which a file of pieces shows
-// in its HEAD when any piece uses them.
+// 2.5: the attribute codec codes a large residual's length in the context of
+// its neighbours' lengths too, and its sign as an adaptive symbol in the
+// context of their signs (docs/FORMAT.md, attribute residuals).
+constexpr uint32_t kFeatureNeighbourContexts = 1024;
+// 2.5: lossless float attributes may be predicted by the ratio rule
+// (attribute predictor 5, Core/src/ratio_rule.h).
+constexpr uint32_t kFeatureRatioRule = 2048;
+// The features of CONN's input-order layouts.
 constexpr uint32_t kConnectivityCodingFeatures = kFeatureNumberRuns | kFeatureOrderContexts;
+// The coding features a file of pieces shows in its HEAD when any piece
+// uses them, so that a reader without one refuses the file at once.
+constexpr uint32_t kPieceCodingFeatures =
+    kConnectivityCodingFeatures | kFeatureNeighbourContexts | kFeatureRatioRule;
 constexpr uint32_t kKnownRequiredFeatures = kFeatureReferences | kFeatureInputOrderMaps |
                                             kFeatureAttributes | kFeatureLosslessPositions |
                                             kFeatureCells | kFeatureAdjacentFaceOrder |
                                             kFeatureAutoPositions | kFeaturePieces | kFeatureNumberRuns |
-                                            kFeatureOrderContexts;
+                                            kFeatureOrderContexts | kFeatureNeighbourContexts |
+                                            kFeatureRatioRule;
 // The most frames back a reference may reach: encoder and decoder hold this
 // many frames plus the one being coded.
 constexpr uint32_t kMaxReferenceWindow = dynapack::kMaxReferenceWindow;

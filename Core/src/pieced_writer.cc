@@ -104,10 +104,9 @@ struct PiecedFileWriter::Impl {
     head.num_triangles = uint32_t(triangles);
     head.num_components = uint32_t(std::min<uint64_t>(components, ~0u));
     head.required_features |= format::kFeaturePieces;
-    // A piece's number runs and order contexts show in the file's HEAD too:
-    // a reader without them refuses the file at once.
-    for (const FileHeader& h : headers)
-      head.required_features |= h.required_features & format::kConnectivityCodingFeatures;
+    // A piece's coding features show in the file's HEAD too: a reader
+    // without them refuses the file at once.
+    for (const FileHeader& h : headers) head.required_features |= h.required_features & format::kPieceCodingFeatures;
     *out = Preamble(MinorFor(head.required_features));
     AppendChunk(format::kTagHeader, head.Serialize(), out);
     AppendChunk(format::kTagPieces, table_payload, out);

@@ -10,7 +10,6 @@
 #include <iterator>
 
 #include "codec_helpers.h"
-#include "crc32.h"
 #include "test_meshes.h"
 
 namespace dynapack {
@@ -19,6 +18,12 @@ namespace {
 std::string GoldenPath(const std::string& name) {
   return std::string(DYNAPACK_SOURCE_DIR) + "/Testing/Data/" + name;
 }
+
+// Byte for byte: not by a CRC of the whole file, which every chunk's own
+// CRC32 makes blind to the chunks' contents (a message followed by its
+// CRC leaves the register in a state that does not depend on the message,
+// so two files with chunks of the same lengths have the same CRC).
+bool SameBytes(const std::vector<uint8_t>& a, const std::vector<uint8_t>& b) { return a == b; }
 
 std::vector<uint8_t> ReadFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -77,8 +82,7 @@ TEST_P(Golden, BytesAreUnchanged) {
   const std::vector<uint8_t> golden = ReadFile(path);
   ASSERT_FALSE(golden.empty()) << "missing " << path;
   EXPECT_EQ(bytes.size(), golden.size());
-  EXPECT_EQ(Crc32(bytes.data(), bytes.size()), Crc32(golden.data(), golden.size()))
-      << "the encoder's output changed; if on purpose, regenerate (see the file's comment)";
+  EXPECT_TRUE(SameBytes(bytes, golden)) << "the encoder's output changed; if on purpose, regenerate (see the file's comment)";
   ExpectSameFrames(golden, bytes, m);
 }
 
@@ -145,8 +149,7 @@ TEST(Golden, FieldsBytesAreUnchanged) {
                                                   std::streamsize(bytes.size()));
     const std::vector<uint8_t> golden = ReadFile(path);
     ASSERT_FALSE(golden.empty()) << "missing " << path;
-    EXPECT_EQ(Crc32(bytes.data(), bytes.size()), Crc32(golden.data(), golden.size()))
-        << path << ": the encoder's output changed; if on purpose, regenerate";
+    EXPECT_TRUE(SameBytes(bytes, golden)) << path << ": the encoder's output changed; if on purpose, regenerate";
     auto d = Decoder::OpenBuffer(golden);
     ASSERT_TRUE(d.ok()) << d.status().message();
     EXPECT_EQ(d.value()->attributes().size(), 3u);
@@ -166,13 +169,12 @@ TEST(Golden, PiecesBytesAreUnchanged) {
                                                 std::streamsize(bytes.size()));
   const std::vector<uint8_t> golden = ReadFile(path);
   ASSERT_FALSE(golden.empty()) << "missing " << path;
-  EXPECT_EQ(Crc32(bytes.data(), bytes.size()), Crc32(golden.data(), golden.size()))
-      << path << ": the encoder's output changed; if on purpose, regenerate";
+  EXPECT_TRUE(SameBytes(bytes, golden)) << path << ": the encoder's output changed; if on purpose, regenerate";
   auto pieces = Decoder::OpenBuffer(golden);
   auto whole = Decoder::OpenBuffer(ReadFile(GoldenPath("golden-fields.dpk")));
   ASSERT_TRUE(pieces.ok() && whole.ok()) << pieces.status().message();
   EXPECT_EQ(pieces.value()->info().num_pieces, 3u);
-  EXPECT_EQ(pieces.value()->info().version_minor, 4);
+  EXPECT_EQ(pieces.value()->info().version_minor, 5);
   for (uint32_t f : {0u, 5u, 2u}) {
     std::vector<float> a(3 * 63), b(3 * 63);
     ASSERT_TRUE(pieces.value()->DecodeFrame(f, a.data()).ok());
@@ -265,16 +267,25 @@ class Version23 : public ::testing::TestWithParam<GoldenCase> {};
 
 TEST_P(Version23, FilesStillDecode) { ExpectOldFileDecodes(GetParam(), 3); }
 
-TEST(Version23, FieldsAndPiecesStillDecode) {
+// The field, lossless and pieces golden files of format 2.`minor` (folder
+// v2.`minor`) decode to what today's files of the same frames do.
+void ExpectOldFieldsDecode(int minor) {
+  const std::string folder = "v2." + std::to_string(minor) + "/";
   for (const char* name : {"golden-fields.dpk", "golden-fields-lossless.dpk", "golden-fields-pieces.dpk"}) {
-    SCOPED_TRACE(name);
-    const std::vector<uint8_t> old = ReadFile(GoldenPath(std::string("v2.3/") + name));
+    SCOPED_TRACE(folder + name);
+    const std::vector<uint8_t> old = ReadFile(GoldenPath(folder + name));
     auto d = Decoder::OpenBuffer(old);
     ASSERT_TRUE(d.ok()) << d.status().message();
-    EXPECT_EQ(d.value()->info().version_minor, 3);
+    EXPECT_EQ(d.value()->info().version_minor, minor);
     ExpectSameFields(old, ReadFile(GoldenPath(name)));
   }
 }
+
+TEST(Version23, FieldsAndPiecesStillDecode) { ExpectOldFieldsDecode(3); }
+
+// Files of fields that version 2.4 wrote (before the neighbour length
+// contexts); its files of positions alone are today's.
+TEST(Version24, FieldsAndPiecesStillDecode) { ExpectOldFieldsDecode(4); }
 
 std::string CaseName(const ::testing::TestParamInfo<GoldenCase>& info) {
   std::string name = info.param.file;

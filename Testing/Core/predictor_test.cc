@@ -4,8 +4,11 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
+#include <limits>
 #include <random>
 
+#include "attribute_codec.h"
 #include "connectivity_codec.h"
 #include "test_meshes.h"
 
@@ -116,6 +119,120 @@ TEST(Predictors, WrappedParallelogramsEqualTheExactOnesModulo2To32) {
     PredictElpParallelogram(a, b, o, cur.data(), prev.data(), i, exact);
     for (int k = 0; k < 3; ++k) EXPECT_EQ(wrapped[k], Wrap32(exact[k]));
   }
+}
+
+
+// A lossless field whose noise level moves over the surface: format 2.5's
+// length contexts (the neighbours' lengths beside the element's own last
+// one) follow it, and both codings decode exactly.
+TEST(AttributeCodec, NeighbourLengthsFollowANoiseLevelThatMoves) {
+  const testing::TestMesh m = testing::SphereLike(40);
+  const CodingOrder order = OrderOf(m.mesh);
+  const size_t n = order.records.size();
+  std::mt19937_64 random(7);
+  std::vector<std::vector<int64_t>> frames(6, std::vector<int64_t>(n));
+  for (size_t f = 0; f < frames.size(); ++f)
+    for (size_t i = 0; i < n; ++i) {
+      const double* p = &m.positions[3 * order.input_vertex[i]];
+      // 10 to 40 noisy bits, in bands that sweep across the surface.
+      const int bits = 10 + int(15 * (1 + std::sin(6 * p[0] + 4 * p[1] - 0.9 * double(f))));
+      frames[f][i] = int64_t(random() >> (64 - bits)) - (int64_t(1) << (bits - 1));
+    }
+  size_t bytes[2] = {0, 0};
+  for (bool neighbour_lengths : {false, true}) {
+    AttributeCodec encoder(&order.records, 1, neighbour_lengths, FloatBits::kNone),
+        decoder(&order.records, 1, neighbour_lengths, FloatBits::kNone);
+    std::vector<int64_t> decoded(n), before(n);
+    for (size_t f = 0; f < frames.size(); ++f) {
+      const int64_t* prev = f ? frames[f - 1].data() : nullptr;
+      const ValueRule rule{f ? ValuePredictor::kTime : ValuePredictor::kSpace, 0, 0};
+      const std::vector<std::vector<uint8_t>> streams = encoder.Encode(frames[f].data(), prev, rule);
+      std::vector<ByteSpan> spans;
+      for (const std::vector<uint8_t>& s : streams) {
+        spans.push_back({s.data(), s.size()});
+        bytes[neighbour_lengths] += s.size();
+      }
+      ASSERT_TRUE(decoder.Decode(spans.data(), spans.size(), f ? before.data() : nullptr, rule, decoded.data()).ok());
+      ASSERT_EQ(decoded, frames[f]) << "frame " << f;
+      before = decoded;
+    }
+  }
+  EXPECT_LT(double(bytes[1]), 0.99 * double(bytes[0])) << bytes[1] << " against " << bytes[0];
+}
+
+
+int64_t Code32(float f) {
+  uint32_t bits;
+  std::memcpy(&bits, &f, 4);
+  return OrderedFromFloat32Bits(bits);
+}
+
+TEST(RatioRule, PredictsInTheLogarithmAndFallsBackWhereThatIsNotExact) {
+  const int64_t fallback = -12345;
+  // 3 * 8 / 2, exactly.
+  EXPECT_EQ(RatioRule(FloatBits::k32, Code32(3), Code32(8), Code32(2), fallback), Code32(12));
+  EXPECT_EQ(RatioRule(FloatBits::k32, Code32(-3), Code32(-8), Code32(-2), fallback), Code32(-12));
+  const double x = 1e-200, y = 3e-100, z = 2e-150;
+  uint64_t bits[3];
+  std::memcpy(&bits[0], &x, 8), std::memcpy(&bits[1], &y, 8), std::memcpy(&bits[2], &z, 8);
+  const double expected = x * y / z;
+  uint64_t expected_bits;
+  std::memcpy(&expected_bits, &expected, 8);
+  EXPECT_EQ(RatioRule(FloatBits::k64, OrderedFromFloat64Bits(bits[0]), OrderedFromFloat64Bits(bits[1]),
+                      OrderedFromFloat64Bits(bits[2]), fallback),
+            OrderedFromFloat64Bits(expected_bits));
+  const float inf = std::numeric_limits<float>::infinity(), nan = std::numeric_limits<float>::quiet_NaN();
+  const float denormal = std::numeric_limits<float>::denorm_min();
+  for (float bad : {0.0f, -0.0f, inf, -inf, nan, denormal}) {
+    EXPECT_EQ(RatioRule(FloatBits::k32, Code32(bad), Code32(8), Code32(2), fallback), fallback) << bad;
+    EXPECT_EQ(RatioRule(FloatBits::k32, Code32(3), Code32(8), Code32(bad), fallback), fallback) << bad;
+  }
+  // A sign change, a result past float's range, a result below its normal range.
+  EXPECT_EQ(RatioRule(FloatBits::k32, Code32(3), Code32(-8), Code32(2), fallback), fallback);
+  EXPECT_EQ(RatioRule(FloatBits::k32, Code32(3e38f), Code32(3e38f), Code32(1), fallback), fallback);
+  EXPECT_EQ(RatioRule(FloatBits::k32, Code32(1e-30f), Code32(1e-30f), Code32(1), fallback), fallback);
+}
+
+// A lossless float field that falls off geometrically (a Gaussian source's
+// power, over many powers of two): the chooser takes the ratio rule, which
+// leaves smaller residuals than the parallelogram on the integers, and
+// the values come back bit for bit, zeros and special values included.
+TEST(RatioRule, CodesAGeometricFieldSmallerAndExactly) {
+  const testing::TestMesh m = testing::SphereLike(24);
+  const CodingOrder order = OrderOf(m.mesh);
+  const size_t n = order.records.size();
+  std::vector<int64_t> field(n);
+  for (size_t i = 0; i < n; ++i) {
+    const double* p = &m.positions[3 * order.input_vertex[i]];
+    const double d2 = (p[0] - 0.3) * (p[0] - 0.3) + p[1] * p[1] + (p[2] - 0.2) * (p[2] - 0.2);
+    float v = float(4 * std::exp(-d2 / 0.3));
+    if (i % 97 == 5) v = std::numeric_limits<float>::quiet_NaN();
+    if (i % 89 == 7) v = -0.0f;
+    if (i % 83 == 3) v = std::numeric_limits<float>::denorm_min();
+    field[i] = Code32(v);
+  }
+  size_t bytes[2] = {0, 0};
+  for (FloatBits floats : {FloatBits::kNone, FloatBits::k32}) {
+    AttributeCodec encoder(&order.records, 1, true, floats), decoder(&order.records, 1, true, floats);
+    const ValueRule rule = encoder.Choose(field.data(), nullptr);
+    EXPECT_EQ(rule.predictor, floats == FloatBits::k32 ? ValuePredictor::kRatio : ValuePredictor::kSpace);
+    const std::vector<std::vector<uint8_t>> streams = encoder.Encode(field.data(), nullptr, rule);
+    std::vector<ByteSpan> spans;
+    for (const std::vector<uint8_t>& s : streams) {
+      spans.push_back({s.data(), s.size()});
+      bytes[floats == FloatBits::k32] += s.size();
+    }
+    std::vector<int64_t> decoded(n);
+    ASSERT_TRUE(decoder.Decode(spans.data(), spans.size(), nullptr, rule, decoded.data()).ok());
+    EXPECT_EQ(decoded, field);
+  }
+  EXPECT_LT(double(bytes[1]), 0.97 * double(bytes[0])) << bytes[1] << " against " << bytes[0];
+  // A codec without the ratio rule (a file without bit 11) refuses it.
+  AttributeCodec plain(&order.records, 1, true, FloatBits::kNone);
+  std::vector<uint8_t> empty;
+  ByteSpan spans[2] = {{empty.data(), 0}, {empty.data(), 0}};
+  std::vector<int64_t> out(n);
+  EXPECT_FALSE(plain.Decode(spans, 2, nullptr, ValueRule{ValuePredictor::kRatio, 0, 0}, out.data()).ok());
 }
 
 }  // namespace

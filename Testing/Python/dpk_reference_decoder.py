@@ -314,8 +314,90 @@ def residual_range(rc, bits, low, high):
     return (-m if negative else m), c | (negative << 4)
 
 
-def residual_attribute(st, low, high, group_models, last_length, at):
-    """group_models: (length models, top by length, top by class) of the group."""
+def length_context(neighbour_contexts, own, a, b):
+    """The length model of an escape (FORMAT.md, attribute residuals): by its
+    own last length; in 2.5 also by the longer of its neighbours'."""
+    if not neighbour_contexts:
+        return own
+    near = max(a, b)
+    if own == 0:
+        return near
+    if near == 0:
+        return 65 + own
+    d = max(-6, min(6, near - own))
+    return (2 + d + 6) * 65 + own
+
+
+def float_of_code(float_bits, code):
+    """The float an ordered code stands for (value_mapping.h), or None when
+    it is not a normal number (the ratio rule reads normal floats only)."""
+    if float_bits == 32:
+        s = as_signed(code, 32)
+        bits = (s if s >= 0 else s ^ 0x7FFFFFFF) & 0xFFFFFFFF
+        if not 0 < (bits >> 23) & 0xFF < 0xFF:
+            return None
+        return struct.unpack("<f", struct.pack("<I", bits))[0]
+    s = as_signed(code, 64)
+    bits = (s if s >= 0 else s ^ 0x7FFFFFFFFFFFFFFF) & 0xFFFFFFFFFFFFFFFF
+    if not 0 < (bits >> 52) & 0x7FF < 0x7FF:
+        return None
+    return struct.unpack("<d", struct.pack("<Q", bits))[0]
+
+
+def is_normal_double(x):
+    return x != 0 and math.isfinite(x) and abs(x) >= 2.2250738585072014e-308
+
+
+def ratio_rule(float_bits, a, b, o, fallback):
+    """Attribute predictor 5 (FORMAT.md, the ratio rule): a * b / o on the
+    floats, in double, rounded once to the value's type; else fallback."""
+    x, y, z = (float_of_code(float_bits, c) for c in (a, b, o))
+    if x is None or y is None or z is None or (x < 0) != (z < 0) or (y < 0) != (z < 0):
+        return fallback
+    product = x * y
+    if not is_normal_double(product):
+        return fallback
+    ratio = product / z
+    if not is_normal_double(ratio):
+        return fallback
+    if float_bits == 32:
+        try:
+            bits = struct.unpack("<I", struct.pack("<f", ratio))[0]
+        except OverflowError:
+            return fallback
+        if not 0 < (bits >> 23) & 0xFF < 0xFF:
+            return fallback
+        s = as_signed(bits, 32)
+        return s if s >= 0 else as_signed(bits ^ 0x7FFFFFFF, 32)
+    bits = struct.unpack("<Q", struct.pack("<d", ratio))[0]
+    s = as_signed(bits, 64)
+    return s if s >= 0 else as_signed(bits ^ 0x7FFFFFFFFFFFFFFF, 64)
+
+
+# Every attribute predictor a decode met (the tests check their coverage).
+ATTRIBUTE_PREDICTORS_SEEN = set()
+
+
+def ratio_floats(features, value_type, step):
+    """32 or 64 for a lossless float attribute of a file with bit 11 (the
+    ratio rule may code it), else None."""
+    if not features & 2048 or step > 0 or value_type not in (8, 9):
+        return None
+    return 32 if value_type == 8 else 64
+
+
+def sign_context(side, own, a, b):
+    """The sign model of a large residual (2.5): the side of the prediction
+    its alternative lies on (0, 1 above, 2 below), and the way the element,
+    a and b went at their last residuals (0 still, 1 up, 2 down)."""
+    way = lambda m: 0 if m & 15 == 0 else 1 + (m >> 4)
+    return side * 27 + way(own) * 9 + way(a) * 3 + way(b)
+
+
+def residual_attribute(st, low, high, group_models, last_length, at, large):
+    """group_models: (length models, top by length, top by class) of the group;
+    large: a function giving (length context, sign model or None) of a
+    residual past the low model."""
     s = st.symbol(low)
     if s < 7:
         last_length[at] = 0
@@ -326,17 +408,23 @@ def residual_attribute(st, low, high, group_models, last_length, at):
         return (3 + w, 3) if s == 5 else (-(3 + w), 3 | 16)
     st.end(0)
     lengths, top_length, top_class = group_models
+    length_ctx, sign = large()
     c = 4 + st.symbol(high)
     if c <= 14:
-        w = st.end(c - 2)
-        t = st.decode(top_class[c])
+        if sign is None:
+            w = st.end(c - 2)
+            t = st.decode(top_class[c])
+            negative = w >> (c - 3)
+        else:
+            w = st.end(c - 3)
+            t = st.decode(top_class[c])
+            negative = st.decode(sign)
         m = (1 << (c - 2)) + 1 + t * (1 << (c - 3)) + (w & ((1 << (c - 3)) - 1))
-        negative = w >> (c - 3)
         last_length[at] = 0
         return (-m if negative else m), c | (negative << 4)
     check(c == 15, "unused high symbol")
     st.end(0)
-    quarter, within = lengths[last_length[at]]
+    quarter, within = lengths[length_ctx]
     g = st.decode(quarter)
     n = 16 * g + st.decode(within[g]) + 1
     rest = 0
@@ -347,7 +435,7 @@ def residual_attribute(st, low, high, group_models, last_length, at):
         k = min(16, n - 2 - done)
         rest |= st.end(k) << done
         done += k
-    negative = st.end(1)
+    negative = st.end(1) if sign is None else st.decode(sign)
     check(n != 64, "escape length 64")
     m = 8192 + (1 << (n - 1)) + rest
     check(m <= 1 << 63, "attribute residual too large")
@@ -410,13 +498,14 @@ def parse_head(payload):
     h["components"] = r.u32()
     h["window"] = r.u32() if h["features"] & 1 else 1
     f = h["features"]
-    check(not f & ~0x3FF, "unknown required feature")
+    check(not f & ~0xFFF, "unknown required feature")
     check(1 <= h["window"] <= 255, "reference window out of range")
     p = h["predictor"]
     check(p <= 4, "unknown predictor")
     check(p != 4 or f & (64 | 8), "predictor 4 without auto or lossless positions")
     check(not f & 64 or (p == 4 and f & 4 and not f & 8), "auto positions malformed")
     check(not f & 8 or f & 4, "lossless positions need attributes")
+    check(not f & (1024 | 2048) or f & (4 | 128), "neighbour contexts or the ratio rule without attributes")
     check(h["point_type"] <= 1, "unknown point type")
     check(h["bits"] <= 30, "bits out of range")
     return h
@@ -1219,22 +1308,27 @@ def mean64(x, y):
 
 
 class AttributeCoder:
-    """The attribute codec: 720 contexts, length and top-bit models per group."""
+    """The attribute codec: 720 contexts, length and top-bit models per group;
+    with neighbour_contexts (2.5), 15 rows of 65 length models per group and
+    81 sign models per group and neighbourhood kind."""
 
-    def __init__(self, records, components):
+    def __init__(self, records, components, neighbour_contexts, float_bits=None):
         self.records = records
         self.C = components
+        self.neighbour_contexts = neighbour_contexts
+        self.float_bits = float_bits  # 32 or 64 when predictor 5 may code it
         self.reset()
 
     def reset(self):
         self.low = [Model(8) for _ in range(720)]
         self.high = [Model(16) for _ in range(720)]
         self.memory = [0] * (self.C * (len(self.records) + 1))
-        self.last_length = [0] * (self.C * len(self.records))
+        self.last_length = [0] * (self.C * (len(self.records) + 1))  # and the sentinel's
         self.groups = []
         for _ in range(4):
-            lengths = [(Model(4), [Model(16) for _ in range(4)]) for _ in range(65)]
+            lengths = [(Model(4), [Model(16) for _ in range(4)]) for _ in range(15 * 65)]
             self.groups.append((lengths, [Model(2) for _ in range(65)], [Model(2) for _ in range(15)]))
+        self.signs = [Model(2) for _ in range(4 * 2 * 81)]
 
     def space(self, level, a, b, o, vals, i, k):
         C = self.C
@@ -1251,6 +1345,11 @@ class AttributeCoder:
         C = self.C
         if predictor == 0:
             return self.space(level, a, b, o, cur, i, k)
+        if predictor == 5:
+            space = self.space(level, a, b, o, cur, i, k)
+            if level != 3:
+                return space
+            return ratio_rule(self.float_bits, cur[a * C + k], cur[b * C + k], cur[o * C + k], space)
         before = prev[i * C + k]
         if predictor == 1:
             return before
@@ -1276,7 +1375,9 @@ class AttributeCoder:
         nstreams = 2 if C == 1 else C
         check(len(entry["streams"]) == nstreams, "wrong number of attribute streams")
         predictor, weights = entry["predictor"], entry["weights"]
-        check(predictor <= 4 and max(weights) <= 32, "unknown attribute predictor")
+        ATTRIBUTE_PREDICTORS_SEEN.add(predictor)
+        check((predictor <= 4 or (predictor == 5 and self.float_bits)) and max(weights) <= 32,
+              "unknown attribute predictor")
         if prev is None:
             prev = [0] * (C * n)
         coders = [Rans(s) for s in entry["streams"]]
@@ -1292,8 +1393,20 @@ class AttributeCoder:
                 at = i * C + k
                 ctx = group + 90 * bucket + within_context(mem[at], mem[ma * C + k], mem[mb * C + k])
                 st = coders[i % 2] if C == 1 else coders[k]
+                def large():
+                    ll = self.last_length
+                    lctx = length_context(self.neighbour_contexts, ll[at], ll[ma * C + k], ll[mb * C + k])
+                    if not self.neighbour_contexts:
+                        return lctx, None
+                    side = 0
+                    if level != 0:
+                        alt = prev[at] if predictor == 0 else self.space(level, a, b, o, out, i, k)
+                        d = wrap64(alt - p)
+                        side = 0 if d == 0 else 1 if d > 0 else 2
+                    sctx = sign_context(side, mem[at], mem[ma * C + k], mem[mb * C + k])
+                    return lctx, self.signs[(bucket * 2 + (1 if group else 0)) * 81 + sctx]
                 r, cs = residual_attribute(st, self.low[ctx], self.high[ctx], self.groups[bucket],
-                                           self.last_length, at)
+                                           self.last_length, at, large)
                 out[at] = wrap64(p + r)
                 mem[at] = cs
         check(all(c.finished() for c in coders), "attribute stream not read whole")
@@ -1424,13 +1537,15 @@ def decode(data):
     if in_section:
         ptype = 4 if auto else (9 if head["point_type"] == 1 else 8)
         coders.append(({"name": "points", "type": ptype, "components": 3, "step": 0.0, "association": 0},
-                       AttributeCoder(records, 3), order))
+                       AttributeCoder(records, 3, bool(features & 1024), ratio_floats(features, ptype, 0.0)),
+                       order))
     cell_coding = None
     if any(a["association"] == 1 for a in attributes):
         cell_coding = cell_order(conn, triangle_cells(cells), num_cells(cells))
     for a in attributes:
         o, rec = (order, records) if a["association"] == 0 else cell_coding
-        coders.append((a, AttributeCoder(rec, a["components"]), o))
+        coders.append((a, AttributeCoder(rec, a["components"], bool(features & 1024),
+                                         ratio_floats(features, a["type"], a["step"])), o))
 
     positions = PositionCoder(records)
     predictor = head["predictor"]

@@ -42,6 +42,7 @@ GOLDEN = [
     "v2.3/golden-space.dpk", "v2.3/golden-time.dpk", "v2.3/golden-elp.dpk", "v2.3/golden-elp-w4.dpk",
     "v2.3/golden-replica-k4.dpk", "v2.3/golden-fields.dpk", "v2.3/golden-fields-lossless.dpk",
     "v2.3/golden-fields-pieces.dpk",
+    "v2.4/golden-fields.dpk", "v2.4/golden-fields-lossless.dpk", "v2.4/golden-fields-pieces.dpk",
     "v1.0/golden-space.dpk", "v1.0/golden-time.dpk", "v1.0/golden-elp.dpk", "v1.0/golden-replica-k4.dpk",
     "v2.0/golden-space.dpk", "v2.0/golden-time.dpk", "v2.0/golden-elp.dpk", "v2.0/golden-elp-w4.dpk",
     "v2.0/golden-replica-k4.dpk",
@@ -157,6 +158,13 @@ def frames_of(pts, phases):
     return out
 
 
+def geometric_frames(pts, count):
+    """Coordinates that grow geometrically across the grid (a*b/o is exact in
+    real arithmetic): the ratio rule, attribute predictor 5, wins."""
+    return [[v for (x, y) in pts for v in (math.exp(0.3 * x), math.exp(0.2 * y), math.exp(0.1 * (x + y) + 0.05 * f))]
+            for f in range(count)]
+
+
 def noisy_frames(pts, count):
     out = []
     seed = 99
@@ -193,6 +201,8 @@ def generated_cases(dynapack, work):
     cases.append(("big-shuffled", True, "big", []))
     # Triangles tile by tile: order contexts and rings (2.4, feature bit 9).
     cases.append(("elp-tiled", False, "tiles", []))
+    # Lossless positions that grow geometrically: the ratio rule (2.5, bit 11).
+    cases.append(("lossless-geometric", False, "geometric", ["--lossless"]))
     out = []
     for name, shuffle, phases, options in cases:
         if phases == "tiles":
@@ -201,6 +211,8 @@ def generated_cases(dynapack, work):
             n, pts, tris = grid_mesh(100, 100, shuffle) if phases == "big" else grid_mesh(7, 5, shuffle)
         if phases == "noisy":
             frames = noisy_frames(pts, 6)
+        elif phases == "geometric":
+            frames = geometric_frames(pts, 4)
         else:
             frames = frames_of(pts, [0, 1] if phases in ("big", "tiles") else phases)
         directory = os.path.join(work, name)
@@ -363,7 +375,7 @@ def run(args, work):
         f = h["features"]
         covered["layouts"].add("adjacent" if f & 32 else "input" if f & 2 else "walk")
         covered["predictors"].add(h["predictor"])
-        covered["features"] |= {b for b in range(7) if f >> b & 1}
+        covered["features"] |= {b for b in range(12) if f >> b & 1}
         covered["attributes"] += len(mine["attributes"])
         covered["loose arrays"] += sum(len(fr["loose"]) for fr in mine["frames"])
         print("%-50s %s  %2d frames, copies %-24s %.1f s" % (
@@ -372,6 +384,9 @@ def run(args, work):
     print("covered: layouts %s; predictors %s; feature bits %s; %d attributes; %d loose arrays" % (
         sorted(covered["layouts"]), sorted(covered["predictors"]), sorted(covered["features"]),
         covered["attributes"], covered["loose arrays"]))
+    print("attribute predictors: %s" % sorted(ref.ATTRIBUTE_PREDICTORS_SEEN))
+    if args.dynapack and not {2, 3, 4, 5} <= ref.ATTRIBUTE_PREDICTORS_SEEN:
+        failures.append("attribute predictors %s are not all covered" % sorted({2, 3, 4, 5} - ref.ATTRIBUTE_PREDICTORS_SEEN))
     print("copy frames in: %s" % (", ".join(covered["copy frames"]) or "none"))
     print("coded frames after a copy in: %s" % (", ".join(covered["frames after a copy"]) or "none"))
     print("reference frames in: %s" % (", ".join(covered["reference frames"]) or "none"))
