@@ -147,7 +147,10 @@ void AttributeCodec::Reset() {
   low_models_.assign(kContexts, ResidualLowModel());
   high_models_.assign(kContexts, ResidualHighModel());
   previous_class_.assign(size_t(components_) * (loop_.size() + 1), ClassMemory{0});
-  length_models_.assign(size_t(kLengthRows) * kLengthContexts * kComponentBuckets, LengthModel());
+  // Rows of length models are made when first used: most files use few
+  // (a file at a tolerance hardly any), and a keyframe then resets only those.
+  length_rows_.clear();
+  length_rows_.resize(size_t(kLengthRows) * kComponentBuckets);
   top_bit_models_.assign(kComponentBuckets, TopBitModels());
   sign_models_.assign(neighbour_contexts_ ? kComponentBuckets * 2 * kSignContexts : 0, AdaptiveModel<2>());
   last_length_.assign(size_t(components_) * (loop_.size() + 1), 0);  // and the sentinel's
@@ -160,6 +163,12 @@ uint32_t AttributeCodec::LengthContext(uint32_t own, uint32_t a, uint32_t b) con
   if (near == 0) return kLengthContexts + own;  // row 1: own, small neighbours
   const int d = std::clamp(int(near) - int(own), -6, 6);
   return uint32_t(2 + d + 6) * kLengthContexts + own;  // rows 2..14
+}
+
+LengthModel* AttributeCodec::LengthModelAt(uint32_t bucket, uint32_t context) {
+  std::vector<LengthModel>& row = length_rows_[bucket * kLengthRows + context / kLengthContexts];
+  if (row.empty()) row.resize(kLengthContexts);
+  return &row[context % kLengthContexts];
 }
 
 uint32_t AttributeCodec::SignContext(uint32_t side, uint32_t own, uint32_t a, uint32_t b) {
@@ -269,9 +278,8 @@ bool AttributeCodec::Run(Coder* coders, int64_t* cur, const int64_t* prev, const
     const uint32_t context = group + bucket * kComponentContexts + ContextWithin(own, a, b);
     // A large residual's models; looked up only when one comes.
     auto large_models = [&]() -> LargeResidualModels {
-      LengthModel* length = &length_models_[bucket * kLengthRows * kLengthContexts +
-                                            LengthContext(last_length[at], last_length[size_t(e.a) * C + k],
-                                                          last_length[size_t(e.b) * C + k])];
+      LengthModel* length = LengthModelAt(bucket, LengthContext(last_length[at], last_length[size_t(e.a) * C + k],
+                                                                 last_length[size_t(e.b) * C + k]));
       if (!neighbour_contexts_) return {length, nullptr};
       // The side of the prediction the alternative lies on: the space rule,
       // or for the space predictor the element's value in the reference;
@@ -412,7 +420,7 @@ Status AttributeCodec::ShowKeyframeTail(const ByteSpan* streams, size_t num_stre
       uint8_t last_length = 0;
       // No neighbours: the sentinel's memories (0), and no side.
       const LargeResidualModels models = {
-          &length_models_[bucket * kLengthRows * kLengthContexts + LengthContext(0, 0, 0)],
+          LengthModelAt(bucket, LengthContext(0, 0, 0)),
           neighbour_contexts_ ? &sign_models_[(bucket * 2 + 1) * kSignContexts + SignContext(0, 0, 0, 0)] : nullptr};
       DecodeAttributeResidual(decoders[C == 1 ? i % 2 : k], low_models_[context], high_models_[context],
                               [&]() { return models; }, &top_bit_models_[bucket], &last_length,

@@ -99,6 +99,7 @@ class AttributeCodec {
   // The model row and column of a residual's length: its own last length,
   // and in format 2.5 its neighbours' (a noisy region is noisy around).
   uint32_t LengthContext(uint32_t own, uint32_t a, uint32_t b) const;
+  LengthModel* LengthModelAt(uint32_t bucket, uint32_t context);  // made on first use
   static constexpr uint32_t kLengthRows = 15;
   // 2.5: the sign model of a large residual, from the side of the
   // prediction its alternative lies on (0 on it, 1 above, 2 below) and the
@@ -114,7 +115,8 @@ class AttributeCodec {
   std::vector<ResidualHighModel> high_models_;
   enum class ClassMemory : uint8_t {};
   std::vector<ClassMemory> previous_class_;  // per element and component, then the sentinel's
-  std::vector<LengthModel> length_models_;   // per kLengthContexts, per component bucket
+  // Per component bucket and row: kLengthContexts models, or none yet.
+  std::vector<std::vector<LengthModel>> length_rows_;
   std::vector<TopBitModels> top_bit_models_;  // per component bucket
   std::vector<AdaptiveModel<2>> sign_models_;  // 2.5: per component bucket, group and SignContext
   std::vector<uint8_t> last_length_;         // per element and component
