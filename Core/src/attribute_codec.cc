@@ -86,11 +86,10 @@ inline int CostOf(int64_t r) {
 
 AttributeStream::AttributeStream(const AttributeInfo& attribute, const std::vector<uint32_t>* coding_order,
                                  const std::vector<VertexRecord>* records, uint32_t window,
-                                 bool neighbour_contexts, bool ratio_rule)
+                                 bool neighbour_contexts, FloatBits ratio_rule)
     : info(attribute),
       order(coding_order),
-      codec(new AttributeCodec(records, attribute.spec.components, neighbour_contexts,
-                               ratio_rule ? RatioRuleFloats(attribute) : FloatBits::kNone)),
+      codec(new AttributeCodec(records, attribute.spec.components, neighbour_contexts, ratio_rule)),
       values(size_t(attribute.spec.components) * coding_order->size()),
       held(window, values) {
   mapping.type = attribute.spec.type;
@@ -169,6 +168,10 @@ LengthModel* AttributeCodec::LengthModelAt(uint32_t bucket, uint32_t context) {
   std::vector<LengthModel>& row = length_rows_[bucket * kLengthRows + context / kLengthContexts];
   if (row.empty()) row.resize(kLengthContexts);
   return &row[context % kLengthContexts];
+}
+
+AdaptiveModel<2>* AttributeCodec::SignModelAt(uint32_t bucket, bool partial, uint32_t context) {
+  return &sign_models_[(bucket * 2 + (partial ? 1 : 0)) * kSignContexts + context];
 }
 
 uint32_t AttributeCodec::SignContext(uint32_t side, uint32_t own, uint32_t a, uint32_t b) {
@@ -294,7 +297,7 @@ bool AttributeCodec::Run(Coder* coders, int64_t* cur, const int64_t* prev, const
         side = S(U(alternative) - U(predicted));
       }
       const uint32_t context = SignContext(side == 0 ? 0 : side > 0 ? 1 : 2, own, a, b);
-      return {length, &sign_models_[(bucket * 2 + (group ? 1 : 0)) * kSignContexts + context]};
+      return {length, SignModelAt(bucket, group != 0, context)};
     };
     TopBitModels* top = &top_bit_models_[bucket];
     uint8_t class_and_sign;
@@ -373,8 +376,7 @@ Status AttributeCodec::Decode(const ByteSpan* streams, size_t num_streams, const
                               const ValueRule& rule, int64_t* cur) {
   if (num_streams != coders_.size())
     return Status(StatusCode::kCorruptData, "wrong number of attribute streams");
-  if (int(rule.predictor) >= kNumValuePredictors || rule.change_weight > 2 * kBlendOne ||
-      rule.space_weight > 2 * kBlendOne || (rule.predictor == ValuePredictor::kRatio && float_bits_ == FloatBits::kNone))
+  if (UnknownPredictor(rule.predictor) || rule.change_weight > 2 * kBlendOne || rule.space_weight > 2 * kBlendOne)
     return Status(StatusCode::kCorruptData, "unknown attribute predictor");
   std::vector<int64_t> zeros;  // as in Encode
   if (!prev) {
@@ -398,8 +400,7 @@ std::vector<RansDecoder> AttributeCodec::Decoders(const ByteSpan* streams, size_
 Status AttributeCodec::ShowKeyframeTail(const ByteSpan* streams, size_t num_streams, const ValueRule& rule,
                                         uint64_t unused) {
   const uint32_t n = uint32_t(loop_.size()), C = components_;
-  if (num_streams != coders_.size() || int(rule.predictor) >= kNumValuePredictors ||
-      (rule.predictor == ValuePredictor::kRatio && float_bits_ == FloatBits::kNone))
+  if (num_streams != coders_.size() || UnknownPredictor(rule.predictor))
     return Status(StatusCode::kCorruptData, "wrong number of attribute streams");
   Reset();
   std::vector<int64_t> cur(size_t(C) * (n + 1)), zeros(size_t(C) * n, 0);
@@ -421,7 +422,7 @@ Status AttributeCodec::ShowKeyframeTail(const ByteSpan* streams, size_t num_stre
       // No neighbours: the sentinel's memories (0), and no side.
       const LargeResidualModels models = {
           LengthModelAt(bucket, LengthContext(0, 0, 0)),
-          neighbour_contexts_ ? &sign_models_[(bucket * 2 + 1) * kSignContexts + SignContext(0, 0, 0, 0)] : nullptr};
+          neighbour_contexts_ ? SignModelAt(bucket, true, SignContext(0, 0, 0, 0)) : nullptr};
       DecodeAttributeResidual(decoders[C == 1 ? i % 2 : k], low_models_[context], high_models_[context],
                               [&]() { return models; }, &top_bit_models_[bucket], &last_length,
                               &class_and_sign, &corrupt);

@@ -65,6 +65,9 @@ class AttributeCodec {
                  FloatBits ratio_rule);
   // Fresh models and class memory: at a keyframe or a fresh start.
   void Reset();
+  // The floats of the ratio rule, for lossless positions whose type their
+  // first frame sets (kNone: no ratio rule).
+  void SetRatioFloats(FloatBits floats) { float_bits_ = floats; }
 
   uint32_t components() const { return components_; }
   size_t num_elements() const { return loop_.size(); }
@@ -99,12 +102,19 @@ class AttributeCodec {
   // The model row and column of a residual's length: its own last length,
   // and in format 2.5 its neighbours' (a noisy region is noisy around).
   uint32_t LengthContext(uint32_t own, uint32_t a, uint32_t b) const;
+  // A predictor this codec cannot apply: unknown, or the ratio rule without
+  // its floats (a file without kFeatureRatioRule, or not a lossless float).
+  bool UnknownPredictor(ValuePredictor p) const {
+    return int(p) >= kNumValuePredictors || (p == ValuePredictor::kRatio && float_bits_ == FloatBits::kNone);
+  }
   LengthModel* LengthModelAt(uint32_t bucket, uint32_t context);  // made on first use
   static constexpr uint32_t kLengthRows = 15;
   // 2.5: the sign model of a large residual, from the side of the
   // prediction its alternative lies on (0 on it, 1 above, 2 below) and the
   // class memories of the element and of a and b.
   static uint32_t SignContext(uint32_t side, uint32_t own, uint32_t a, uint32_t b);
+  // partial: the element has no full (triangle) neighbourhood.
+  AdaptiveModel<2>* SignModelAt(uint32_t bucket, bool partial, uint32_t context);
   static constexpr uint32_t kSignContexts = 81;
 
   uint32_t components_;
@@ -129,7 +139,7 @@ class AttributeCodec {
 struct AttributeStream {
   AttributeStream(const AttributeInfo& info, const std::vector<uint32_t>* order,
                   const std::vector<VertexRecord>* records, uint32_t window, bool neighbour_contexts,
-                  bool ratio_rule);
+                  FloatBits ratio_rule);
   AttributeInfo info;
   ValueMapping mapping;
   const std::vector<uint32_t>* order;  // coding index -> point or cell

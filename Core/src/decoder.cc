@@ -240,13 +240,7 @@ struct Decoder::Impl {
     attribute_infos = table.take();
     Release(attribute_table_bytes);
     const uint32_t window = std::min<uint32_t>(header.reference_window, std::max<size_t>(1, frames.size()));
-    if (in_section) {
-      const AttributeInfo positions =
-          PositionsAttribute(auto_positions ? ValueType::kInt32
-                             : header.point_type == PointType::kFloat64 ? ValueType::kFloat64
-                                                                        : ValueType::kFloat32);
-      AddCoded(positions, &connectivity.order.input_vertex, &connectivity.order.records, window);
-    }
+    if (in_section) AddCoded(SectionPositions(), &connectivity.order.input_vertex, &connectivity.order.records, window);
     bool any_cell = false;
     for (const AttributeInfo& a : attribute_infos) any_cell = any_cell || a.spec.association == Association::kCell;
     if (any_cell) {
@@ -290,10 +284,21 @@ struct Decoder::Impl {
     return Status::Ok();
   }
 
+  // Attribute 0 of a file whose positions are in the attribute section.
+  AttributeInfo SectionPositions() const {
+    return PositionsAttribute(header.required_features & format::kFeatureAutoPositions ? ValueType::kInt32
+                              : header.point_type == PointType::kFloat64             ? ValueType::kFloat64
+                                                                                     : ValueType::kFloat32);
+  }
+  // The floats of an attribute's ratio rule (none in a file without it).
+  FloatBits RatioFloats(const AttributeInfo& info) const {
+    return header.required_features & format::kFeatureRatioRule ? RatioRuleFloats(info) : FloatBits::kNone;
+  }
+
   void AddCoded(const AttributeInfo& info, const std::vector<uint32_t>* order,
                 const std::vector<VertexRecord>* records, uint32_t window) {
     coded.emplace_back(info, order, records, window, header.required_features & format::kFeatureNeighbourContexts,
-                       header.required_features & format::kFeatureRatioRule);
+                       RatioFloats(info));
   }
 
   const std::vector<uint8_t>* Find(uint32_t tag) const {
@@ -524,7 +529,7 @@ struct Decoder::Impl {
       return Status(StatusCode::kCorruptData, "frame 0 holds no points");
     const CodedAttribute& points = section.value().coded[0];
     return AttributeCodec(&connectivity.order.records, 3, header.required_features & format::kFeatureNeighbourContexts,
-                          FloatBits::kNone)
+                          RatioFloats(SectionPositions()))
         .ShowKeyframeTail(points.streams.data(), points.streams.size(),
                           ValueRule{ValuePredictor(points.predictor), points.weights[0], points.weights[1]}, unused);
   }

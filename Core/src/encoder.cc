@@ -294,7 +294,7 @@ struct Encoder::Impl {
   void AddCoded(const AttributeInfo& info, const std::vector<uint32_t>* order,
                 const std::vector<VertexRecord>* records) {
     coded.emplace_back(info, order, records, options.reference_window, /*neighbour_contexts=*/true,
-                       /*ratio_rule=*/true);
+                       RatioRuleFloats(info));
   }
 
   Status Emit(const std::vector<uint8_t>& bytes) {
@@ -399,6 +399,9 @@ struct Encoder::Impl {
     if (frame == 0) {
       positions.mapping.type = positions.info.spec.type = pushed;
       options.point_type = std::is_same<T, float>::value ? PointType::kFloat32 : PointType::kFloat64;
+      // The ratio rule reads the floats the integers are the bits of, as the
+      // decoder will (by HEAD's point type).
+      positions.codec->SetRatioFloats(RatioRuleFloats(positions.info));
     }
     *values = xyz;
     if (positions.mapping.type == pushed) return Status::Ok();

@@ -3,6 +3,8 @@
 // decoder size anything before the bytes present are shown to hold it.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -246,6 +248,40 @@ TEST(Damage, VerticesNoFaceUsesAreShownByTheFirstFrameBeforeAnythingIsSized) {
     if (DYNAPACK_MEMORY_LIMITS_WORK) {
       EXPECT_EQ(OpenWithMemoryBudget(claiming, 64u << 20), 0) << (lossless ? "lossless" : "quantized");
     }
+  }
+}
+
+// Lossless positions whose first frame the ratio rule codes (they grow
+// geometrically over a grid), beside more unused vertices than are taken on
+// trust: frame 0 shows them with the rule it was coded by.
+TEST(Damage, UnusedVerticesAreShownThroughTheRatioRule) {
+  constexpr uint32_t n = 24, unused = 100000;
+  Mesh mesh;
+  mesh.num_vertices = n * n + unused;
+  for (uint32_t j = 0; j + 1 < n; ++j)
+    for (uint32_t i = 0; i + 1 < n; ++i) {
+      const uint32_t a = j * n + i;
+      mesh.triangles.insert(mesh.triangles.end(), {a, a + 1, a + 1 + n, a, a + 1 + n, a + n});
+    }
+  std::vector<std::vector<double>> frames(2, std::vector<double>(3ull * mesh.num_vertices, 1.0));
+  for (size_t f = 0; f < frames.size(); ++f)
+    for (uint32_t v = 0; v < n * n; ++v) {
+      const double x = v % n, y = v / n;
+      frames[f][3 * v] = std::exp(0.3 * x + 0.1 * y), frames[f][3 * v + 1] = std::exp(0.05 * x + 0.2 * y);
+      frames[f][3 * v + 2] = std::exp(0.1 * (x + y) + 0.05 * double(f));
+    }
+  EncoderOptions options;
+  options.lossless = true;  // point_type left float32: the doubles pushed set it
+  const std::vector<uint8_t> file = testing::EncodeFrames(mesh, frames, options);
+  // The positions are coded by the type pushed, whatever the options said.
+  options.point_type = PointType::kFloat64;
+  EXPECT_TRUE(testing::EncodeFrames(mesh, frames, options) == file);
+  Result<std::unique_ptr<Decoder>> d = Decoder::OpenBuffer(file);
+  ASSERT_TRUE(d.ok()) << d.status().message();
+  std::vector<double> xyz(3ull * mesh.num_vertices);
+  for (uint32_t f = 0; f < 2; ++f) {
+    ASSERT_TRUE(d.value()->DecodeFrame(f, xyz.data()).ok());
+    EXPECT_EQ(xyz, frames[f]) << "frame " << f;
   }
 }
 
