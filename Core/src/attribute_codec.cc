@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "replica_rule.h"
 #include "residual_contexts.h"
 
 namespace dynapack {
@@ -86,10 +87,10 @@ inline int CostOf(int64_t r) {
 
 AttributeStream::AttributeStream(const AttributeInfo& attribute, const std::vector<uint32_t>* coding_order,
                                  const std::vector<VertexRecord>* records, uint32_t window,
-                                 bool neighbour_contexts, FloatBits ratio_rule)
+                                 const AttributeCoding& coding)
     : info(attribute),
       order(coding_order),
-      codec(new AttributeCodec(records, attribute.spec.components, neighbour_contexts, ratio_rule)),
+      codec(new AttributeCodec(records, attribute.spec.components, coding, LosslessFloats(attribute))),
       values(size_t(attribute.spec.components) * coding_order->size()),
       held(window, values) {
   mapping.type = attribute.spec.type;
@@ -97,7 +98,15 @@ AttributeStream::AttributeStream(const AttributeInfo& attribute, const std::vect
   mapping.tolerance = attribute.max_error;
 }
 
-FloatBits RatioRuleFloats(const AttributeInfo& attribute) {
+AttributeCoding AttributeCodingOf(uint32_t required_features) {
+  AttributeCoding coding;
+  coding.neighbour_contexts = required_features & format::kFeatureNeighbourContexts;
+  coding.ratio_rule = required_features & format::kFeatureRatioRule;
+  coding.replica_rule = required_features & format::kFeatureReplicaRule;
+  return coding;
+}
+
+FloatBits LosslessFloats(const AttributeInfo& attribute) {
   if (attribute.step > 0) return FloatBits::kNone;  // quantized: integers
   return attribute.spec.type == ValueType::kFloat32   ? FloatBits::k32
          : attribute.spec.type == ValueType::kFloat64 ? FloatBits::k64
@@ -120,13 +129,15 @@ const char* ValuePredictorName(ValuePredictor p) {
     case ValuePredictor::kMean: return "mean";
     case ValuePredictor::kBlend: return "blend";
     case ValuePredictor::kRatio: return "ratio";
+    case ValuePredictor::kReplica: return "replica";
   }
   return "unknown";
 }
 
 AttributeCodec::AttributeCodec(const std::vector<VertexRecord>* records, uint32_t components,
-                               bool neighbour_contexts, FloatBits ratio_rule)
-    : components_(components), neighbour_contexts_(neighbour_contexts), float_bits_(ratio_rule) {
+                               const AttributeCoding& coding, FloatBits floats)
+    : components_(components), coding_(coding), neighbour_contexts_(coding.neighbour_contexts) {
+  SetFloats(floats);
   const uint32_t n = uint32_t(records->size());
   loop_.resize(n);
   for (uint32_t i = 0; i < n; ++i) {
@@ -192,8 +203,9 @@ ValueRule AttributeCodec::Choose(const int64_t* cur, const int64_t* prev) const 
   };
   std::vector<Sample> samples;
   samples.reserve(C * (n / stride + 1));
-  uint64_t cost_fixed[kNumValuePredictors] = {0, 0, 0, 0, 0, 0};
+  uint64_t cost_fixed[kNumValuePredictors] = {0, 0, 0, 0, 0, 0, 0};
   const ValueRule none;
+  int64_t replica[3];
   for (size_t i = 0; i < n; i += stride) {
     const LoopElement& e = loop_[i];
     for (uint32_t k = 0; k < C; ++k) {
@@ -205,6 +217,10 @@ ValueRule AttributeCodec::Choose(const int64_t* cur, const int64_t* prev) const 
       if (!prev) continue;
       cost_fixed[2] += CostOf(residual(Predict<ValuePredictor::kElp>(e.level, e.a, e.b, e.o, cur, prev, i, k, C, none, float_bits_)));
       cost_fixed[3] += CostOf(residual(Predict<ValuePredictor::kMean>(e.level, e.a, e.b, e.o, cur, prev, i, k, C, none, float_bits_)));
+      if (ReplicaApplies()) {
+        if (k == 0) ReplicaPredictions(e, cur, prev, uint32_t(i), replica);
+        cost_fixed[6] += CostOf(residual(replica[k]));
+      }
       const size_t ia = size_t(e.a) * C + k, ib = size_t(e.b) * C + k, io = size_t(e.o) * C + k;
       samples.push_back({v, prev[i * C + k], SpaceRule(e.level, ia, ib, io, cur, i, k, C),
                          SpaceRule(e.level, ia, ib, io, prev, i, k, C)});
@@ -249,6 +265,10 @@ ValueRule AttributeCodec::Choose(const int64_t* cur, const int64_t* prev) const 
                                          : ValuePredictor::kTime;
     best.change_weight = best.space_weight = 0;
   }
+  if (ReplicaApplies() && cost_fixed[6] < best_cost) {
+    best_cost = cost_fixed[6];
+    best = ValueRule{ValuePredictor::kReplica, 0, 0};
+  }
   for (ValuePredictor p : {ValuePredictor::kMean, ValuePredictor::kElp, ValuePredictor::kSpace})
     if (cost_fixed[int(p)] <= best_cost) {
       best_cost = cost_fixed[int(p)];
@@ -258,21 +278,39 @@ ValueRule AttributeCodec::Choose(const int64_t* cur, const int64_t* prev) const 
   return best;
 }
 
-template <bool kEncode, ValuePredictor kPredictor, typename Coder>
+void AttributeCodec::ReplicaPredictions(const LoopElement& e, const int64_t* cur, const int64_t* prev, uint32_t i,
+                                        int64_t out[3]) const {
+  if (e.level == Neighbourhood::kTriangle && ReplicaRule(replica_floats_, cur, prev, e.a, e.b, e.o, i, out)) return;
+  const ValueRule none;
+  for (uint32_t k = 0; k < 3; ++k)
+    out[k] = Predict<ValuePredictor::kElp>(e.level, e.a, e.b, e.o, cur, prev, i, k, 3, none, replica_floats_);
+}
+
+template <bool kEncode, ValuePredictor kPredictor, uint32_t kComponents, typename Coder>
 bool AttributeCodec::Run(Coder* coders, int64_t* cur, const int64_t* prev, const ValueRule& rule) {
   const LoopElement* loop = loop_.data();
   const uint32_t n = uint32_t(loop_.size());
-  const uint32_t C = components_;
+  // A constant for one and three components, so that each value's indexing
+  // and its component's models fold into the loop.
+  const uint32_t C = kComponents ? kComponents : components_;
   ClassMemory* previous_class = previous_class_.data();
   uint8_t* last_length = last_length_.data();
   ResidualLowModel* low_models = low_models_.data();
   ResidualHighModel* high_models = high_models_.data();
   bool corrupt = false;
-  // One value: element i, component k, on `coder`.
-  auto value = [&](Coder& coder, uint32_t i, uint32_t k) {
+  int64_t replica[3];  // kReplica: the element's three predictions, made at component 0
+  // One value: element i, component k, on `coder`; inlined, so that k is a
+  // constant at each call (a call per value cost a third of decoding).
+  auto value = [&](Coder& coder, uint32_t i, uint32_t k) __attribute__((always_inline)) {
     const LoopElement& e = loop[i];
     const uint32_t group = e.level == Neighbourhood::kTriangle ? 0 : kGroupContexts;
-    const int64_t predicted = Predict<kPredictor>(e.level, e.a, e.b, e.o, cur, prev, i, k, C, rule, float_bits_);
+    int64_t predicted;
+    if constexpr (kPredictor == ValuePredictor::kReplica) {
+      if (k == 0) ReplicaPredictions(e, cur, prev, i, replica);
+      predicted = replica[k];
+    } else {
+      predicted = Predict<kPredictor>(e.level, e.a, e.b, e.o, cur, prev, i, k, C, rule, float_bits_);
+    }
     const size_t at = size_t(i) * C + k;
     const uint32_t own = uint32_t(previous_class[at]);
     const uint32_t a = uint32_t(previous_class[size_t(e.a) * C + k]);
@@ -280,10 +318,12 @@ bool AttributeCodec::Run(Coder* coders, int64_t* cur, const int64_t* prev, const
     const uint32_t bucket = std::min(k, kComponentBuckets - 1);
     const uint32_t context = group + bucket * kComponentContexts + ContextWithin(own, a, b);
     // A large residual's models; looked up only when one comes.
-    auto large_models = [&]() -> LargeResidualModels {
-      LengthModel* length = LengthModelAt(bucket, LengthContext(last_length[at], last_length[size_t(e.a) * C + k],
-                                                                 last_length[size_t(e.b) * C + k]));
-      if (!neighbour_contexts_) return {length, nullptr};
+    auto length_model = [&]() {
+      return LengthModelAt(bucket, LengthContext(last_length[at], last_length[size_t(e.a) * C + k],
+                                                 last_length[size_t(e.b) * C + k]));
+    };
+    auto sign_model = [&]() -> AdaptiveModel<2>* {
+      if (!neighbour_contexts_) return nullptr;
       // The side of the prediction the alternative lies on: the space rule,
       // or for the space predictor the element's value in the reference;
       // none for an element without neighbours (whose keyframe residuals
@@ -296,25 +336,24 @@ bool AttributeCodec::Run(Coder* coders, int64_t* cur, const int64_t* prev, const
                 : SpaceRule(e.level, size_t(e.a) * C + k, size_t(e.b) * C + k, size_t(e.o) * C + k, cur, i, k, C);
         side = S(U(alternative) - U(predicted));
       }
-      const uint32_t context = SignContext(side == 0 ? 0 : side > 0 ? 1 : 2, own, a, b);
-      return {length, SignModelAt(bucket, group != 0, context)};
+      return SignModelAt(bucket, group != 0, SignContext(side == 0 ? 0 : side > 0 ? 1 : 2, own, a, b));
     };
     TopBitModels* top = &top_bit_models_[bucket];
     uint8_t class_and_sign;
     if constexpr (kEncode) {
-      class_and_sign = EncodeAttributeResidual(coder, low_models[context], high_models[context], large_models, top,
-                                               &last_length[at], S(U(cur[at]) - U(predicted)));
+      class_and_sign = EncodeAttributeResidual(coder, low_models[context], high_models[context], sign_model,
+                                               length_model, top, &last_length[at], S(U(cur[at]) - U(predicted)));
     } else {
       const int64_t residual = DecodeAttributeResidual(coder, low_models[context], high_models[context],
-                                                       large_models, top, &last_length[at], &class_and_sign,
-                                                       &corrupt);
+                                                       sign_model, length_model, top, &last_length[at],
+                                                       &class_and_sign, &corrupt);
       cur[at] = S(U(predicted) + U(residual));
     }
     previous_class[at] = ClassMemory(class_and_sign);
   };
   // Local coders, not an array: the compiler then keeps the decoders' state
   // in registers (as the frame codec does).
-  if (C == 1) {
+  if constexpr (kComponents == 1) {
     Coder even = std::move(coders[0]), odd = std::move(coders[1]);
     uint32_t i = 0;
     for (; i + 1 < n; i += 2) {
@@ -324,7 +363,7 @@ bool AttributeCodec::Run(Coder* coders, int64_t* cur, const int64_t* prev, const
     if (i < n) value(even, i, 0);
     coders[0] = std::move(even);
     coders[1] = std::move(odd);
-  } else if (C == 3) {
+  } else if constexpr (kComponents == 3) {
     Coder x = std::move(coders[0]), y = std::move(coders[1]), z = std::move(coders[2]);
     for (uint32_t i = 0; i < n; ++i) {
       value(x, i, 0);
@@ -341,15 +380,27 @@ bool AttributeCodec::Run(Coder* coders, int64_t* cur, const int64_t* prev, const
   return !corrupt;
 }
 
+template <bool kEncode, ValuePredictor kPredictor, typename Coder>
+bool AttributeCodec::RunFor(Coder* coders, int64_t* cur, const int64_t* prev, const ValueRule& rule) {
+  if constexpr (kPredictor == ValuePredictor::kReplica)  // three components only
+    return components_ == 3 && Run<kEncode, kPredictor, 3>(coders, cur, prev, rule);
+  switch (components_) {
+    case 1: return Run<kEncode, kPredictor, 1>(coders, cur, prev, rule);
+    case 3: return Run<kEncode, kPredictor, 3>(coders, cur, prev, rule);
+    default: return Run<kEncode, kPredictor, 0>(coders, cur, prev, rule);
+  }
+}
+
 template <bool kEncode, typename Coder>
 bool AttributeCodec::Dispatch(const ValueRule& rule, Coder* coders, int64_t* cur, const int64_t* prev) {
   switch (rule.predictor) {
-    case ValuePredictor::kSpace: return Run<kEncode, ValuePredictor::kSpace>(coders, cur, prev, rule);
-    case ValuePredictor::kTime: return Run<kEncode, ValuePredictor::kTime>(coders, cur, prev, rule);
-    case ValuePredictor::kElp: return Run<kEncode, ValuePredictor::kElp>(coders, cur, prev, rule);
-    case ValuePredictor::kMean: return Run<kEncode, ValuePredictor::kMean>(coders, cur, prev, rule);
-    case ValuePredictor::kBlend: return Run<kEncode, ValuePredictor::kBlend>(coders, cur, prev, rule);
-    case ValuePredictor::kRatio: return Run<kEncode, ValuePredictor::kRatio>(coders, cur, prev, rule);
+    case ValuePredictor::kSpace: return RunFor<kEncode, ValuePredictor::kSpace>(coders, cur, prev, rule);
+    case ValuePredictor::kTime: return RunFor<kEncode, ValuePredictor::kTime>(coders, cur, prev, rule);
+    case ValuePredictor::kElp: return RunFor<kEncode, ValuePredictor::kElp>(coders, cur, prev, rule);
+    case ValuePredictor::kMean: return RunFor<kEncode, ValuePredictor::kMean>(coders, cur, prev, rule);
+    case ValuePredictor::kBlend: return RunFor<kEncode, ValuePredictor::kBlend>(coders, cur, prev, rule);
+    case ValuePredictor::kRatio: return RunFor<kEncode, ValuePredictor::kRatio>(coders, cur, prev, rule);
+    case ValuePredictor::kReplica: return RunFor<kEncode, ValuePredictor::kReplica>(coders, cur, prev, rule);
   }
   return false;
 }
@@ -420,12 +471,11 @@ Status AttributeCodec::ShowKeyframeTail(const ByteSpan* streams, size_t num_stre
       const uint32_t context = kGroupContexts + bucket * kComponentContexts + within;
       uint8_t last_length = 0;
       // No neighbours: the sentinel's memories (0), and no side.
-      const LargeResidualModels models = {
-          LengthModelAt(bucket, LengthContext(0, 0, 0)),
-          neighbour_contexts_ ? SignModelAt(bucket, true, SignContext(0, 0, 0, 0)) : nullptr};
-      DecodeAttributeResidual(decoders[C == 1 ? i % 2 : k], low_models_[context], high_models_[context],
-                              [&]() { return models; }, &top_bit_models_[bucket], &last_length,
-                              &class_and_sign, &corrupt);
+      DecodeAttributeResidual(
+          decoders[C == 1 ? i % 2 : k], low_models_[context], high_models_[context],
+          [&]() { return neighbour_contexts_ ? SignModelAt(bucket, true, SignContext(0, 0, 0, 0)) : nullptr; },
+          [&]() { return LengthModelAt(bucket, LengthContext(0, 0, 0)); }, &top_bit_models_[bucket], &last_length,
+          &class_and_sign, &corrupt);
     }
   }
   for (const RansDecoder& d : decoders) ok = ok && d.Finished();

@@ -40,8 +40,11 @@ enum class ValuePredictor : uint8_t {
   // Lossless floats (format 2.5, kFeatureRatioRule): a * b / o on the float
   // values (ratio_rule.h); the space rule elsewhere.
   kRatio = 5,
+  // Three components (format 2.6, kFeatureReplicaRule): the paper's Replica
+  // on the values (replica_rule.h); ELP where it does not apply.
+  kReplica = 6,
 };
-constexpr int kNumValuePredictors = 6;
+constexpr int kNumValuePredictors = 7;
 constexpr int kBlendOne = 16;  // the weights' unit
 const char* ValuePredictorName(ValuePredictor p);
 
@@ -51,6 +54,15 @@ struct ValueRule {
   uint8_t change_weight = 0, space_weight = 0;  // A, B of kBlend
 };
 
+// The attribute coding features a file has (HEAD's feature bits).
+struct AttributeCoding {
+  bool neighbour_contexts = false;  // 2.5, kFeatureNeighbourContexts
+  bool ratio_rule = false;          // 2.5, kFeatureRatioRule: predictor 5
+  bool replica_rule = false;        // 2.6, kFeatureReplicaRule: predictor 6
+};
+// The features of a file's HEAD.
+AttributeCoding AttributeCodingOf(uint32_t required_features);
+
 // Streams of a frame: one per component (two for one component, elements
 // alternating, so that a scalar decodes on two chains at once).
 constexpr uint32_t AttributeStreams(uint32_t components) { return components == 1 ? 2 : components; }
@@ -58,16 +70,18 @@ constexpr uint32_t AttributeStreams(uint32_t components) { return components == 
 class AttributeCodec {
  public:
   // records: per coding index, its neighbours (coding indices).
-  // neighbour_contexts: format 2.5's contexts of large residuals
-  // (kFeatureNeighbourContexts); ratio_rule: the floats of kRatio, when the
-  // file has kFeatureRatioRule and the integers are a float's ordered bits.
-  AttributeCodec(const std::vector<VertexRecord>* records, uint32_t components, bool neighbour_contexts,
-                 FloatBits ratio_rule);
+  // coding: the file's attribute coding features; floats: the floats the
+  // integers are the ordered bits of (lossless float32 and float64), which
+  // the ratio and Replica rules read, or kNone (integers).
+  AttributeCodec(const std::vector<VertexRecord>* records, uint32_t components, const AttributeCoding& coding,
+                 FloatBits floats);
   // Fresh models and class memory: at a keyframe or a fresh start.
   void Reset();
-  // The floats of the ratio rule, for lossless positions whose type their
-  // first frame sets (kNone: no ratio rule).
-  void SetRatioFloats(FloatBits floats) { float_bits_ = floats; }
+  // The floats of lossless positions, whose type their first frame sets.
+  void SetFloats(FloatBits floats) {
+    float_bits_ = coding_.ratio_rule ? floats : FloatBits::kNone;
+    replica_floats_ = floats;
+  }
 
   uint32_t components() const { return components_; }
   size_t num_elements() const { return loop_.size(); }
@@ -93,8 +107,11 @@ class AttributeCodec {
     uint32_t a, b, o;     // coding indices; the sentinel for missing ones
     Neighbourhood level;
   };
-  template <bool kEncode, ValuePredictor kPredictor, typename Coder>
+  // kComponents: 1 or 3, or 0 for any other count.
+  template <bool kEncode, ValuePredictor kPredictor, uint32_t kComponents, typename Coder>
   bool Run(Coder* coders, int64_t* cur, const int64_t* prev, const ValueRule& rule);
+  template <bool kEncode, ValuePredictor kPredictor, typename Coder>
+  bool RunFor(Coder* coders, int64_t* cur, const int64_t* prev, const ValueRule& rule);
   template <bool kEncode, typename Coder>
   bool Dispatch(const ValueRule& rule, Coder* coders, int64_t* cur, const int64_t* prev);
   static std::vector<RansDecoder> Decoders(const ByteSpan* streams, size_t num_streams);
@@ -105,8 +122,14 @@ class AttributeCodec {
   // A predictor this codec cannot apply: unknown, or the ratio rule without
   // its floats (a file without kFeatureRatioRule, or not a lossless float).
   bool UnknownPredictor(ValuePredictor p) const {
-    return int(p) >= kNumValuePredictors || (p == ValuePredictor::kRatio && float_bits_ == FloatBits::kNone);
+    return int(p) >= kNumValuePredictors || (p == ValuePredictor::kRatio && float_bits_ == FloatBits::kNone) ||
+           (p == ValuePredictor::kReplica && !ReplicaApplies());
   }
+  bool ReplicaApplies() const { return coding_.replica_rule && components_ == 3; }
+  // Replica's prediction of element i's three components, ELP's where the
+  // rule does not apply.
+  void ReplicaPredictions(const LoopElement& e, const int64_t* cur, const int64_t* prev, uint32_t i,
+                          int64_t out[3]) const;
   LengthModel* LengthModelAt(uint32_t bucket, uint32_t context);  // made on first use
   static constexpr uint32_t kLengthRows = 15;
   // 2.5: the sign model of a large residual, from the side of the
@@ -118,8 +141,10 @@ class AttributeCodec {
   static constexpr uint32_t kSignContexts = 81;
 
   uint32_t components_;
+  AttributeCoding coding_;
   bool neighbour_contexts_ = false;
-  FloatBits float_bits_ = FloatBits::kNone;  // kNone: no ratio rule
+  FloatBits float_bits_ = FloatBits::kNone;      // kNone: no ratio rule
+  FloatBits replica_floats_ = FloatBits::kNone;  // the floats the integers are; kNone: integers
   std::vector<LoopElement> loop_;
   std::vector<ResidualLowModel> low_models_;
   std::vector<ResidualHighModel> high_models_;
@@ -138,8 +163,7 @@ class AttributeCodec {
 // reference may reach.
 struct AttributeStream {
   AttributeStream(const AttributeInfo& info, const std::vector<uint32_t>* order,
-                  const std::vector<VertexRecord>* records, uint32_t window, bool neighbour_contexts,
-                  FloatBits ratio_rule);
+                  const std::vector<VertexRecord>* records, uint32_t window, const AttributeCoding& coding);
   AttributeInfo info;
   ValueMapping mapping;
   const std::vector<uint32_t>* order;  // coding index -> point or cell
@@ -149,8 +173,9 @@ struct AttributeStream {
 };
 
 // The floats whose ordered bits an attribute's integers are (lossless
-// float32 and float64), which the ratio rule reads; none otherwise.
-FloatBits RatioRuleFloats(const AttributeInfo& attribute);
+// float32 and float64), which the ratio and Replica rules read; none
+// otherwise.
+FloatBits LosslessFloats(const AttributeInfo& attribute);
 
 // Attribute 0 when the positions are coded in the attribute section:
 // lossless (float32 or float64) or "auto" (the quantizer's integers, int32).

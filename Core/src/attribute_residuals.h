@@ -35,27 +35,22 @@ struct TopBitModels {
 };
 constexpr int kLengthContexts = 65;  // the last length, 0..64
 
-// The models of a residual past the low model, chosen by the codec's
-// contexts: its length's (from *last_length, and from format 2.5 also the
-// neighbours'), and from 2.5 its sign's (null: the sign is a raw bit).
-struct LargeResidualModels {
-  LengthModel* length;
-  AdaptiveModel<2>* sign;
-};
-
-// large_models: a callable giving the LargeResidualModels of this residual,
-// called only for a residual past the low model (the contexts cost a
-// little, and most residuals at a tolerance are small).
-template <typename LargeModelsOf>
+// The models of a residual past the low model come from the codec's
+// contexts, through callables asked only when they are needed (the contexts
+// cost a little, and most residuals at a tolerance are small):
+// sign_model() gives the sign's model of a residual past the low model
+// (format 2.5; null: the sign is a raw bit), length_model() the length's
+// of an escape (from *last_length, and from 2.5 also the neighbours').
+template <typename SignModelOf, typename LengthModelOf>
 inline uint8_t EncodeAttributeResidual(RansEncoder& rc, ResidualLowModel& low, ResidualHighModel& high,
-                                       const LargeModelsOf& large_models, TopBitModels* top,
-                                       uint8_t* last_length, int64_t r) {
+                                       const SignModelOf& sign_model, const LengthModelOf& length_model,
+                                       TopBitModels* top, uint8_t* last_length, int64_t r) {
   const uint64_t m = r < 0 ? uint64_t(0) - uint64_t(r) : uint64_t(r);
   if (m <= 4) {
     *last_length = 0;
     return EncodeResidual(rc, low, high, r);
   }
-  const LargeResidualModels models = large_models();
+  AdaptiveModel<2>* const sign = sign_model();
   const bool negative = r < 0;
   rc.Encode(low, kLowLarger);
   if (m <= kEscapeBase) {
@@ -65,10 +60,10 @@ inline uint8_t EncodeAttributeResidual(RansEncoder& rc, ResidualLowModel& low, R
     const int cls = ClassOf(m), bits = cls - 2;
     const uint32_t offset = uint32_t(m - 1 - (uint64_t(1) << bits));
     const uint32_t below = offset & ((1u << (bits - 1)) - 1);
-    if (models.sign) {
+    if (sign) {
       rc.Encode(high, cls - kFirstHighClass, below, bits - 1);
       rc.Encode(top->by_class[cls], int(offset >> (bits - 1)));
-      rc.Encode(*models.sign, negative);
+      rc.Encode(*sign, negative);
     } else {
       rc.Encode(high, cls - kFirstHighClass, below | uint32_t(negative) << (bits - 1), bits);
       rc.Encode(top->by_class[cls], int(offset >> (bits - 1)));
@@ -78,7 +73,7 @@ inline uint8_t EncodeAttributeResidual(RansEncoder& rc, ResidualLowModel& low, R
   rc.Encode(high, kEscapeClass - kFirstHighClass);
   const uint64_t x = m - kEscapeBase;
   const int n = BitLength(x);
-  LengthModel& length = *models.length;
+  LengthModel& length = *length_model();
   rc.Encode(length.quarter, (n - 1) >> 4);
   rc.Encode(length.within[(n - 1) >> 4], (n - 1) & 15);
   const uint64_t rest = x - (uint64_t(1) << (n - 1));
@@ -86,29 +81,78 @@ inline uint8_t EncodeAttributeResidual(RansEncoder& rc, ResidualLowModel& low, R
   if (raw > 0) rc.Encode(top->by_length[n], int(rest >> --raw) & 1);
   for (int done = 0; done < raw; done += kRansMaxRawBits)
     rc.Put(uint32_t(rest >> done), std::min(raw - done, kRansMaxRawBits));
-  if (models.sign)
-    rc.Encode(*models.sign, negative);
+  if (sign)
+    rc.Encode(*sign, negative);
   else
     rc.Put(negative, 1);
   *last_length = uint8_t(n);
   return ClassAndSign(kEscapeClass, negative);
 }
 
-// The rare path of DecodeAttributeResidual.
-int64_t DecodeLargeAttributeResidual(RansDecoder& rc, ResidualHighModel& high, const LargeResidualModels& models,
-                                     TopBitModels* top, uint8_t* last_length, uint8_t* class_and_sign,
-                                     bool* corrupt);
+// The large-residual path of DecodeAttributeResidual, kept out of line so
+// that the small one stays tight.
+template <typename LengthModelOf>
+__attribute__((noinline)) int64_t DecodeLargeAttributeResidual(RansDecoder& rc, ResidualHighModel& high,
+                                                               AdaptiveModel<2>* sign,
+                                                               const LengthModelOf& length_model, TopBitModels* top,
+                                                               uint8_t* last_length, uint8_t* class_and_sign,
+                                                               bool* corrupt) {
+  const int cls = kFirstHighClass + rc.DecodeSymbol(high);
+  if (cls < kEscapeClass) {
+    *last_length = 0;
+    const int bits = cls - 2;
+    uint32_t raw, negative;
+    if (sign) {
+      raw = rc.EndStep(bits - 1);
+      const uint32_t top_bit = uint32_t(rc.Decode(top->by_class[cls]));
+      negative = uint32_t(rc.Decode(*sign));
+      raw |= top_bit << (bits - 1);
+    } else {
+      const uint32_t step = rc.EndStep(bits);
+      const uint32_t top_bit = uint32_t(rc.Decode(top->by_class[cls]));
+      negative = step >> (bits - 1);
+      raw = (step & ((1u << (bits - 1)) - 1)) | top_bit << (bits - 1);
+    }
+    const uint64_t m = kClasses[cls].base + raw;
+    *class_and_sign = ClassAndSign(cls, negative);
+    return negative ? -int64_t(m) : int64_t(m);
+  }
+  rc.EndStep(0);
+  if (cls > kEscapeClass) *corrupt = true;  // an unused symbol
+  LengthModel& model = *length_model();
+  const int quarter = rc.Decode(model.quarter);
+  const int n = 16 * quarter + rc.Decode(model.within[quarter]) + 1;  // 1..64
+  uint64_t rest = 0;
+  int raw = n - 1;
+  if (raw > 0) rest = uint64_t(rc.Decode(top->by_length[n])) << --raw;
+  for (int done = 0; done < raw; done += kRansMaxRawBits)
+    rest |= uint64_t(rc.EndStep(std::min(raw - done, kRansMaxRawBits))) << done;
+  const uint32_t negative = sign ? uint32_t(rc.Decode(*sign)) : rc.EndStep(1);
+  // A magnitude past 2^63 is in no valid file (residuals are 64-bit).
+  const uint64_t x = (uint64_t(1) << (n - 1)) + rest;
+  if (n == 64 || x > kMaxAttributeResidual - kEscapeBase) {
+    *corrupt = true;
+    *last_length = 0;
+    *class_and_sign = ClassAndSign(kEscapeClass, false);
+    return 0;
+  }
+  *last_length = uint8_t(n);
+  *class_and_sign = ClassAndSign(kEscapeClass, negative);
+  const uint64_t m = x + kEscapeBase;
+  return int64_t(negative ? uint64_t(0) - m : m);
+}
 
-template <typename LargeModelsOf>
+template <typename SignModelOf, typename LengthModelOf>
 inline int64_t DecodeAttributeResidual(RansDecoder& rc, ResidualLowModel& low, ResidualHighModel& high,
-                                       const LargeModelsOf& large_models, TopBitModels* top,
-                                       uint8_t* last_length, uint8_t* class_and_sign, bool* corrupt) {
+                                       const SignModelOf& sign_model, const LengthModelOf& length_model,
+                                       TopBitModels* top, uint8_t* last_length, uint8_t* class_and_sign,
+                                       bool* corrupt) {
   const int s = rc.DecodeSymbol(low);
   if (__builtin_expect(s == kLowLarger, 0)) {
     rc.EndStep(0);
     RansDecoder slow = rc;
     const int64_t r =
-        DecodeLargeAttributeResidual(slow, high, large_models(), top, last_length, class_and_sign, corrupt);
+        DecodeLargeAttributeResidual(slow, high, sign_model(), length_model, top, last_length, class_and_sign, corrupt);
     rc = slow;
     return r;
   }

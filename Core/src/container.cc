@@ -142,9 +142,9 @@ Result<FileHeader> FileHeader::Parse(const std::vector<uint8_t>& payload) {
                                format::kFeaturePieces)))
     return Corrupt("number runs or order contexts without an input-order layout");
   // Neighbour contexts code attributes (a file of pieces shows its pieces').
-  if ((h.required_features & (format::kFeatureNeighbourContexts | format::kFeatureRatioRule)) &&
+  if ((h.required_features & format::kAttributeCodingFeatures) &&
       !(h.required_features & (format::kFeatureAttributes | format::kFeaturePieces)))
-    return Corrupt("neighbour contexts or the ratio rule without attributes");
+    return Corrupt("attribute coding features without attributes");
   h.predictor = Predictor(predictor);
   h.point_type = PointType(point_type);
   if (h.num_vertices > format::kMaxVertices || h.num_triangles > format::kMaxTriangles)
@@ -317,6 +317,7 @@ Result<std::vector<IndexEntry>> ParseIndex(const std::vector<uint8_t>& payload,
 }
 
 uint16_t MinorFor(uint32_t required_features) {
+  if (required_features & format::kFeatureReplicaRule) return format::kVersionMinorReplicaRule;
   if (required_features & (format::kFeatureNeighbourContexts | format::kFeatureRatioRule))
     return format::kVersionMinorNeighbourContexts;
   if (required_features & format::kFeatureOrderContexts) return format::kVersionMinorOrderContexts;

@@ -290,15 +290,9 @@ struct Decoder::Impl {
                               : header.point_type == PointType::kFloat64             ? ValueType::kFloat64
                                                                                      : ValueType::kFloat32);
   }
-  // The floats of an attribute's ratio rule (none in a file without it).
-  FloatBits RatioFloats(const AttributeInfo& info) const {
-    return header.required_features & format::kFeatureRatioRule ? RatioRuleFloats(info) : FloatBits::kNone;
-  }
-
   void AddCoded(const AttributeInfo& info, const std::vector<uint32_t>* order,
                 const std::vector<VertexRecord>* records, uint32_t window) {
-    coded.emplace_back(info, order, records, window, header.required_features & format::kFeatureNeighbourContexts,
-                       RatioFloats(info));
+    coded.emplace_back(info, order, records, window, AttributeCodingOf(header.required_features));
   }
 
   const std::vector<uint8_t>* Find(uint32_t tag) const {
@@ -528,8 +522,8 @@ struct Decoder::Impl {
     if (section.value().coded.empty() || section.value().coded[0].storage != AttributeStorage::kCoded)
       return Status(StatusCode::kCorruptData, "frame 0 holds no points");
     const CodedAttribute& points = section.value().coded[0];
-    return AttributeCodec(&connectivity.order.records, 3, header.required_features & format::kFeatureNeighbourContexts,
-                          RatioFloats(SectionPositions()))
+    return AttributeCodec(&connectivity.order.records, 3, AttributeCodingOf(header.required_features),
+                          LosslessFloats(SectionPositions()))
         .ShowKeyframeTail(points.streams.data(), points.streams.size(),
                           ValueRule{ValuePredictor(points.predictor), points.weights[0], points.weights[1]}, unused);
   }

@@ -293,8 +293,8 @@ struct Encoder::Impl {
 
   void AddCoded(const AttributeInfo& info, const std::vector<uint32_t>* order,
                 const std::vector<VertexRecord>* records) {
-    coded.emplace_back(info, order, records, options.reference_window, /*neighbour_contexts=*/true,
-                       RatioRuleFloats(info));
+    // Every coding feature; the header names those the attributes can use.
+    coded.emplace_back(info, order, records, options.reference_window, AttributeCoding{true, true, true});
   }
 
   Status Emit(const std::vector<uint8_t>& bytes) {
@@ -330,7 +330,10 @@ struct Encoder::Impl {
     if (!coded.empty()) h.required_features |= format::kFeatureNeighbourContexts;
     // The ratio rule may code lossless floats.
     for (const AttributeStream& a : coded)
-      if (RatioRuleFloats(a.info) != FloatBits::kNone) h.required_features |= format::kFeatureRatioRule;
+      if (LosslessFloats(a.info) != FloatBits::kNone) h.required_features |= format::kFeatureRatioRule;
+    // The Replica rule may code three components.
+    for (const AttributeStream& a : coded)
+      if (a.info.spec.components == 3) h.required_features |= format::kFeatureReplicaRule;
     if (options.predictor == Predictor::kAuto && !options.lossless) h.required_features |= format::kFeatureAutoPositions;
     if (options.lossless) {
       h.required_features |= format::kFeatureLosslessPositions;
@@ -399,9 +402,9 @@ struct Encoder::Impl {
     if (frame == 0) {
       positions.mapping.type = positions.info.spec.type = pushed;
       options.point_type = std::is_same<T, float>::value ? PointType::kFloat32 : PointType::kFloat64;
-      // The ratio rule reads the floats the integers are the bits of, as the
-      // decoder will (by HEAD's point type).
-      positions.codec->SetRatioFloats(RatioRuleFloats(positions.info));
+      // The ratio and Replica rules read the floats the integers are the
+      // bits of, as the decoder will (by HEAD's point type).
+      positions.codec->SetFloats(LosslessFloats(positions.info));
     }
     *values = xyz;
     if (positions.mapping.type == pushed) return Status::Ok();

@@ -13,16 +13,18 @@ namespace dynapack::format {
 // mangling of the file.
 constexpr uint8_t kMagic[8] = {0x89, 'D', 'P', 'K', '\r', '\n', 0x1a, '\n'};
 constexpr uint16_t kVersionMajor = 2;  // what this writer writes
-constexpr uint16_t kVersionMinor = 5;  // readers accept any minor
+constexpr uint16_t kVersionMinor = 6;  // readers accept any minor
 // A file says the oldest minor that has what it uses: 2.1, 2.2 with
 // pieces (kFeaturePieces), 2.3 with number runs (kFeatureNumberRuns), 2.4
 // with order contexts (kFeatureOrderContexts), 2.5 with the neighbour
-// contexts of attribute residuals (kFeatureNeighbourContexts).
+// contexts of attribute residuals (kFeatureNeighbourContexts), 2.6 with the
+// attributes' Replica rule (kFeatureReplicaRule).
 constexpr uint16_t kVersionMinorBase = 1;
 constexpr uint16_t kVersionMinorPieces = 2;
 constexpr uint16_t kVersionMinorNumberRuns = 3;
 constexpr uint16_t kVersionMinorOrderContexts = 4;
 constexpr uint16_t kVersionMinorNeighbourContexts = 5;
+constexpr uint16_t kVersionMinorReplicaRule = 6;
 // Files of major 1 are read too: their frames are on the 1.0 range coder
 // (Core/src/frame_codec_v1.cc).
 constexpr uint16_t kVersionMajorRangeCodedFrames = 1;
@@ -88,18 +90,22 @@ constexpr uint32_t kFeatureNeighbourContexts = 1024;
 // 2.5: lossless float attributes may be predicted by the ratio rule
 // (attribute predictor 5, Core/src/ratio_rule.h).
 constexpr uint32_t kFeatureRatioRule = 2048;
+// 2.6: three-component attributes (the positions of the attribute section
+// among them) may be predicted by the Replica rule (attribute predictor 6,
+// Core/src/replica_rule.h).
+constexpr uint32_t kFeatureReplicaRule = 4096;
+// The attribute coding features, which need attributes.
+constexpr uint32_t kAttributeCodingFeatures = kFeatureNeighbourContexts | kFeatureRatioRule | kFeatureReplicaRule;
 // The features of CONN's input-order layouts.
 constexpr uint32_t kConnectivityCodingFeatures = kFeatureNumberRuns | kFeatureOrderContexts;
 // The coding features a file of pieces shows in its HEAD when any piece
 // uses them, so that a reader without one refuses the file at once.
-constexpr uint32_t kPieceCodingFeatures =
-    kConnectivityCodingFeatures | kFeatureNeighbourContexts | kFeatureRatioRule;
+constexpr uint32_t kPieceCodingFeatures = kConnectivityCodingFeatures | kAttributeCodingFeatures;
 constexpr uint32_t kKnownRequiredFeatures = kFeatureReferences | kFeatureInputOrderMaps |
                                             kFeatureAttributes | kFeatureLosslessPositions |
                                             kFeatureCells | kFeatureAdjacentFaceOrder |
                                             kFeatureAutoPositions | kFeaturePieces | kFeatureNumberRuns |
-                                            kFeatureOrderContexts | kFeatureNeighbourContexts |
-                                            kFeatureRatioRule;
+                                            kFeatureOrderContexts | kAttributeCodingFeatures;
 // The most frames back a reference may reach: encoder and decoder hold this
 // many frames plus the one being coded.
 constexpr uint32_t kMaxReferenceWindow = dynapack::kMaxReferenceWindow;

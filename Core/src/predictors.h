@@ -12,6 +12,7 @@
 #include <emmintrin.h>
 #endif
 
+#include "replica_frame.h"
 #include "rounding.h"
 #include "traversal.h"
 
@@ -134,27 +135,11 @@ inline void PredictReplica(const VertexRecord& r, const int32_t* cur, const int3
     A2[k] = double(int64_t(cur[a + k]) - cur[o + k]);
     B2[k] = double(int64_t(cur[b + k]) - cur[o + k]);
   }
-  const double N[3] = {A[1] * B[2] - A[2] * B[1], A[2] * B[0] - A[0] * B[2],
-                       A[0] * B[1] - A[1] * B[0]};
-  const double N2[3] = {A2[1] * B2[2] - A2[2] * B2[1], A2[2] * B2[0] - A2[0] * B2[2],
-                        A2[0] * B2[1] - A2[1] * B2[0]};
-  const double nn = N[0] * N[0] + N[1] * N[1] + N[2] * N[2];
-  const double nn2 = N2[0] * N2[0] + N2[1] * N2[1] + N2[2] * N2[2];
-  const double aa = A[0] * A[0] + A[1] * A[1] + A[2] * A[2];
-  const double bb = B[0] * B[0] + B[1] * B[1] + B[2] * B[2];
-  const double ab = A[0] * B[0] + A[1] * B[1] + A[2] * B[2];
-  const double ad = A[0] * D[0] + A[1] * D[1] + A[2] * D[2];
-  const double bd = B[0] * D[0] + B[1] * D[1] + B[2] * D[2];
-  const double den = aa * bb - ab * ab;
-  if (!(nn > 0) || !(nn2 > 0) || !(den > 0)) return PredictElp(r, cur, prev, i, out);
-  const double alpha = (ad * bb - bd * ab) / den;
-  const double beta = (bd * aa - ad * ab) / den;
-  const double len = std::sqrt(nn);
-  const double gamma = (D[0] * N[0] + D[1] * N[1] + D[2] * N[2]) / (len * std::sqrt(len));
-  const double scale2 = 1.0 / std::sqrt(std::sqrt(nn2));
+  ReplicaFrame f;
+  if (!LocalFrame(A, B, D, A2, B2, &f)) return PredictElp(r, cur, prev, i, out);
   constexpr double kLimit = 1099511627776.0;  // 2^40: far outside any frame
   for (int k = 0; k < 3; ++k) {
-    double p = double(cur[o + k]) + alpha * A2[k] + beta * B2[k] + gamma * (N2[k] * scale2) + 0.5;
+    double p = double(cur[o + k]) + f.alpha * A2[k] + f.beta * B2[k] + f.gamma * (f.normal[k] * f.scale) + 0.5;
     if (!(p > -kLimit)) p = -kLimit;  // also NaN
     if (!(p < kLimit)) p = kLimit;
     out[k] = FloorToInt64(p);

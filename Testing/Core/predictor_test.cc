@@ -140,8 +140,9 @@ TEST(AttributeCodec, NeighbourLengthsFollowANoiseLevelThatMoves) {
     }
   size_t bytes[2] = {0, 0};
   for (bool neighbour_lengths : {false, true}) {
-    AttributeCodec encoder(&order.records, 1, neighbour_lengths, FloatBits::kNone),
-        decoder(&order.records, 1, neighbour_lengths, FloatBits::kNone);
+    const AttributeCoding coding{neighbour_lengths, false, false};
+    AttributeCodec encoder(&order.records, 1, coding, FloatBits::kNone),
+        decoder(&order.records, 1, coding, FloatBits::kNone);
     std::vector<int64_t> decoded(n), before(n);
     for (size_t f = 0; f < frames.size(); ++f) {
       const int64_t* prev = f ? frames[f - 1].data() : nullptr;
@@ -213,7 +214,8 @@ TEST(RatioRule, CodesAGeometricFieldSmallerAndExactly) {
   }
   size_t bytes[2] = {0, 0};
   for (FloatBits floats : {FloatBits::kNone, FloatBits::k32}) {
-    AttributeCodec encoder(&order.records, 1, true, floats), decoder(&order.records, 1, true, floats);
+    const AttributeCoding coding{true, true, false};
+    AttributeCodec encoder(&order.records, 1, coding, floats), decoder(&order.records, 1, coding, floats);
     const ValueRule rule = encoder.Choose(field.data(), nullptr);
     EXPECT_EQ(rule.predictor, floats == FloatBits::k32 ? ValuePredictor::kRatio : ValuePredictor::kSpace);
     const std::vector<std::vector<uint8_t>> streams = encoder.Encode(field.data(), nullptr, rule);
@@ -228,7 +230,7 @@ TEST(RatioRule, CodesAGeometricFieldSmallerAndExactly) {
   }
   EXPECT_LT(double(bytes[1]), 0.97 * double(bytes[0])) << bytes[1] << " against " << bytes[0];
   // A codec without the ratio rule (a file without bit 11) refuses it.
-  AttributeCodec plain(&order.records, 1, true, FloatBits::kNone);
+  AttributeCodec plain(&order.records, 1, AttributeCoding{true, false, false}, FloatBits::k32);
   std::vector<uint8_t> empty;
   ByteSpan spans[2] = {{empty.data(), 0}, {empty.data(), 0}};
   std::vector<int64_t> out(n);

@@ -374,16 +374,110 @@ def ratio_rule(float_bits, a, b, o, fallback):
     return s if s >= 0 else as_signed(bits ^ 0x7FFFFFFFFFFFFFFF, 64)
 
 
-# Every attribute predictor a decode met (the tests check their coverage).
-ATTRIBUTE_PREDICTORS_SEEN = set()
+def replica_local_frame(A, B, D, A2, B2):
+    """Replica's local frame (FORMAT.md): (alpha, beta, gamma, N2, scale) of
+    the element's offset D along the reference frame's edges A, B and their
+    normal, and the normal N2 of this frame's edges A2, B2 with its scale;
+    None when a triangle is degenerate."""
+    def cross(x, y):
+        return [x[1] * y[2] - x[2] * y[1], x[2] * y[0] - x[0] * y[2], x[0] * y[1] - x[1] * y[0]]
+
+    def dot(x, y):
+        return x[0] * y[0] + x[1] * y[1] + x[2] * y[2]
+
+    N, N2 = cross(A, B), cross(A2, B2)
+    nn, nn2 = dot(N, N), dot(N2, N2)
+    aa, bb, ab, ad, bd = dot(A, A), dot(B, B), dot(A, B), dot(A, D), dot(B, D)
+    den = aa * bb - ab * ab
+    if not (nn > 0 and nn2 > 0 and den > 0):
+        return None
+    alpha = (ad * bb - bd * ab) / den
+    beta = (bd * aa - ad * ab) / den
+    length = math.sqrt(nn)
+    gamma = dot(D, N) / (length * math.sqrt(length))
+    return alpha, beta, gamma, N2, 1.0 / math.sqrt(math.sqrt(nn2))
 
 
-def ratio_floats(features, value_type, step):
-    """32 or 64 for a lossless float attribute of a file with bit 11 (the
-    ratio rule may code it), else None."""
-    if not features & 2048 or step > 0 or value_type not in (8, 9):
+def replica_input(value_floats, code):
+    """A code as the Replica rule reads it (2.6): a float by its bits, zero for
+    a denormal; an integer code as its value; None for an infinity or NaN."""
+    if value_floats is None:
+        return float(code)
+    width, exp_bits = (32, 8) if value_floats == 32 else (64, 11)
+    s = as_signed(code, width)
+    bits = (s if s >= 0 else s ^ ((1 << (width - 1)) - 1)) & ((1 << width) - 1)
+    e = (bits >> (width - 1 - exp_bits)) & ((1 << exp_bits) - 1)
+    if e == (1 << exp_bits) - 1:
+        return None
+    if e == 0:
+        return 0.0
+    return struct.unpack("<f" if width == 32 else "<d", bits.to_bytes(width // 8, "little"))[0]
+
+
+def replica_rule(value_floats, cur, prev, a, b, o, i):
+    """Attribute predictor 6 (FORMAT.md, the Replica rule): three codes, or
+    None where ELP applies instead."""
+    def diff(x, y):
+        d = x - y
+        if not abs(d) <= 2.0 ** 100:
+            return None
+        return 0.0 if abs(d) < 2.0 ** -100 else d
+
+    A, B, D, A2, B2, O2 = [], [], [], [], [], []
+    for k in range(3):
+        vals = [replica_input(value_floats, v[3 * x + k])
+                for v, x in ((prev, a), (prev, b), (prev, o), (prev, i), (cur, a), (cur, b), (cur, o))]
+        if any(v is None for v in vals):
+            return None
+        pa, pb, po, pi, ca, cb, co = vals
+        ds = [diff(pa, po), diff(pb, po), diff(pi, po), diff(ca, co), diff(cb, co)]
+        if any(d is None for d in ds):
+            return None
+        for lst, d in zip((A, B, D, A2, B2), ds):
+            lst.append(d)
+        O2.append(co)
+
+    frame = replica_local_frame(A, B, D, A2, B2)
+    if frame is None:
+        return None
+    alpha, beta, gamma, N2, scale2 = frame
+    coords = []
+    for x in (alpha, beta, gamma):
+        if not abs(x) <= 2.0 ** 60:
+            return None
+        coords.append(0.0 if abs(x) < 2.0 ** -60 else x)
+    alpha, beta, gamma = coords
+    out = []
+    for k in range(3):
+        p = O2[k] + (alpha * A2[k] + beta * B2[k] + gamma * (N2[k] * scale2))
+        if value_floats is None:
+            if not abs(p) < 2.0 ** 62:
+                return None
+            out.append(math.floor(p + 0.5))
+        elif value_floats == 32:
+            if not abs(p) <= 3.4028234663852886e38:
+                return None
+            f = 0.0 if abs(p) < 2.0 ** -126 else p
+            out.append(ordered_float_code(struct.unpack("<I", struct.pack("<f", f))[0], 32))
+        else:
+            if not math.isfinite(p):
+                return None
+            d = 0.0 if abs(p) < 2.0 ** -1022 else p
+            out.append(ordered_float_code(struct.unpack("<Q", struct.pack("<d", d))[0], 64))
+    return out
+
+
+def lossless_floats(value_type, step):
+    """32 or 64 for a lossless float attribute, else None (integers)."""
+    if step > 0 or value_type not in (8, 9):
         return None
     return 32 if value_type == 8 else 64
+
+
+# Every attribute predictor a decode met (the tests check their coverage),
+# and the values the Replica rule read (32, 64: floats; None: integers).
+ATTRIBUTE_PREDICTORS_SEEN = set()
+REPLICA_VALUES_SEEN = set()
 
 
 def sign_context(side, own, a, b):
@@ -498,14 +592,14 @@ def parse_head(payload):
     h["components"] = r.u32()
     h["window"] = r.u32() if h["features"] & 1 else 1
     f = h["features"]
-    check(not f & ~0xFFF, "unknown required feature")
+    check(not f & ~0x1FFF, "unknown required feature")
     check(1 <= h["window"] <= 255, "reference window out of range")
     p = h["predictor"]
     check(p <= 4, "unknown predictor")
     check(p != 4 or f & (64 | 8), "predictor 4 without auto or lossless positions")
     check(not f & 64 or (p == 4 and f & 4 and not f & 8), "auto positions malformed")
     check(not f & 8 or f & 4, "lossless positions need attributes")
-    check(not f & (1024 | 2048) or f & (4 | 128), "neighbour contexts or the ratio rule without attributes")
+    check(not f & (1024 | 2048 | 4096) or f & (4 | 128), "attribute coding features without attributes")
     check(h["point_type"] <= 1, "unknown point type")
     check(h["bits"] <= 30, "bits out of range")
     return h
@@ -1274,23 +1368,10 @@ def replica(i, a, b, o, cur, prev):
     A, B, D = vec(prev, a, o), vec(prev, b, o), vec(prev, i, o)
     A2, B2 = vec(cur, a, o), vec(cur, b, o)
 
-    def cross(x, y):
-        return [x[1] * y[2] - x[2] * y[1], x[2] * y[0] - x[0] * y[2], x[0] * y[1] - x[1] * y[0]]
-
-    def dot(x, y):
-        return x[0] * y[0] + x[1] * y[1] + x[2] * y[2]
-
-    N, N2 = cross(A, B), cross(A2, B2)
-    nn, nn2 = dot(N, N), dot(N2, N2)
-    aa, bb, ab, ad, bd = dot(A, A), dot(B, B), dot(A, B), dot(A, D), dot(B, D)
-    den = aa * bb - ab * ab
-    if not (nn > 0 and nn2 > 0 and den > 0):
+    frame = replica_local_frame(A, B, D, A2, B2)
+    if frame is None:
         return None
-    alpha = (ad * bb - bd * ab) / den
-    beta = (bd * aa - ad * ab) / den
-    length = math.sqrt(nn)
-    gamma = dot(D, N) / (length * math.sqrt(length))
-    scale = 1.0 / math.sqrt(math.sqrt(nn2))
+    alpha, beta, gamma, N2, scale = frame
     limit = 1099511627776.0
     out = []
     for k in range(3):
@@ -1312,11 +1393,13 @@ class AttributeCoder:
     with neighbour_contexts (2.5), 15 rows of 65 length models per group and
     81 sign models per group and neighbourhood kind."""
 
-    def __init__(self, records, components, neighbour_contexts, float_bits=None):
+    def __init__(self, records, components, features, value_type, step):
         self.records = records
         self.C = components
-        self.neighbour_contexts = neighbour_contexts
-        self.float_bits = float_bits  # 32 or 64 when predictor 5 may code it
+        self.neighbour_contexts = bool(features & 1024)
+        self.value_floats = lossless_floats(value_type, step)  # what the Replica rule reads
+        self.float_bits = self.value_floats if features & 2048 else None  # when predictor 5 may code it
+        self.replica = bool(features & 4096) and components == 3  # predictor 6
         self.reset()
 
     def reset(self):
@@ -1376,8 +1459,10 @@ class AttributeCoder:
         check(len(entry["streams"]) == nstreams, "wrong number of attribute streams")
         predictor, weights = entry["predictor"], entry["weights"]
         ATTRIBUTE_PREDICTORS_SEEN.add(predictor)
-        check((predictor <= 4 or (predictor == 5 and self.float_bits)) and max(weights) <= 32,
-              "unknown attribute predictor")
+        if predictor == 6:  # the Replica rule reads floats or integers
+            REPLICA_VALUES_SEEN.add(self.value_floats)
+        check((predictor <= 4 or (predictor == 5 and self.float_bits) or (predictor == 6 and self.replica))
+              and max(weights) <= 32, "unknown attribute predictor")
         if prev is None:
             prev = [0] * (C * n)
         coders = [Rans(s) for s in entry["streams"]]
@@ -1387,8 +1472,12 @@ class AttributeCoder:
             level, a, b, o = rec
             ma, mb = memory_neighbours(rec, sentinel)
             group = 0 if level == 3 else 360
+            if predictor == 6:
+                rep = replica_rule(self.value_floats, out, prev, a, b, o, i) if level == 3 else None
+                if rep is None:
+                    rep = [self.predict(2, weights, rec, out, prev, i, k) for k in range(3)]
             for k in range(C):
-                p = self.predict(predictor, weights, rec, out, prev, i, k)
+                p = rep[k] if predictor == 6 else self.predict(predictor, weights, rec, out, prev, i, k)
                 bucket = min(k, 3)
                 at = i * C + k
                 ctx = group + 90 * bucket + within_context(mem[at], mem[ma * C + k], mem[mb * C + k])
@@ -1537,15 +1626,14 @@ def decode(data):
     if in_section:
         ptype = 4 if auto else (9 if head["point_type"] == 1 else 8)
         coders.append(({"name": "points", "type": ptype, "components": 3, "step": 0.0, "association": 0},
-                       AttributeCoder(records, 3, bool(features & 1024), ratio_floats(features, ptype, 0.0)),
+                       AttributeCoder(records, 3, features, ptype, 0.0),
                        order))
     cell_coding = None
     if any(a["association"] == 1 for a in attributes):
         cell_coding = cell_order(conn, triangle_cells(cells), num_cells(cells))
     for a in attributes:
         o, rec = (order, records) if a["association"] == 0 else cell_coding
-        coders.append((a, AttributeCoder(rec, a["components"], bool(features & 1024),
-                                         ratio_floats(features, a["type"], a["step"])), o))
+        coders.append((a, AttributeCoder(rec, a["components"], features, a["type"], a["step"]), o))
 
     positions = PositionCoder(records)
     predictor = head["predictor"]

@@ -43,6 +43,7 @@ GOLDEN = [
     "v2.3/golden-replica-k4.dpk", "v2.3/golden-fields.dpk", "v2.3/golden-fields-lossless.dpk",
     "v2.3/golden-fields-pieces.dpk",
     "v2.4/golden-fields.dpk", "v2.4/golden-fields-lossless.dpk", "v2.4/golden-fields-pieces.dpk",
+    "v2.5/golden-fields.dpk", "v2.5/golden-fields-lossless.dpk", "v2.5/golden-fields-pieces.dpk",
     "v1.0/golden-space.dpk", "v1.0/golden-time.dpk", "v1.0/golden-elp.dpk", "v1.0/golden-replica-k4.dpk",
     "v2.0/golden-space.dpk", "v2.0/golden-time.dpk", "v2.0/golden-elp.dpk", "v2.0/golden-elp-w4.dpk",
     "v2.0/golden-replica-k4.dpk",
@@ -165,6 +166,20 @@ def geometric_frames(pts, count):
             for f in range(count)]
 
 
+def rotating_frames(pts, count):
+    """A bent sheet turning rigidly: the Replica rule, attribute predictor 6,
+    wins on lossless positions."""
+    out = []
+    for f in range(count):
+        c, s = math.cos(0.3 * f), math.sin(0.3 * f)
+        xyz = []
+        for (x, y) in pts:
+            z = 0.4 * math.sin(0.9 * x) + 0.3 * math.cos(0.7 * y)
+            xyz += [c * x - s * z, y, s * x + c * z]
+        out.append(xyz)
+    return out
+
+
 def noisy_frames(pts, count):
     out = []
     seed = 99
@@ -203,6 +218,8 @@ def generated_cases(dynapack, work):
     cases.append(("elp-tiled", False, "tiles", []))
     # Lossless positions that grow geometrically: the ratio rule (2.5, bit 11).
     cases.append(("lossless-geometric", False, "geometric", ["--lossless"]))
+    # Lossless positions turning rigidly: the Replica rule on floats (2.6, bit 12).
+    cases.append(("lossless-rotating", False, "rotating", ["--lossless"]))
     out = []
     for name, shuffle, phases, options in cases:
         if phases == "tiles":
@@ -213,6 +230,8 @@ def generated_cases(dynapack, work):
             frames = noisy_frames(pts, 6)
         elif phases == "geometric":
             frames = geometric_frames(pts, 4)
+        elif phases == "rotating":
+            frames = rotating_frames(pts, 4)
         else:
             frames = frames_of(pts, [0, 1] if phases in ("big", "tiles") else phases)
         directory = os.path.join(work, name)
@@ -375,7 +394,7 @@ def run(args, work):
         f = h["features"]
         covered["layouts"].add("adjacent" if f & 32 else "input" if f & 2 else "walk")
         covered["predictors"].add(h["predictor"])
-        covered["features"] |= {b for b in range(12) if f >> b & 1}
+        covered["features"] |= {b for b in range(13) if f >> b & 1}
         covered["attributes"] += len(mine["attributes"])
         covered["loose arrays"] += sum(len(fr["loose"]) for fr in mine["frames"])
         print("%-50s %s  %2d frames, copies %-24s %.1f s" % (
@@ -384,9 +403,12 @@ def run(args, work):
     print("covered: layouts %s; predictors %s; feature bits %s; %d attributes; %d loose arrays" % (
         sorted(covered["layouts"]), sorted(covered["predictors"]), sorted(covered["features"]),
         covered["attributes"], covered["loose arrays"]))
-    print("attribute predictors: %s" % sorted(ref.ATTRIBUTE_PREDICTORS_SEEN))
-    if args.dynapack and not {2, 3, 4, 5} <= ref.ATTRIBUTE_PREDICTORS_SEEN:
-        failures.append("attribute predictors %s are not all covered" % sorted({2, 3, 4, 5} - ref.ATTRIBUTE_PREDICTORS_SEEN))
+    print("attribute predictors: %s; the Replica rule on %s" % (
+        sorted(ref.ATTRIBUTE_PREDICTORS_SEEN), sorted(str(v) for v in ref.REPLICA_VALUES_SEEN)))
+    if args.dynapack and not {2, 3, 4, 5, 6} <= ref.ATTRIBUTE_PREDICTORS_SEEN:
+        failures.append("attribute predictors %s are not all covered" % sorted({2, 3, 4, 5, 6} - ref.ATTRIBUTE_PREDICTORS_SEEN))
+    if args.dynapack and not (None in ref.REPLICA_VALUES_SEEN and ref.REPLICA_VALUES_SEEN & {32, 64}):
+        failures.append("the Replica rule did not read both floats and integers")
     print("copy frames in: %s" % (", ".join(covered["copy frames"]) or "none"))
     print("coded frames after a copy in: %s" % (", ".join(covered["frames after a copy"]) or "none"))
     print("reference frames in: %s" % (", ".join(covered["reference frames"]) or "none"))
