@@ -106,9 +106,9 @@ inline bool ReplicaRule(FloatBits type, const int64_t* cur, const int64_t* prev,
     } else if (type == FloatBits::k32) {
       constexpr double kFloatMax = 3.4028234663852886e38, kFloatMin = 0x1p-126;
       if (!(std::fabs(p) <= kFloatMax)) return false;
-      const float f = std::fabs(p) < kFloatMin ? 0.0f : float(p);
+      const float rounded = std::fabs(p) < kFloatMin ? 0.0f : float(p);
       uint32_t bits;
-      std::memcpy(&bits, &f, 4);
+      std::memcpy(&bits, &rounded, 4);
       out[k] = OrderedFromFloat32Bits(bits);
     } else {
       if (!std::isfinite(p)) return false;

@@ -475,7 +475,7 @@ def lossless_floats(value_type, step):
 
 
 # Every attribute predictor a decode met (the tests check their coverage),
-# and the values the Replica rule read (32, 64: floats; None: integers).
+# and the values the Replica rule applied to (32, 64: floats; None: integers).
 ATTRIBUTE_PREDICTORS_SEEN = set()
 REPLICA_VALUES_SEEN = set()
 
@@ -1459,8 +1459,6 @@ class AttributeCoder:
         check(len(entry["streams"]) == nstreams, "wrong number of attribute streams")
         predictor, weights = entry["predictor"], entry["weights"]
         ATTRIBUTE_PREDICTORS_SEEN.add(predictor)
-        if predictor == 6:  # the Replica rule reads floats or integers
-            REPLICA_VALUES_SEEN.add(self.value_floats)
         check((predictor <= 4 or (predictor == 5 and self.float_bits) or (predictor == 6 and self.replica))
               and max(weights) <= 32, "unknown attribute predictor")
         if prev is None:
@@ -1474,6 +1472,8 @@ class AttributeCoder:
             group = 0 if level == 3 else 360
             if predictor == 6:
                 rep = replica_rule(self.value_floats, out, prev, a, b, o, i) if level == 3 else None
+                if rep is not None:  # the rule applied (it reads floats or integers)
+                    REPLICA_VALUES_SEEN.add(self.value_floats)
                 if rep is None:
                     rep = [self.predict(2, weights, rec, out, prev, i, k) for k in range(3)]
             for k in range(C):
