@@ -136,7 +136,7 @@ const char* ValuePredictorName(ValuePredictor p) {
 
 AttributeCodec::AttributeCodec(const std::vector<VertexRecord>* records, uint32_t components,
                                const AttributeCoding& coding, FloatBits floats)
-    : components_(components), coding_(coding), neighbour_contexts_(coding.neighbour_contexts) {
+    : components_(components), coding_(coding) {
   SetFloats(floats);
   const uint32_t n = uint32_t(records->size());
   loop_.resize(n);
@@ -162,12 +162,12 @@ void AttributeCodec::Reset() {
   length_rows_.clear();
   length_rows_.resize(size_t(kLengthRows) * kComponentBuckets);
   top_bit_models_.assign(kComponentBuckets, TopBitModels());
-  sign_models_.assign(neighbour_contexts_ ? kComponentBuckets * 2 * kSignContexts : 0, AdaptiveModel<2>());
+  sign_models_.assign(coding_.neighbour_contexts ? kComponentBuckets * 2 * kSignContexts : 0, AdaptiveModel<2>());
   last_length_.assign(size_t(components_) * (loop_.size() + 1), 0);  // and the sentinel's
 }
 
 uint32_t AttributeCodec::LengthContext(uint32_t own, uint32_t a, uint32_t b) const {
-  if (!neighbour_contexts_) return own;
+  if (!coding_.neighbour_contexts) return own;
   const uint32_t near = std::max(a, b);
   if (own == 0) return near;  // row 0: the neighbours' length
   if (near == 0) return kLengthContexts + own;  // row 1: own, small neighbours
@@ -323,7 +323,7 @@ bool AttributeCodec::Run(Coder* coders, int64_t* cur, const int64_t* prev, const
                                                  last_length[size_t(e.b) * C + k]));
     };
     auto sign_model = [&]() -> AdaptiveModel<2>* {
-      if (!neighbour_contexts_) return nullptr;
+      if (!coding_.neighbour_contexts) return nullptr;
       // The side of the prediction the alternative lies on: the space rule,
       // or for the space predictor the element's value in the reference;
       // none for an element without neighbours (whose keyframe residuals
@@ -473,7 +473,7 @@ Status AttributeCodec::ShowKeyframeTail(const ByteSpan* streams, size_t num_stre
       // No neighbours: the sentinel's memories (0), and no side.
       DecodeAttributeResidual(
           decoders[C == 1 ? i % 2 : k], low_models_[context], high_models_[context],
-          [&]() { return neighbour_contexts_ ? SignModelAt(bucket, true, SignContext(0, 0, 0, 0)) : nullptr; },
+          [&]() { return coding_.neighbour_contexts ? SignModelAt(bucket, true, SignContext(0, 0, 0, 0)) : nullptr; },
           [&]() { return LengthModelAt(bucket, LengthContext(0, 0, 0)); }, &top_bit_models_[bucket], &last_length,
           &class_and_sign, &corrupt);
     }

@@ -142,7 +142,6 @@ class AttributeCodec {
 
   uint32_t components_;
   AttributeCoding coding_;
-  bool neighbour_contexts_ = false;
   FloatBits float_bits_ = FloatBits::kNone;      // kNone: no ratio rule
   FloatBits replica_floats_ = FloatBits::kNone;  // the floats the integers are; kNone: integers
   std::vector<LoopElement> loop_;
