@@ -9,6 +9,7 @@ add_executable(dynapack_core_tests
   Core/edgebreaker_test.cc
   Core/predictor_test.cc
   Core/replica_rule_test.cc
+  Core/rate_caps_test.cc
   Core/range_coder_test.cc
   Core/rans_coder_test.cc
   Core/codec_roundtrip_test.cc

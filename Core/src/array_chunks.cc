@@ -110,7 +110,7 @@ Result<std::vector<AttributeInfo>> ParseAttributeTable(const uint8_t* data, size
 
 void SerializeAttributeSection(const std::vector<CodedAttribute>& coded,
                                const std::vector<std::vector<std::vector<uint8_t>>>& streams,
-                               const std::vector<LooseEntry>& loose, std::vector<uint8_t>* out) {
+                               const std::vector<LooseEntry>& loose, bool rate_caps, std::vector<uint8_t>* out) {
   ByteWriter w(out);
   w.VarU64(coded.size());
   for (size_t i = 0; i < coded.size(); ++i) {
@@ -121,6 +121,7 @@ void SerializeAttributeSection(const std::vector<CodedAttribute>& coded,
       w.U8(coded[i].weights[0]);
       w.U8(coded[i].weights[1]);
     }
+    if (rate_caps) w.U8(coded[i].rate_cap);
     w.VarU64(streams[i].size());
     for (const auto& s : streams[i]) {
       w.U32(uint32_t(s.size()));
@@ -145,7 +146,7 @@ void SerializeAttributeSection(const std::vector<CodedAttribute>& coded,
   }
 }
 
-Result<AttributeSection> ParseAttributeSection(const ByteSpan& span, uint32_t frame) {
+Result<AttributeSection> ParseAttributeSection(const ByteSpan& span, uint32_t frame, bool rate_caps) {
   ByteReader r(span.data, span.size);
   AttributeSection out;
   uint64_t count;
@@ -161,6 +162,8 @@ Result<AttributeSection> ParseAttributeSection(const ByteSpan& span, uint32_t fr
     // A stream takes 4 + 8 bytes at least.
     if (!r.U8(&c.predictor) ||
         (c.predictor == kBlendPredictor && (!r.U8(&c.weights[0]) || !r.U8(&c.weights[1]))) ||
+        (rate_caps &&
+         (!r.U8(&c.rate_cap) || c.rate_cap < format::kBaseRateCap || c.rate_cap > format::kFinestRateCap)) ||
         !r.VarU64(&streams) || streams > r.remaining() / 12)
       return Corrupt("attribute section damaged");
     c.streams.resize(streams);

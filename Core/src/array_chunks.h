@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "container.h"
+#include "format.h"
 
 namespace dynapack {
 
@@ -29,6 +30,7 @@ struct CodedAttribute {
   AttributeStorage storage = AttributeStorage::kCoded;
   uint8_t predictor = 0;
   uint8_t weights[2] = {0, 0};  // with predictor 4 (blend): its A and B
+  uint8_t rate_cap = format::kBaseRateCap;  // 2.7 (kFeatureRateCaps): the models' finest rate, 5..7
   std::vector<ByteSpan> streams;
 };
 
@@ -40,15 +42,16 @@ struct LooseEntry {
 };
 
 // The section after a frame's position streams: coded attributes, then
-// loose arrays.
+// loose arrays. rate_caps: the file has kFeatureRateCaps (a coded attribute
+// then names its rate cap).
 void SerializeAttributeSection(const std::vector<CodedAttribute>& coded,
                                const std::vector<std::vector<std::vector<uint8_t>>>& streams,
-                               const std::vector<LooseEntry>& loose, std::vector<uint8_t>* out);
+                               const std::vector<LooseEntry>& loose, bool rate_caps, std::vector<uint8_t>* out);
 struct AttributeSection {
   std::vector<CodedAttribute> coded;  // spans into the payload parsed
   std::vector<LooseEntry> loose;
 };
-Result<AttributeSection> ParseAttributeSection(const ByteSpan& section, uint32_t frame);
+Result<AttributeSection> ParseAttributeSection(const ByteSpan& section, uint32_t frame, bool rate_caps);
 
 // Format 2.0's VTK arrays (a frame's application bytes): arrays of VTK type
 // codes in the machine's order, where "same as the first frame" points at

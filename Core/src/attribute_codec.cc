@@ -11,6 +11,24 @@ namespace {
 constexpr uint32_t kComponentBuckets = 4;  // components 0, 1, 2 and the rest share
 constexpr uint32_t kGroupContexts = kComponentBuckets * kComponentContexts;
 constexpr uint32_t kContexts = 2 * kGroupContexts;  // full neighbourhood or not
+// 2.7: the low models of components after the first are chosen by the class
+// of the element's previous component too (a vector's residuals are large
+// together): 0, 1..2, 3 and up.
+constexpr uint32_t kPreviousBuckets = 3;
+constexpr uint32_t kLowGroupContexts = kComponentContexts * (1 + (kComponentBuckets - 1) * kPreviousBuckets);
+constexpr uint32_t kLowContexts = 2 * kLowGroupContexts;
+// 2.7: the high models (a large residual's class) by the whole class of the
+// element's last residual and by how far the larger of its neighbours' lies
+// from it (-3..3), so that fields coded finely or losslessly, whose
+// residuals are large, still have their magnitudes told apart (the low
+// model's contexts stop at 5 and 4).
+constexpr uint32_t kClassMemoryClasses = 16;  // 0..15
+constexpr int kNeighbourReach = 3;
+constexpr uint32_t kHighComponentContexts = kClassMemoryClasses * (2 * kNeighbourReach + 1);
+constexpr uint32_t kHighContexts = 2 * kComponentBuckets * kHighComponentContexts;
+static_assert(format::kBaseRateCap == ResidualLowModel::kBaseRate &&
+              format::kFinestRateCap == ResidualLowModel::kFinestRate,
+              "the format's rate caps are the models'");
 // The chooser looks at one element in kChooserStride, and at no fewer than
 // kChooserMinSamples: its cost is then a fixed share of coding's, so time
 // stays linear in elements x frames (a fixed count made small meshes slow).
@@ -103,6 +121,7 @@ AttributeCoding AttributeCodingOf(uint32_t required_features) {
   coding.neighbour_contexts = required_features & format::kFeatureNeighbourContexts;
   coding.ratio_rule = required_features & format::kFeatureRatioRule;
   coding.replica_rule = required_features & format::kFeatureReplicaRule;
+  coding.rate_caps = required_features & format::kFeatureRateCaps;
   return coding;
 }
 
@@ -154,8 +173,9 @@ AttributeCodec::AttributeCodec(const std::vector<VertexRecord>* records, uint32_
 }
 
 void AttributeCodec::Reset() {
-  low_models_.assign(kContexts, ResidualLowModel());
-  high_models_.assign(kContexts, ResidualHighModel());
+  low_models_.assign(coding_.rate_caps ? kLowContexts : kContexts, ResidualLowModel());
+  high_models_.assign(coding_.rate_caps ? kHighContexts : kContexts, ResidualHighModel());
+  rate_cap_ = format::kBaseRateCap;  // the models' after their reset
   previous_class_.assign(size_t(components_) * (loop_.size() + 1), ClassMemory{0});
   // Rows of length models are made when first used: most files use few
   // (a file at a tolerance hardly any), and a keyframe then resets only those.
@@ -177,8 +197,57 @@ uint32_t AttributeCodec::LengthContext(uint32_t own, uint32_t a, uint32_t b) con
 
 LengthModel* AttributeCodec::LengthModelAt(uint32_t bucket, uint32_t context) {
   std::vector<LengthModel>& row = length_rows_[bucket * kLengthRows + context / kLengthContexts];
-  if (row.empty()) row.resize(kLengthContexts);
+  if (row.empty()) {
+    row.resize(kLengthContexts);
+    if (rate_cap_ != format::kBaseRateCap) SetRowRateCap(&row, rate_cap_);
+  }
   return &row[context % kLengthContexts];
+}
+
+void AttributeCodec::SetRateCap(int cap) {
+  if (cap == rate_cap_) return;
+  rate_cap_ = cap;
+  for (ResidualLowModel& m : low_models_) m.SetRateCap(cap);
+  for (ResidualHighModel& m : high_models_) m.SetRateCap(cap);
+  for (std::vector<LengthModel>& row : length_rows_) SetRowRateCap(&row, cap);
+  for (TopBitModels& t : top_bit_models_) {
+    for (AdaptiveModel<2>& m : t.by_length) m.SetRateCap(cap);
+    for (AdaptiveModel<2>& m : t.by_class) m.SetRateCap(cap);
+  }
+  for (AdaptiveModel<2>& m : sign_models_) m.SetRateCap(cap);
+}
+
+void AttributeCodec::SetRowRateCap(std::vector<LengthModel>* row, int cap) {
+  for (LengthModel& m : *row) {
+    m.quarter.SetRateCap(cap);
+    for (AdaptiveModel<16>& w : m.within) w.SetRateCap(cap);
+  }
+}
+
+// Inlined into each value's step, where k and the file's features fold in.
+__attribute__((always_inline)) inline uint32_t AttributeCodec::LowContext(bool partial, uint32_t k, uint32_t own,
+                                                                          uint32_t a, uint32_t b,
+                                                                          uint32_t previous) const {
+  const uint32_t bucket = std::min(k, kComponentBuckets - 1);
+  const uint32_t within = ContextWithin(own, a, b);
+  if (!coding_.rate_caps) return (partial ? kGroupContexts : 0) + bucket * kComponentContexts + within;
+  uint32_t low = (partial ? kLowGroupContexts : 0) + within;
+  if (bucket > 0) {
+    const uint32_t c = previous & 15;
+    const uint32_t previous_bucket = c == 0 ? 0 : c <= 2 ? 1 : 2;
+    low += kComponentContexts * (1 + (bucket - 1) * kPreviousBuckets + previous_bucket);
+  }
+  return low;
+}
+
+uint32_t AttributeCodec::HighContext(bool partial, uint32_t k, uint32_t own, uint32_t a, uint32_t b) const {
+  const uint32_t bucket = std::min(k, kComponentBuckets - 1);
+  if (!coding_.rate_caps)
+    return (partial ? kGroupContexts : 0) + bucket * kComponentContexts + ContextWithin(own, a, b);
+  const int near = int(std::max(a & 15, b & 15)) - int(own & 15);
+  return (partial ? kComponentBuckets * kHighComponentContexts : 0) + bucket * kHighComponentContexts +
+         (own & 15) * (2 * kNeighbourReach + 1) + uint32_t(kNeighbourReach + std::clamp(near, -kNeighbourReach,
+                                                                                         kNeighbourReach));
 }
 
 AdaptiveModel<2>* AttributeCodec::SignModelAt(uint32_t bucket, bool partial, uint32_t context) {
@@ -299,6 +368,7 @@ bool AttributeCodec::Run(Coder* coders, int64_t* cur, const int64_t* prev, const
   ResidualHighModel* high_models = high_models_.data();
   bool corrupt = false;
   int64_t replica[3];  // kReplica: the element's three predictions, made at component 0
+  uint32_t previous_component = 0;  // the class and sign of the element's component k - 1
   // One value: element i, component k, on `coder`; inlined, so that k is a
   // constant at each call (a call per value cost a third of decoding).
   auto value = [&](Coder& coder, uint32_t i, uint32_t k) __attribute__((always_inline)) {
@@ -316,7 +386,9 @@ bool AttributeCodec::Run(Coder* coders, int64_t* cur, const int64_t* prev, const
     const uint32_t a = uint32_t(previous_class[size_t(e.a) * C + k]);
     const uint32_t b = uint32_t(previous_class[size_t(e.b) * C + k]);
     const uint32_t bucket = std::min(k, kComponentBuckets - 1);
-    const uint32_t context = group + bucket * kComponentContexts + ContextWithin(own, a, b);
+    ResidualLowModel& low = low_models[LowContext(group != 0, k, own, a, b, previous_component)];
+    // The high model is looked up only for a residual past the low model.
+    auto high_model = [&]() -> ResidualHighModel& { return high_models[HighContext(group != 0, k, own, a, b)]; };
     // A large residual's models; looked up only when one comes.
     auto length_model = [&]() {
       return LengthModelAt(bucket, LengthContext(last_length[at], last_length[size_t(e.a) * C + k],
@@ -341,15 +413,15 @@ bool AttributeCodec::Run(Coder* coders, int64_t* cur, const int64_t* prev, const
     TopBitModels* top = &top_bit_models_[bucket];
     uint8_t class_and_sign;
     if constexpr (kEncode) {
-      class_and_sign = EncodeAttributeResidual(coder, low_models[context], high_models[context], sign_model,
-                                               length_model, top, &last_length[at], S(U(cur[at]) - U(predicted)));
+      class_and_sign = EncodeAttributeResidual(coder, low, high_model, sign_model, length_model, top,
+                                               &last_length[at], S(U(cur[at]) - U(predicted)));
     } else {
-      const int64_t residual = DecodeAttributeResidual(coder, low_models[context], high_models[context],
-                                                       sign_model, length_model, top, &last_length[at],
-                                                       &class_and_sign, &corrupt);
+      const int64_t residual = DecodeAttributeResidual(coder, low, high_model, sign_model, length_model, top,
+                                                       &last_length[at], &class_and_sign, &corrupt);
       cur[at] = S(U(predicted) + U(residual));
     }
     previous_class[at] = ClassMemory(class_and_sign);
+    previous_component = class_and_sign;
   };
   // Local coders, not an array: the compiler then keeps the decoders' state
   // in registers (as the frame codec does).
@@ -417,6 +489,7 @@ std::vector<std::vector<uint8_t>> AttributeCodec::Encode(const int64_t* cur, con
   // About a step a value, shared by the streams; a few values take more.
   const size_t steps = size_t(components_) * loop_.size() / coders_.size();
   for (RansEncoder& e : coders_) e.Reserve(steps + steps / 8 + 16);
+  SetRateCap(rule.rate_cap);  // the encoder names only caps its file has
   Dispatch<true>(rule, coders_.data(), const_cast<int64_t*>(cur), prev);
   std::vector<std::vector<uint8_t>> streams;
   for (RansEncoder& e : coders_) streams.push_back(e.Finish());
@@ -429,6 +502,8 @@ Status AttributeCodec::Decode(const ByteSpan* streams, size_t num_streams, const
     return Status(StatusCode::kCorruptData, "wrong number of attribute streams");
   if (UnknownPredictor(rule.predictor) || rule.change_weight > 2 * kBlendOne || rule.space_weight > 2 * kBlendOne)
     return Status(StatusCode::kCorruptData, "unknown attribute predictor");
+  if (UnknownRateCap(rule.rate_cap)) return Status(StatusCode::kCorruptData, "unknown attribute rate cap");
+  SetRateCap(rule.rate_cap);
   std::vector<int64_t> zeros;  // as in Encode
   if (!prev) {
     zeros.assign(size_t(components_) * loop_.size(), 0);
@@ -451,28 +526,30 @@ std::vector<RansDecoder> AttributeCodec::Decoders(const ByteSpan* streams, size_
 Status AttributeCodec::ShowKeyframeTail(const ByteSpan* streams, size_t num_streams, const ValueRule& rule,
                                         uint64_t unused) {
   const uint32_t n = uint32_t(loop_.size()), C = components_;
-  if (num_streams != coders_.size() || UnknownPredictor(rule.predictor))
+  if (num_streams != coders_.size() || UnknownPredictor(rule.predictor) || UnknownRateCap(rule.rate_cap))
     return Status(StatusCode::kCorruptData, "wrong number of attribute streams");
   Reset();
+  SetRateCap(rule.rate_cap);
   std::vector<int64_t> cur(size_t(C) * (n + 1)), zeros(size_t(C) * n, 0);
   std::vector<RansDecoder> decoders = Decoders(streams, num_streams);
   bool ok = Dispatch<false>(rule, decoders.data(), cur.data(), zeros.data());
   // Elements without neighbours read the sentinel's class (0); their own
   // last class and length a keyframe has reset.
-  const uint32_t within = ContextWithin(0, 0, 0);
   bool corrupt = false;
-  uint8_t class_and_sign;
+  uint8_t class_and_sign = 0;
   for (uint64_t i = n; i < n + unused; ++i) {
     if (i % 4096 == 0)
       for (const RansDecoder& d : decoders)
         if (d.overran()) return Status(StatusCode::kCorruptData, "frame 0 does not hold the vertices the header claims");
     for (uint32_t k = 0; k < C; ++k) {
       const uint32_t bucket = std::min(k, kComponentBuckets - 1);
-      const uint32_t context = kGroupContexts + bucket * kComponentContexts + within;
+      // The previous component's class and sign: this element's, just read.
+      const uint32_t low = LowContext(true, k, 0, 0, 0, k > 0 ? class_and_sign : 0);
+      const uint32_t high = HighContext(true, k, 0, 0, 0);
       uint8_t last_length = 0;
       // No neighbours: the sentinel's memories (0), and no side.
       DecodeAttributeResidual(
-          decoders[C == 1 ? i % 2 : k], low_models_[context], high_models_[context],
+          decoders[C == 1 ? i % 2 : k], low_models_[low], [&]() -> ResidualHighModel& { return high_models_[high]; },
           [&]() { return coding_.neighbour_contexts ? SignModelAt(bucket, true, SignContext(0, 0, 0, 0)) : nullptr; },
           [&]() { return LengthModelAt(bucket, LengthContext(0, 0, 0)); }, &top_bit_models_[bucket], &last_length,
           &class_and_sign, &corrupt);

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "container.h"
+#include "format.h"
 #include "frame_ring.h"
 #include "rans_coder.h"
 #include "attribute_residuals.h"
@@ -48,10 +49,12 @@ constexpr int kNumValuePredictors = 7;
 constexpr int kBlendOne = 16;  // the weights' unit
 const char* ValuePredictorName(ValuePredictor p);
 
-// A frame's rule: the predictor, and the blend's weights (0..32).
+// A frame's rule: the predictor, the blend's weights (0..32), and (2.7) the
+// finest rate of the models while they code the frame.
 struct ValueRule {
   ValuePredictor predictor = ValuePredictor::kTime;
   uint8_t change_weight = 0, space_weight = 0;  // A, B of kBlend
+  uint8_t rate_cap = format::kBaseRateCap;      // 5..7; 5 before 2.7
 };
 
 // The attribute coding features a file has (HEAD's feature bits).
@@ -59,6 +62,9 @@ struct AttributeCoding {
   bool neighbour_contexts = false;  // 2.5, kFeatureNeighbourContexts
   bool ratio_rule = false;          // 2.5, kFeatureRatioRule: predictor 5
   bool replica_rule = false;        // 2.6, kFeatureReplicaRule: predictor 6
+  // 2.7, kFeatureRateCaps: rate caps above 5, and the contexts of the
+  // previous component's class and of wider classes for the high models.
+  bool rate_caps = false;
 };
 // The features of a file's HEAD.
 AttributeCoding AttributeCodingOf(uint32_t required_features);
@@ -131,6 +137,20 @@ class AttributeCodec {
   void ReplicaPredictions(const LoopElement& e, const int64_t* cur, const int64_t* prev, uint32_t i,
                           int64_t out[3]) const;
   LengthModel* LengthModelAt(uint32_t bucket, uint32_t context);  // made on first use
+  // Sets every model's finest rate (rows made later take it too).
+  void SetRateCap(int cap);
+  static void SetRowRateCap(std::vector<LengthModel>* row, int cap);
+  // A rate cap this codec cannot apply: out of 5..7, or above 5 in a file
+  // without kFeatureRateCaps.
+  bool UnknownRateCap(int cap) const {
+    return cap < format::kBaseRateCap || cap > (coding_.rate_caps ? format::kFinestRateCap : format::kBaseRateCap);
+  }
+  // The contexts of a residual's low and high models (one before 2.7):
+  // own, a, b are class memories, previous the class and sign of the
+  // element's previous component this frame (read for k > 0); partial: no
+  // full neighbourhood.
+  uint32_t LowContext(bool partial, uint32_t k, uint32_t own, uint32_t a, uint32_t b, uint32_t previous) const;
+  uint32_t HighContext(bool partial, uint32_t k, uint32_t own, uint32_t a, uint32_t b) const;
   static constexpr uint32_t kLengthRows = 15;
   // 2.5: the sign model of a large residual, from the side of the
   // prediction its alternative lies on (0 on it, 1 above, 2 below) and the
@@ -154,6 +174,7 @@ class AttributeCodec {
   std::vector<TopBitModels> top_bit_models_;  // per component bucket
   std::vector<AdaptiveModel<2>> sign_models_;  // 2.5: per component bucket, group and SignContext
   std::vector<uint8_t> last_length_;         // per element and component
+  int rate_cap_ = format::kBaseRateCap;      // the models' (SetRateCap)
   std::vector<RansEncoder> coders_;
 };
 

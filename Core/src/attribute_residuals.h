@@ -38,13 +38,15 @@ constexpr int kLengthContexts = 65;  // the last length, 0..64
 // The models of a residual past the low model come from the codec's
 // contexts, through callables asked only when they are needed (the contexts
 // cost a little, and most residuals at a tolerance are small):
-// sign_model() gives the sign's model of a residual past the low model
-// (format 2.5; null: the sign is a raw bit), length_model() the length's
-// of an escape (from *last_length, and from 2.5 also the neighbours').
-template <typename SignModelOf, typename LengthModelOf>
-inline uint8_t EncodeAttributeResidual(RansEncoder& rc, ResidualLowModel& low, ResidualHighModel& high,
+// high_model() gives the high model (format 2.7: its own context),
+// sign_model() the sign's model of a residual past the low model (format
+// 2.5; null: the sign is a raw bit), length_model() the length's of an
+// escape (from *last_length, and from 2.5 also the neighbours').
+template <typename HighModelOf, typename SignModelOf, typename LengthModelOf>
+inline uint8_t EncodeAttributeResidual(RansEncoder& rc, ResidualLowModel& low, const HighModelOf& high_model,
                                        const SignModelOf& sign_model, const LengthModelOf& length_model,
                                        TopBitModels* top, uint8_t* last_length, int64_t r) {
+  ResidualHighModel& high = high_model();
   const uint64_t m = r < 0 ? uint64_t(0) - uint64_t(r) : uint64_t(r);
   if (m <= 4) {
     *last_length = 0;
@@ -142,8 +144,8 @@ __attribute__((noinline)) int64_t DecodeLargeAttributeResidual(RansDecoder& rc, 
   return int64_t(negative ? uint64_t(0) - m : m);
 }
 
-template <typename SignModelOf, typename LengthModelOf>
-inline int64_t DecodeAttributeResidual(RansDecoder& rc, ResidualLowModel& low, ResidualHighModel& high,
+template <typename HighModelOf, typename SignModelOf, typename LengthModelOf>
+inline int64_t DecodeAttributeResidual(RansDecoder& rc, ResidualLowModel& low, const HighModelOf& high_model,
                                        const SignModelOf& sign_model, const LengthModelOf& length_model,
                                        TopBitModels* top, uint8_t* last_length, uint8_t* class_and_sign,
                                        bool* corrupt) {
@@ -152,7 +154,8 @@ inline int64_t DecodeAttributeResidual(RansDecoder& rc, ResidualLowModel& low, R
     rc.EndStep(0);
     RansDecoder slow = rc;
     const int64_t r =
-        DecodeLargeAttributeResidual(slow, high, sign_model(), length_model, top, last_length, class_and_sign, corrupt);
+        DecodeLargeAttributeResidual(slow, high_model(), sign_model(), length_model, top, last_length, class_and_sign,
+                                     corrupt);
     rc = slow;
     return r;
   }

@@ -32,6 +32,11 @@ struct DecodedAttributeState : AttributeStream {
   bool enabled = true;
 };
 
+// The rule a frame's attribute section gives a coded attribute.
+inline ValueRule RuleOf(const CodedAttribute& c) {
+  return ValueRule{ValuePredictor(c.predictor), c.weights[0], c.weights[1], c.rate_cap};
+}
+
 struct Decoder::Impl {
   // The file, shared with the decoders of its pieces (OpenPiece).
   std::shared_ptr<ByteSource> file;
@@ -266,7 +271,7 @@ struct Decoder::Impl {
     if (frames.empty()) return Status::Ok();
     Result<FrameChunk> f = LoadFrame(0);
     if (!f.ok()) return Status(f.status().code(), "frame 0: " + f.status().message());
-    Result<AttributeSection> section = ParseAttributeSection(f.value().attributes, 0);
+    Result<AttributeSection> section = ParseSection(f.value().attributes, 0);
     if (!section.ok()) return Status(section.status().code(), "frame 0: " + section.status().message());
     const size_t first = in_section ? 1 : 0;
     if (section.value().coded.size() != first + attribute_infos.size())
@@ -470,6 +475,9 @@ struct Decoder::Impl {
   }
 
   bool Sectioned() const { return header.required_features & format::kFeatureAttributes; }
+  Result<AttributeSection> ParseSection(const ByteSpan& span, uint32_t frame) const {
+    return ParseAttributeSection(span, frame, (header.required_features & format::kFeatureRateCaps) != 0);
+  }
 
   // A copy repeats an earlier frame that is itself coded, and never stands
   // in for a keyframe.
@@ -517,15 +525,14 @@ struct Decoder::Impl {
       for (int k = 0; k < StreamsPerFrame(coding); ++k) data[k] = c.streams[k].data, sizes[k] = c.streams[k].size;
       return FrameCodec(&connectivity.order.records, Predictor::kSpace).ShowKeyframeTail(data, sizes, unused, coding);
     }
-    Result<AttributeSection> section = ParseAttributeSection(c.attributes, 0);
+    Result<AttributeSection> section = ParseSection(c.attributes, 0);
     if (!section.ok()) return section.status();
     if (section.value().coded.empty() || section.value().coded[0].storage != AttributeStorage::kCoded)
       return Status(StatusCode::kCorruptData, "frame 0 holds no points");
     const CodedAttribute& points = section.value().coded[0];
     return AttributeCodec(&connectivity.order.records, 3, AttributeCodingOf(header.required_features),
                           LosslessFloats(SectionPositions()))
-        .ShowKeyframeTail(points.streams.data(), points.streams.size(),
-                          ValueRule{ValuePredictor(points.predictor), points.weights[0], points.weights[1]}, unused);
+        .ShowKeyframeTail(points.streams.data(), points.streams.size(), RuleOf(points), unused);
   }
 
   // A header that claims more vertices than a frame's streams can hold
@@ -633,7 +640,7 @@ struct Decoder::Impl {
       held.Hold(g);
     }
     if (!with_attributes) return Status::Ok();
-    Result<AttributeSection> section = ParseAttributeSection(c.attributes, g);
+    Result<AttributeSection> section = ParseSection(c.attributes, g);
     if (!section.ok()) return section.status();
     if (section.value().coded.size() != coded.size())
       return Status(StatusCode::kCorruptData, "frame holds the wrong number of attributes");
@@ -650,9 +657,7 @@ struct Decoder::Impl {
         if (!previous) return Status(StatusCode::kCorruptData, "a keyframe's attribute refers to an earlier frame");
         std::memcpy(values, previous, 8 * a.values);
       } else {
-        Status s = a.codec->Decode(stored.streams.data(), stored.streams.size(), previous,
-                                   ValueRule{ValuePredictor(stored.predictor), stored.weights[0], stored.weights[1]},
-                                   values);
+        Status s = a.codec->Decode(stored.streams.data(), stored.streams.size(), previous, RuleOf(stored), values);
         if (!s.ok()) return Status(s.code(), (in_section && i == 0 ? std::string("points") : "array '" + a.info.spec.name + "'") + ": " + s.message());
       }
       a.held.Hold(g);
@@ -743,7 +748,7 @@ struct Decoder::Impl {
     }
     Result<FrameChunk> f = LoadFrame(frame);
     if (!f.ok()) return f.status();
-    Result<AttributeSection> section = ParseAttributeSection(f.value().attributes, frame);
+    Result<AttributeSection> section = ParseSection(f.value().attributes, frame);
     if (!section.ok()) return section.status();
     std::vector<LooseArray> out;
     for (LooseEntry& e : section.value().loose) {
@@ -754,7 +759,7 @@ struct Decoder::Impl {
       // Stored in an earlier frame: it must be there, stored, and the same array.
       Result<FrameChunk> earlier = LoadFrame(e.frame);
       if (!earlier.ok()) return earlier.status();
-      Result<AttributeSection> there = ParseAttributeSection(earlier.value().attributes, e.frame);
+      Result<AttributeSection> there = ParseSection(earlier.value().attributes, e.frame);
       if (!there.ok()) return there.status();
       bool found = false;
       for (LooseEntry& t : there.value().loose) {
@@ -956,7 +961,7 @@ Result<std::vector<uint64_t>> Decoder::MeasureAttributeBytes() {
   for (uint32_t f = 0; f < d.frames.size(); ++f) {
     Result<FrameChunk> c = d.LoadFrame(f);
     if (!c.ok()) return damaged(f, c.status());
-    Result<AttributeSection> section = ParseAttributeSection(c.value().attributes, f);
+    Result<AttributeSection> section = d.ParseSection(c.value().attributes, f);
     if (!section.ok()) return damaged(f, section.status());
     uint64_t coded_bytes = 0;
     for (size_t i = 0; i < section.value().coded.size(); ++i) {

@@ -271,6 +271,7 @@ struct Encoder::Impl {
   Fingerprint previous_fingerprint{0, 0};
   uint64_t bytes_written = 0;
   bool header_written = false, finished = false;
+  uint32_t header_features = 0;  // HEAD's required features, once written
   Status failure;  // sticky: after an error the encoder refuses more work
   // Opened with a PolyMesh: cells and attributes.
   bool with_attributes = false;
@@ -294,7 +295,7 @@ struct Encoder::Impl {
   void AddCoded(const AttributeInfo& info, const std::vector<uint32_t>* order,
                 const std::vector<VertexRecord>* records) {
     // Every coding feature; the header names those the attributes can use.
-    coded.emplace_back(info, order, records, options.reference_window, AttributeCoding{true, true, true});
+    coded.emplace_back(info, order, records, options.reference_window, AttributeCoding{true, true, true, true});
   }
 
   Status Emit(const std::vector<uint8_t>& bytes) {
@@ -326,8 +327,8 @@ struct Encoder::Impl {
     if (connectivity.order_contexts) h.required_features |= format::kFeatureOrderContexts;
     if (with_attributes) h.required_features |= format::kFeatureCells;
     if (with_attributes || PositionsInSection()) h.required_features |= format::kFeatureAttributes;
-    // Only a file with coded values uses the neighbour contexts.
-    if (!coded.empty()) h.required_features |= format::kFeatureNeighbourContexts;
+    // Only a file with coded values uses the neighbour contexts and the rate caps.
+    if (!coded.empty()) h.required_features |= format::kFeatureNeighbourContexts | format::kFeatureRateCaps;
     // The ratio rule may code lossless floats.
     for (const AttributeStream& a : coded)
       if (LosslessFloats(a.info) != FloatBits::kNone) h.required_features |= format::kFeatureRatioRule;
@@ -341,6 +342,7 @@ struct Encoder::Impl {
       h.step = 1;  // unused
       h.origin = {0, 0, 0};
     }
+    header_features = h.required_features;
     std::vector<uint8_t> bytes = Preamble(MinorFor(h.required_features));
     AppendChunk(format::kTagHeader, h.Serialize(), &bytes);
     AppendChunk(format::kTagConnectivity, connectivity_payload, &bytes);
@@ -449,6 +451,24 @@ struct Encoder::Impl {
     return trial(best) < trial(previous) ? best : previous;
   }
 
+  // A frame coded with the models' finest rate at the base (5) and at the
+  // finest cap (7), on copies of the models; the smaller is kept, with its
+  // models. A steady field gains from slow adaptation, one that changes
+  // from fast, and which one a frame is shows only in its bytes.
+  static std::vector<std::vector<uint8_t>> EncodeAtBestRate(AttributeCodec* codec, const int64_t* values,
+                                                            const int64_t* before, ValueRule* rule) {
+    AttributeCodec slow = *codec;
+    ValueRule slow_rule = *rule;
+    rule->rate_cap = format::kBaseRateCap;
+    slow_rule.rate_cap = format::kFinestRateCap;  // 6 between them seldom wins by much
+    std::vector<std::vector<uint8_t>> streams = codec->Encode(values, before, *rule);
+    std::vector<std::vector<uint8_t>> slow_streams = slow.Encode(values, before, slow_rule);
+    if (StreamBytes(slow_streams) >= StreamBytes(streams)) return streams;
+    *codec = std::move(slow);
+    *rule = slow_rule;
+    return slow_streams;
+  }
+
   // Attribute section of a coded frame predicted from `reference`.
   void CodeAttributes(bool keyframe, bool fresh, uint32_t reference,
                       std::vector<CodedAttribute>* section,
@@ -463,11 +483,12 @@ struct Encoder::Impl {
       if (before && std::equal(values, values + a.values, before)) {
         c.storage = AttributeStorage::kSameAsReference;
       } else {
-        const ValueRule rule = a.codec->Choose(values, before);
+        ValueRule rule = a.codec->Choose(values, before);
+        s = EncodeAtBestRate(a.codec.get(), values, before, &rule);
         c.predictor = uint8_t(rule.predictor);
         c.weights[0] = rule.change_weight;
         c.weights[1] = rule.space_weight;
-        s = a.codec->Encode(values, before, rule);
+        c.rate_cap = rule.rate_cap;
       }
       section->push_back(c);
       streams->push_back(std::move(s));
@@ -594,7 +615,7 @@ struct Encoder::Impl {
     if (has_section)
       SerializeAttributeSection(section, section_streams,
                                 LooseEntries(frame, attributes ? attributes->loose : std::vector<LooseArray>{}),
-                                &attribute_bytes);
+                                (header_features & format::kFeatureRateCaps) != 0, &attribute_bytes);
     std::vector<uint8_t> chunk;
     AppendChunk(format::kTagFrame,
                 FrameChunk::Serialize(frame, time, flags, reference, extra, streams,

@@ -13,18 +13,20 @@ namespace dynapack::format {
 // mangling of the file.
 constexpr uint8_t kMagic[8] = {0x89, 'D', 'P', 'K', '\r', '\n', 0x1a, '\n'};
 constexpr uint16_t kVersionMajor = 2;  // what this writer writes
-constexpr uint16_t kVersionMinor = 6;  // readers accept any minor
+constexpr uint16_t kVersionMinor = 7;  // readers accept any minor
 // A file says the oldest minor that has what it uses: 2.1, 2.2 with
 // pieces (kFeaturePieces), 2.3 with number runs (kFeatureNumberRuns), 2.4
 // with order contexts (kFeatureOrderContexts), 2.5 with the neighbour
 // contexts of attribute residuals (kFeatureNeighbourContexts), 2.6 with the
-// attributes' Replica rule (kFeatureReplicaRule).
+// attributes' Replica rule (kFeatureReplicaRule), 2.7 with the attributes'
+// rate caps and component contexts (kFeatureRateCaps).
 constexpr uint16_t kVersionMinorBase = 1;
 constexpr uint16_t kVersionMinorPieces = 2;
 constexpr uint16_t kVersionMinorNumberRuns = 3;
 constexpr uint16_t kVersionMinorOrderContexts = 4;
 constexpr uint16_t kVersionMinorNeighbourContexts = 5;
 constexpr uint16_t kVersionMinorReplicaRule = 6;
+constexpr uint16_t kVersionMinorRateCaps = 7;
 // Files of major 1 are read too: their frames are on the 1.0 range coder
 // (Core/src/frame_codec_v1.cc).
 constexpr uint16_t kVersionMajorRangeCodedFrames = 1;
@@ -94,8 +96,19 @@ constexpr uint32_t kFeatureRatioRule = 2048;
 // among them) may be predicted by the Replica rule (attribute predictor 6,
 // Core/src/replica_rule.h).
 constexpr uint32_t kFeatureReplicaRule = 4096;
+// 2.7: each coded attribute of a frame names the finest rate its models may
+// adapt at (5, 6 or 7: steady fields gain from slow adaptation, changing
+// ones from fast); the residual models of components after the first are
+// chosen by the class of the element's previous component too, and the
+// high models by wider classes of the element and its neighbours
+// (docs/FORMAT.md, attribute residuals).
+constexpr uint32_t kFeatureRateCaps = 8192;
+// The rate caps a frame may name; before 2.7 every model's was the base.
+constexpr uint8_t kBaseRateCap = 5;
+constexpr uint8_t kFinestRateCap = 7;
 // The attribute coding features, which need attributes.
-constexpr uint32_t kAttributeCodingFeatures = kFeatureNeighbourContexts | kFeatureRatioRule | kFeatureReplicaRule;
+constexpr uint32_t kAttributeCodingFeatures =
+    kFeatureNeighbourContexts | kFeatureRatioRule | kFeatureReplicaRule | kFeatureRateCaps;
 // The features of CONN's input-order layouts.
 constexpr uint32_t kConnectivityCodingFeatures = kFeatureNumberRuns | kFeatureOrderContexts;
 // The coding features a file of pieces shows in its HEAD when any piece

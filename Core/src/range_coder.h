@@ -59,6 +59,17 @@ class alignas(32) AdaptiveModel {
     for (int i = 0; i <= N; ++i) low_[i] = int16_t(uint16_t(kTop * i / N + i));
     count_ = 0;
   }
+  // The finest (largest) rate this model goes to: 5, or for the attribute
+  // models of format 2.7 the cap their frame names, up to 7. A slower rate
+  // estimates a steady distribution with less noise, a faster one follows a
+  // changing one. The cap holds the count at the last one whose rate it
+  // allows (so the rate is one table lookup, as before 2.7).
+  static constexpr int kBaseRate = 5;
+  static constexpr int kFinestRate = 7;
+  constexpr void SetRateCap(int cap) {
+    count_limit_ = uint16_t(cap <= kBaseRate ? kLastRate5 : cap == kBaseRate + 1 ? kLastRate6 : kRateSteps - 1);
+    count_ = std::min(count_, count_limit_);
+  }
   // Cumulative frequency of the symbols below s; low_[N] holds 32768, which
   // wraps to -32768 in int16 and unwraps here.
   constexpr uint32_t Low(int s) const { return uint16_t(low_[s]); }
@@ -108,7 +119,7 @@ class alignas(32) AdaptiveModel {
       }
     }
     // Last: a store that may alias the lanes would make them load again.
-    count_ += count_ < kRateSteps - 1;
+    count_ += count_ < count_limit_;
   }
 
  private:
@@ -117,15 +128,25 @@ class alignas(32) AdaptiveModel {
     return _mm_loadu_si128(reinterpret_cast<const __m128i*>(low_ + 1 + 8 * h));
   }
 #endif
-  static constexpr int kRateSteps = 64;
-  // Fast adaptation for the first symbols a context sees, then finer.
-  static constexpr uint8_t kRates[kRateSteps] = {
-      2, 3, 3, 3, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4,  //
-      5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5,  //
-      5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5,  //
-      5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5};
+  static constexpr int kRateSteps = 256;
+  static constexpr uint16_t kLastRate5 = 63, kLastRate6 = kRateSteps - 2;
+  // Fast adaptation for the first symbols a context sees, then finer: rate 5
+  // from the 17th symbol, 6 from the 65th, 7 from the 256th (as far as the
+  // cap lets the count go).
+  struct RateTable {
+    uint8_t rates[kRateSteps];
+  };
+  static constexpr RateTable MakeRates() {
+    RateTable t{};
+    for (int i = 0; i < kRateSteps; ++i)
+      t.rates[i] = uint8_t(i < 1 ? 2 : i < 4 ? 3 : i < 16 ? 4 : i < 64 ? 5 : i < kRateSteps - 1 ? 6 : 7);
+    return t;
+  }
+  static constexpr RateTable kRateTable = MakeRates();
+  static constexpr const uint8_t* kRates = kRateTable.rates;
   int16_t low_[N + 1] = {};
   uint16_t count_ = 0;  // not a character type: its stores alias no lanes, no coder state
+  uint16_t count_limit_ = kLastRate5;  // of the cap: 63, 254 or 255
 };
 
 class RangeEncoder {

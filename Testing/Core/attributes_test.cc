@@ -34,7 +34,7 @@ TEST(Attributes, LosslessRoundTripIsBitExact) {
   auto d = Decoder::OpenBuffer(bytes);
   ASSERT_TRUE(d.ok()) << d.status().message();
   Decoder& decoder = *d.value();
-  EXPECT_EQ(decoder.info().version_minor, 6);  // a vector field: the Replica rule
+  EXPECT_EQ(decoder.info().version_minor, 7);  // coded fields: the rate caps
   ASSERT_EQ(decoder.attributes().size(), 4u);
   EXPECT_EQ(decoder.attributes()[1].spec.components, 3u);
   EXPECT_EQ(decoder.attributes()[1].spec.role, 1);

@@ -174,7 +174,7 @@ TEST(Golden, PiecesBytesAreUnchanged) {
   auto whole = Decoder::OpenBuffer(ReadFile(GoldenPath("golden-fields.dpk")));
   ASSERT_TRUE(pieces.ok() && whole.ok()) << pieces.status().message();
   EXPECT_EQ(pieces.value()->info().num_pieces, 3u);
-  EXPECT_EQ(pieces.value()->info().version_minor, 6);
+  EXPECT_EQ(pieces.value()->info().version_minor, 7);
   for (uint32_t f : {0u, 5u, 2u}) {
     std::vector<float> a(3 * 63), b(3 * 63);
     ASSERT_TRUE(pieces.value()->DecodeFrame(f, a.data()).ok());
@@ -290,6 +290,10 @@ TEST(Version24, FieldsAndPiecesStillDecode) { ExpectOldFieldsDecode(4); }
 // Files of fields that version 2.5 wrote (before the attributes' Replica
 // rule); its files of positions alone are today's.
 TEST(Version25, FieldsAndPiecesStillDecode) { ExpectOldFieldsDecode(5); }
+
+// Files of fields that version 2.6 wrote (before the attributes' rate caps
+// and component contexts); its files of positions alone are today's.
+TEST(Version26, FieldsAndPiecesStillDecode) { ExpectOldFieldsDecode(6); }
 
 std::string CaseName(const ::testing::TestParamInfo<GoldenCase>& info) {
   std::string name = info.param.file;

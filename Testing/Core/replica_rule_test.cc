@@ -12,18 +12,11 @@
 #endif
 
 #include "attribute_codec.h"
-#include "connectivity_codec.h"
+#include "coding_order_of.h"
 #include "test_meshes.h"
 
 namespace dynapack {
 namespace {
-
-CodingOrder OrderOf(const Mesh& mesh) {
-  std::vector<uint8_t> payload;
-  Result<Connectivity> c = EncodeConnectivity(mesh, &payload);
-  EXPECT_TRUE(c.ok());
-  return c.value().order;
-}
 
 int64_t Code32(float f) {
   uint32_t bits;
@@ -61,7 +54,7 @@ std::vector<std::vector<int64_t>> RigidCodes(const testing::TestMesh& m, const C
 
 TEST(ReplicaRule, IsExactToRoundingOnRigidMotionInFloatsAndIntegers) {
   const testing::TestMesh m = testing::SphereLike(6);
-  const CodingOrder order = OrderOf(m.mesh);
+  const CodingOrder order = testing::CodingOrderOf(m.mesh);
   for (FloatBits type : {FloatBits::k32, FloatBits::k64, FloatBits::kNone}) {
     SCOPED_TRACE(int(type));
     const std::vector<std::vector<int64_t>> frames = RigidCodes(m, order, type, 8);
@@ -162,7 +155,7 @@ TEST(ReplicaRule, GivesTheSameCodesInFlushToZeroMode) {
 // predictor 6.
 TEST(ReplicaRule, CodesTurningPositionsSmallerAndExactly) {
   const testing::TestMesh m = testing::SphereLike(16);
-  const CodingOrder order = OrderOf(m.mesh);
+  const CodingOrder order = testing::CodingOrderOf(m.mesh);
   const std::vector<std::vector<int64_t>> frames = RigidCodes(m, order, FloatBits::k32, 5);
   size_t bytes[2] = {0, 0};
   for (bool replica : {false, true}) {

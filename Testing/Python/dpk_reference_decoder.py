@@ -107,18 +107,21 @@ class Bytes:
 # ---------------------------------------------------------------------------
 # Entropy coding: adaptive models, the range coder with its raw bits, rANS.
 
-RATES = [2] + [3] * 3 + [4] * 12 + [5] * 48  # 64 entries
+RATES = [2] + [3] * 3 + [4] * 12 + [5] * 48 + [6] * 191 + [7]  # 256 entries
 
 
 class Model:
-    """An N-ary adaptive model: cumulative table L[0..N], L[N] = 32768."""
+    """An N-ary adaptive model: cumulative table L[0..N], L[N] = 32768, and
+    the count its rate cap holds it at (63 for cap 5; 2.7's attribute models
+    take their frame's cap)."""
 
-    __slots__ = ("n", "low", "count")
+    __slots__ = ("n", "low", "count", "limit")
 
     def __init__(self, n):
         self.n = n
         self.low = [((32768 - n) * i) // n + i for i in range(n + 1)]
         self.count = 0
+        self.limit = 63
 
     def find(self, t):
         low = self.low
@@ -134,8 +137,12 @@ class Model:
         for i in range(1, self.n):
             target = i if i <= s else top + i
             low[i] += (target - low[i]) >> r
-        if self.count < 63:
+        if self.count < self.limit:
             self.count += 1
+
+    def set_cap(self, cap):
+        self.limit = {5: 63, 6: 254, 7: 255}[cap]
+        self.count = min(self.count, self.limit)
 
 
 class RangeDecoder:
@@ -478,6 +485,8 @@ def lossless_floats(value_type, step):
 # and the values the Replica rule applied to (32, 64: floats; None: integers).
 ATTRIBUTE_PREDICTORS_SEEN = set()
 REPLICA_VALUES_SEEN = set()
+# Every rate cap a decode met (2.7; the tests check that 5 and 7 both are).
+RATE_CAPS_SEEN = set()
 
 
 def sign_context(side, own, a, b):
@@ -592,14 +601,14 @@ def parse_head(payload):
     h["components"] = r.u32()
     h["window"] = r.u32() if h["features"] & 1 else 1
     f = h["features"]
-    check(not f & ~0x1FFF, "unknown required feature")
+    check(not f & ~0x3FFF, "unknown required feature")
     check(1 <= h["window"] <= 255, "reference window out of range")
     p = h["predictor"]
     check(p <= 4, "unknown predictor")
     check(p != 4 or f & (64 | 8), "predictor 4 without auto or lossless positions")
     check(not f & 64 or (p == 4 and f & 4 and not f & 8), "auto positions malformed")
     check(not f & 8 or f & 4, "lossless positions need attributes")
-    check(not f & (1024 | 2048 | 4096) or f & (4 | 128), "attribute coding features without attributes")
+    check(not f & (1024 | 2048 | 4096 | 8192) or f & (4 | 128), "attribute coding features without attributes")
     check(h["point_type"] <= 1, "unknown point type")
     check(h["bits"] <= 30, "bits out of range")
     return h
@@ -1227,7 +1236,7 @@ def parse_attr(payload):
     return out
 
 
-def parse_section(section, frame):
+def parse_section(section, frame, rate_caps):
     r = Bytes(section)
     coded = []
     for _ in range(r.varint()):
@@ -1237,6 +1246,8 @@ def parse_section(section, frame):
         if storage == 0:
             entry["predictor"] = r.u8()
             entry["weights"] = (r.u8(), r.u8()) if entry["predictor"] == 4 else (0, 0)
+            entry["rate_cap"] = r.u8() if rate_caps else 5
+            check(5 <= entry["rate_cap"] <= 7, "rate cap out of range")
             streams = []
             for _ in range(r.varint()):
                 size = r.u32()
@@ -1391,7 +1402,10 @@ def mean64(x, y):
 class AttributeCoder:
     """The attribute codec: 720 contexts, length and top-bit models per group;
     with neighbour_contexts (2.5), 15 rows of 65 length models per group and
-    81 sign models per group and neighbourhood kind."""
+    81 sign models per group and neighbourhood kind; with rate_caps (2.7),
+    1800 low models (the previous component's class too) and 896 high ones
+    (the element's whole class and its neighbours' against it), and a rate
+    cap a frame."""
 
     def __init__(self, records, components, features, value_type, step):
         self.records = records
@@ -1400,11 +1414,13 @@ class AttributeCoder:
         self.value_floats = lossless_floats(value_type, step)  # what the Replica rule reads
         self.float_bits = self.value_floats if features & 2048 else None  # when predictor 5 may code it
         self.replica = bool(features & 4096) and components == 3  # predictor 6
+        self.rate_caps = bool(features & 8192)
         self.reset()
 
     def reset(self):
-        self.low = [Model(8) for _ in range(720)]
-        self.high = [Model(16) for _ in range(720)]
+        self.low = [Model(8) for _ in range(1800 if self.rate_caps else 720)]
+        self.high = [Model(16) for _ in range(896 if self.rate_caps else 720)]
+        self.cap = 5
         self.memory = [0] * (self.C * (len(self.records) + 1))
         self.last_length = [0] * (self.C * (len(self.records) + 1))  # and the sentinel's
         self.groups = []
@@ -1412,6 +1428,32 @@ class AttributeCoder:
             lengths = [(Model(4), [Model(16) for _ in range(4)]) for _ in range(15 * 65)]
             self.groups.append((lengths, [Model(2) for _ in range(65)], [Model(2) for _ in range(15)]))
         self.signs = [Model(2) for _ in range(4 * 2 * 81)]
+
+    def set_cap(self, cap):
+        if cap == self.cap:
+            return
+        self.cap = cap
+        models = self.low + self.high + self.signs
+        for lengths, by_length, by_class in self.groups:
+            models += by_length + by_class
+            for quarter, within in lengths:
+                models += [quarter] + within
+        for m in models:
+            m.set_cap(cap)
+
+    def contexts(self, level, bucket, own, a, b, previous):
+        """(low, high) model indices (FORMAT.md, attribute residuals)."""
+        within = within_context(own, a, b)
+        if not self.rate_caps:
+            ctx = (0 if level == 3 else 360) + 90 * bucket + within
+            return ctx, ctx
+        low = (0 if level == 3 else 900) + within
+        if bucket > 0:
+            c = previous & 15
+            low += 90 * (1 + 3 * (bucket - 1) + (0 if c == 0 else 1 if c <= 2 else 2))
+        near = max(-3, min(3, max(a & 15, b & 15) - (own & 15)))
+        high = (0 if level == 3 else 448) + 112 * bucket + 7 * (own & 15) + 3 + near
+        return low, high
 
     def space(self, level, a, b, o, vals, i, k):
         C = self.C
@@ -1461,6 +1503,9 @@ class AttributeCoder:
         ATTRIBUTE_PREDICTORS_SEEN.add(predictor)
         check((predictor <= 4 or (predictor == 5 and self.float_bits) or (predictor == 6 and self.replica))
               and max(weights) <= 32, "unknown attribute predictor")
+        check(entry["rate_cap"] == 5 or self.rate_caps, "rate cap without its feature")
+        RATE_CAPS_SEEN.add(entry["rate_cap"])
+        self.set_cap(entry["rate_cap"])
         if prev is None:
             prev = [0] * (C * n)
         coders = [Rans(s) for s in entry["streams"]]
@@ -1480,7 +1525,8 @@ class AttributeCoder:
                 p = rep[k] if predictor == 6 else self.predict(predictor, weights, rec, out, prev, i, k)
                 bucket = min(k, 3)
                 at = i * C + k
-                ctx = group + 90 * bucket + within_context(mem[at], mem[ma * C + k], mem[mb * C + k])
+                low, high = self.contexts(level, bucket, mem[at], mem[ma * C + k], mem[mb * C + k],
+                                          mem[at - 1] if k else 0)
                 st = coders[i % 2] if C == 1 else coders[k]
                 def large():
                     ll = self.last_length
@@ -1494,7 +1540,7 @@ class AttributeCoder:
                         side = 0 if d == 0 else 1 if d > 0 else 2
                     sctx = sign_context(side, mem[at], mem[ma * C + k], mem[mb * C + k])
                     return lctx, self.signs[(bucket * 2 + (1 if group else 0)) * 81 + sctx]
-                r, cs = residual_attribute(st, self.low[ctx], self.high[ctx], self.groups[bucket],
+                r, cs = residual_attribute(st, self.low[low], self.high[high], self.groups[bucket],
                                            self.last_length, at, large)
                 out[at] = wrap64(p + r)
                 mem[at] = cs
@@ -1619,6 +1665,7 @@ def decode(data):
 
     lossless = bool(features & 8)
     auto = bool(features & 64)
+    rate_caps = bool(features & 8192)
     in_section = lossless or auto
     attributes = parse_attr(attr) if features & 4 else []
     check(not features & 4 or attr is not None, "ATTR missing")
@@ -1675,7 +1722,7 @@ def decode(data):
                     check(all(a.finished() for a in axes), "frame data damaged")
             values = []
             if features & 4:
-                coded, _ = parse_section(f["section"], g)
+                coded, _ = parse_section(f["section"], g, rate_caps)
                 check(len(coded) == len(coders), "frame holds the wrong number of attributes")
                 for (a, coder, _), entry in zip(coders, coded):
                     if fresh:
@@ -1708,11 +1755,11 @@ def decode(data):
             frame_out["attribute_bits"].append([value_bits(c, a) for c in codes])
         # Loose arrays: the section's, or format 2.0's VTK arrays in E.
         if features & 4:
-            _, loose = parse_section(f["section"], g)
+            _, loose = parse_section(f["section"], g, rate_caps)
             arrays = []
             for e in loose:
                 if "frame" in e:
-                    _, there = parse_section(frames[e["frame"]]["section"], e["frame"])
+                    _, there = parse_section(frames[e["frame"]]["section"], e["frame"], rate_caps)
                     match = [t for t in there if "frame" not in t and t["name"] == e["name"]
                              and t["association"] == e["association"]]
                     check(match, "loose array refers to a frame that lacks it")

@@ -44,6 +44,7 @@ GOLDEN = [
     "v2.3/golden-fields-pieces.dpk",
     "v2.4/golden-fields.dpk", "v2.4/golden-fields-lossless.dpk", "v2.4/golden-fields-pieces.dpk",
     "v2.5/golden-fields.dpk", "v2.5/golden-fields-lossless.dpk", "v2.5/golden-fields-pieces.dpk",
+    "v2.6/golden-fields.dpk", "v2.6/golden-fields-lossless.dpk", "v2.6/golden-fields-pieces.dpk",
     "v1.0/golden-space.dpk", "v1.0/golden-time.dpk", "v1.0/golden-elp.dpk", "v1.0/golden-replica-k4.dpk",
     "v2.0/golden-space.dpk", "v2.0/golden-time.dpk", "v2.0/golden-elp.dpk", "v2.0/golden-elp-w4.dpk",
     "v2.0/golden-replica-k4.dpk",
@@ -220,14 +221,19 @@ def generated_cases(dynapack, work):
     cases.append(("lossless-geometric", False, "geometric", ["--lossless"]))
     # Lossless positions turning rigidly: the Replica rule on floats (2.6, bit 12).
     cases.append(("lossless-rotating", False, "rotating", ["--lossless"]))
+    # Auto positions of a steady noisy translation, long enough for the
+    # models to reach their finest rates: the encoder names rate cap 7 (2.7,
+    # bit 13).
+    cases.append(("auto-steady", False, "steady", ["--predictor", "auto"]))
     out = []
     for name, shuffle, phases, options in cases:
         if phases == "tiles":
             n, pts, tris = tiled_mesh(24, 6)
         else:
-            n, pts, tris = grid_mesh(100, 100, shuffle) if phases == "big" else grid_mesh(7, 5, shuffle)
-        if phases == "noisy":
-            frames = noisy_frames(pts, 6)
+            n, pts, tris = (grid_mesh(100, 100, shuffle) if phases == "big" else
+                            grid_mesh(40, 30, shuffle) if phases == "steady" else grid_mesh(7, 5, shuffle))
+        if phases in ("noisy", "steady"):
+            frames = noisy_frames(pts, 6 if phases == "noisy" else 8)
         elif phases == "geometric":
             frames = geometric_frames(pts, 4)
         elif phases == "rotating":
@@ -394,7 +400,7 @@ def run(args, work):
         f = h["features"]
         covered["layouts"].add("adjacent" if f & 32 else "input" if f & 2 else "walk")
         covered["predictors"].add(h["predictor"])
-        covered["features"] |= {b for b in range(13) if f >> b & 1}
+        covered["features"] |= {b for b in range(14) if f >> b & 1}
         covered["attributes"] += len(mine["attributes"])
         covered["loose arrays"] += sum(len(fr["loose"]) for fr in mine["frames"])
         print("%-50s %s  %2d frames, copies %-24s %.1f s" % (
@@ -403,12 +409,15 @@ def run(args, work):
     print("covered: layouts %s; predictors %s; feature bits %s; %d attributes; %d loose arrays" % (
         sorted(covered["layouts"]), sorted(covered["predictors"]), sorted(covered["features"]),
         covered["attributes"], covered["loose arrays"]))
-    print("attribute predictors: %s; the Replica rule on %s" % (
-        sorted(ref.ATTRIBUTE_PREDICTORS_SEEN), sorted(str(v) for v in ref.REPLICA_VALUES_SEEN)))
+    print("attribute predictors: %s; the Replica rule on %s; rate caps %s" % (
+        sorted(ref.ATTRIBUTE_PREDICTORS_SEEN), sorted(str(v) for v in ref.REPLICA_VALUES_SEEN),
+        sorted(ref.RATE_CAPS_SEEN)))
     if args.dynapack and not {2, 3, 4, 5, 6} <= ref.ATTRIBUTE_PREDICTORS_SEEN:
         failures.append("attribute predictors %s are not all covered" % sorted({2, 3, 4, 5, 6} - ref.ATTRIBUTE_PREDICTORS_SEEN))
     if args.dynapack and not (None in ref.REPLICA_VALUES_SEEN and ref.REPLICA_VALUES_SEEN & {32, 64}):
         failures.append("the Replica rule did not read both floats and integers")
+    if args.dynapack and not {5, 7} <= ref.RATE_CAPS_SEEN:
+        failures.append("rate caps %s are not all covered" % sorted({5, 7} - ref.RATE_CAPS_SEEN))
     print("copy frames in: %s" % (", ".join(covered["copy frames"]) or "none"))
     print("coded frames after a copy in: %s" % (", ".join(covered["frames after a copy"]) or "none"))
     print("reference frames in: %s" % (", ".join(covered["reference frames"]) or "none"))
