@@ -15,6 +15,7 @@ add_library(dynapack_core
   src/frame_codec.cc
   src/value_mapping.cc
   src/attribute_codec.cc
+  src/velocity_rule.cc
   src/cell_structure.cc
   src/cell_order.cc
   src/array_chunks.cc

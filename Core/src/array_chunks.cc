@@ -12,7 +12,8 @@ namespace dynapack {
 namespace {
 
 Status Corrupt(const std::string& why) { return Status(StatusCode::kCorruptData, why); }
-constexpr uint8_t kBlendPredictor = 4;  // attribute_codec.h: ValuePredictor::kBlend
+constexpr uint8_t kBlendPredictor = 4;     // attribute_codec.h: ValuePredictor::kBlend
+constexpr uint8_t kVelocityPredictor = 7;  // attribute_codec.h: ValuePredictor::kVelocity
 
 void PutString(ByteWriter* w, const std::string& s) {
   w->VarU64(s.size());
@@ -110,7 +111,10 @@ Result<std::vector<AttributeInfo>> ParseAttributeTable(const uint8_t* data, size
 
 void SerializeAttributeSection(const std::vector<CodedAttribute>& coded,
                                const std::vector<std::vector<std::vector<uint8_t>>>& streams,
-                               const std::vector<LooseEntry>& loose, bool rate_caps, std::vector<uint8_t>* out) {
+                               const std::vector<LooseEntry>& loose, uint32_t required_features,
+                               std::vector<uint8_t>* out) {
+  const bool rate_caps = required_features & format::kFeatureRateCaps;
+  const bool velocity_rule = required_features & format::kFeatureVelocityRule;
   ByteWriter w(out);
   w.VarU64(coded.size());
   for (size_t i = 0; i < coded.size(); ++i) {
@@ -120,6 +124,10 @@ void SerializeAttributeSection(const std::vector<CodedAttribute>& coded,
     if (coded[i].predictor == kBlendPredictor) {
       w.U8(coded[i].weights[0]);
       w.U8(coded[i].weights[1]);
+    }
+    if (velocity_rule && coded[i].predictor == kVelocityPredictor) {
+      w.U32(coded[i].source);
+      w.F64(coded[i].weight);
     }
     if (rate_caps) w.U8(coded[i].rate_cap);
     w.VarU64(streams[i].size());
@@ -146,7 +154,9 @@ void SerializeAttributeSection(const std::vector<CodedAttribute>& coded,
   }
 }
 
-Result<AttributeSection> ParseAttributeSection(const ByteSpan& span, uint32_t frame, bool rate_caps) {
+Result<AttributeSection> ParseAttributeSection(const ByteSpan& span, uint32_t frame, uint32_t required_features) {
+  const bool rate_caps = required_features & format::kFeatureRateCaps;
+  const bool velocity_rule = required_features & format::kFeatureVelocityRule;
   ByteReader r(span.data, span.size);
   AttributeSection out;
   uint64_t count;
@@ -162,6 +172,8 @@ Result<AttributeSection> ParseAttributeSection(const ByteSpan& span, uint32_t fr
     // A stream takes 4 + 8 bytes at least.
     if (!r.U8(&c.predictor) ||
         (c.predictor == kBlendPredictor && (!r.U8(&c.weights[0]) || !r.U8(&c.weights[1]))) ||
+        (velocity_rule && c.predictor == kVelocityPredictor &&
+         (!r.U32(&c.source) || !r.F64(&c.weight) || !std::isfinite(c.weight) || c.source >= count)) ||
         (rate_caps &&
          (!r.U8(&c.rate_cap) || c.rate_cap < format::kBaseRateCap || c.rate_cap > format::kFinestRateCap)) ||
         !r.VarU64(&streams) || streams > r.remaining() / 12)

@@ -31,6 +31,10 @@ struct CodedAttribute {
   uint8_t predictor = 0;
   uint8_t weights[2] = {0, 0};  // with predictor 4 (blend): its A and B
   uint8_t rate_cap = format::kBaseRateCap;  // 2.7 (kFeatureRateCaps): the models' finest rate, 5..7
+  // With predictor 7 (2.8, kFeatureVelocityRule): the attribute whose
+  // reference-frame values drive the prediction, and their weight.
+  uint32_t source = 0;
+  double weight = 0;
   std::vector<ByteSpan> streams;
 };
 
@@ -42,16 +46,18 @@ struct LooseEntry {
 };
 
 // The section after a frame's position streams: coded attributes, then
-// loose arrays. rate_caps: the file has kFeatureRateCaps (a coded attribute
-// then names its rate cap).
+// loose arrays. required_features: the file's (with kFeatureRateCaps a
+// coded attribute names its rate cap; with kFeatureVelocityRule predictor
+// 7 names its source and weight).
 void SerializeAttributeSection(const std::vector<CodedAttribute>& coded,
                                const std::vector<std::vector<std::vector<uint8_t>>>& streams,
-                               const std::vector<LooseEntry>& loose, bool rate_caps, std::vector<uint8_t>* out);
+                               const std::vector<LooseEntry>& loose, uint32_t required_features,
+                               std::vector<uint8_t>* out);
 struct AttributeSection {
   std::vector<CodedAttribute> coded;  // spans into the payload parsed
   std::vector<LooseEntry> loose;
 };
-Result<AttributeSection> ParseAttributeSection(const ByteSpan& section, uint32_t frame, bool rate_caps);
+Result<AttributeSection> ParseAttributeSection(const ByteSpan& section, uint32_t frame, uint32_t required_features);
 
 // Format 2.0's VTK arrays (a frame's application bytes): arrays of VTK type
 // codes in the machine's order, where "same as the first frame" points at

@@ -122,6 +122,7 @@ AttributeCoding AttributeCodingOf(uint32_t required_features) {
   coding.ratio_rule = required_features & format::kFeatureRatioRule;
   coding.replica_rule = required_features & format::kFeatureReplicaRule;
   coding.rate_caps = required_features & format::kFeatureRateCaps;
+  coding.velocity_rule = required_features & format::kFeatureVelocityRule;
   return coding;
 }
 
@@ -149,6 +150,7 @@ const char* ValuePredictorName(ValuePredictor p) {
     case ValuePredictor::kBlend: return "blend";
     case ValuePredictor::kRatio: return "ratio";
     case ValuePredictor::kReplica: return "replica";
+    case ValuePredictor::kVelocity: return "velocity";
   }
   return "unknown";
 }
@@ -260,7 +262,7 @@ uint32_t AttributeCodec::SignContext(uint32_t side, uint32_t own, uint32_t a, ui
   return side * 27 + way(own) * 9 + way(a) * 3 + way(b);
 }
 
-ValueRule AttributeCodec::Choose(const int64_t* cur, const int64_t* prev) const {
+ValueRule AttributeCodec::Choose(const int64_t* cur, const int64_t* prev, const int64_t* offsets) const {
   const size_t n = loop_.size();
   const uint32_t C = components_;
   ValueRule best;
@@ -272,7 +274,8 @@ ValueRule AttributeCodec::Choose(const int64_t* cur, const int64_t* prev) const 
   };
   std::vector<Sample> samples;
   samples.reserve(C * (n / stride + 1));
-  uint64_t cost_fixed[kNumValuePredictors] = {0, 0, 0, 0, 0, 0, 0};
+  uint64_t cost_fixed[kNumValuePredictors] = {0, 0, 0, 0, 0, 0, 0, 0};
+  const bool velocity = offsets && prev && VelocityApplies();
   const ValueRule none;
   int64_t replica[3];
   for (size_t i = 0; i < n; i += stride) {
@@ -290,6 +293,7 @@ ValueRule AttributeCodec::Choose(const int64_t* cur, const int64_t* prev) const 
         if (k == 0) ReplicaPredictions(e, cur, prev, uint32_t(i), replica);
         cost_fixed[6] += CostOf(residual(replica[k]));
       }
+      if (velocity) cost_fixed[7] += CostOf(residual(S(U(prev[i * C + k]) + U(offsets[i * C + k]))));
       const size_t ia = size_t(e.a) * C + k, ib = size_t(e.b) * C + k, io = size_t(e.o) * C + k;
       samples.push_back({v, prev[i * C + k], SpaceRule(e.level, ia, ib, io, cur, i, k, C),
                          SpaceRule(e.level, ia, ib, io, prev, i, k, C)});
@@ -338,6 +342,10 @@ ValueRule AttributeCodec::Choose(const int64_t* cur, const int64_t* prev) const 
     best_cost = cost_fixed[6];
     best = ValueRule{ValuePredictor::kReplica, 0, 0};
   }
+  if (velocity && cost_fixed[7] < best_cost) {
+    best_cost = cost_fixed[7];
+    best = ValueRule{ValuePredictor::kVelocity, 0, 0};
+  }
   for (ValuePredictor p : {ValuePredictor::kMean, ValuePredictor::kElp, ValuePredictor::kSpace})
     if (cost_fixed[int(p)] <= best_cost) {
       best_cost = cost_fixed[int(p)];
@@ -378,6 +386,8 @@ bool AttributeCodec::Run(Coder* coders, int64_t* cur, const int64_t* prev, const
     if constexpr (kPredictor == ValuePredictor::kReplica) {
       if (k == 0) ReplicaPredictions(e, cur, prev, i, replica);
       predicted = replica[k];
+    } else if constexpr (kPredictor == ValuePredictor::kVelocity) {
+      predicted = S(U(prev[size_t(i) * C + k]) + U(offsets_[size_t(i) * C + k]));
     } else {
       predicted = Predict<kPredictor>(e.level, e.a, e.b, e.o, cur, prev, i, k, C, rule, float_bits_);
     }
@@ -454,7 +464,7 @@ bool AttributeCodec::Run(Coder* coders, int64_t* cur, const int64_t* prev, const
 
 template <bool kEncode, ValuePredictor kPredictor, typename Coder>
 bool AttributeCodec::RunFor(Coder* coders, int64_t* cur, const int64_t* prev, const ValueRule& rule) {
-  if constexpr (kPredictor == ValuePredictor::kReplica)  // three components only
+  if constexpr (kPredictor == ValuePredictor::kReplica || kPredictor == ValuePredictor::kVelocity)  // three components only
     return components_ == 3 && Run<kEncode, kPredictor, 3>(coders, cur, prev, rule);
   switch (components_) {
     case 1: return Run<kEncode, kPredictor, 1>(coders, cur, prev, rule);
@@ -473,12 +483,13 @@ bool AttributeCodec::Dispatch(const ValueRule& rule, Coder* coders, int64_t* cur
     case ValuePredictor::kBlend: return RunFor<kEncode, ValuePredictor::kBlend>(coders, cur, prev, rule);
     case ValuePredictor::kRatio: return RunFor<kEncode, ValuePredictor::kRatio>(coders, cur, prev, rule);
     case ValuePredictor::kReplica: return RunFor<kEncode, ValuePredictor::kReplica>(coders, cur, prev, rule);
+    case ValuePredictor::kVelocity: return RunFor<kEncode, ValuePredictor::kVelocity>(coders, cur, prev, rule);
   }
   return false;
 }
 
 std::vector<std::vector<uint8_t>> AttributeCodec::Encode(const int64_t* cur, const int64_t* prev,
-                                                         const ValueRule& rule) {
+                                                         const ValueRule& rule, const int64_t* offsets) {
   // A keyframe's reference, only while it is coded (keyframes are rare;
   // its 8 bytes a value would otherwise stay for the whole file).
   std::vector<int64_t> zeros;
@@ -490,19 +501,23 @@ std::vector<std::vector<uint8_t>> AttributeCodec::Encode(const int64_t* cur, con
   const size_t steps = size_t(components_) * loop_.size() / coders_.size();
   for (RansEncoder& e : coders_) e.Reserve(steps + steps / 8 + 16);
   SetRateCap(rule.rate_cap);  // the encoder names only caps its file has
+  offsets_ = offsets;  // the encoder asks for the velocity rule only with its offsets
   Dispatch<true>(rule, coders_.data(), const_cast<int64_t*>(cur), prev);
+  offsets_ = nullptr;
   std::vector<std::vector<uint8_t>> streams;
   for (RansEncoder& e : coders_) streams.push_back(e.Finish());
   return streams;
 }
 
 Status AttributeCodec::Decode(const ByteSpan* streams, size_t num_streams, const int64_t* prev,
-                              const ValueRule& rule, int64_t* cur) {
+                              const ValueRule& rule, int64_t* cur, const int64_t* offsets) {
   if (num_streams != coders_.size())
     return Status(StatusCode::kCorruptData, "wrong number of attribute streams");
   if (UnknownPredictor(rule.predictor) || rule.change_weight > 2 * kBlendOne || rule.space_weight > 2 * kBlendOne)
     return Status(StatusCode::kCorruptData, "unknown attribute predictor");
   if (UnknownRateCap(rule.rate_cap)) return Status(StatusCode::kCorruptData, "unknown attribute rate cap");
+  if (rule.predictor == ValuePredictor::kVelocity && (!prev || !offsets))
+    return Status(StatusCode::kCorruptData, "the velocity rule without a reference frame or its source");
   SetRateCap(rule.rate_cap);
   std::vector<int64_t> zeros;  // as in Encode
   if (!prev) {
@@ -510,7 +525,9 @@ Status AttributeCodec::Decode(const ByteSpan* streams, size_t num_streams, const
     prev = zeros.data();
   }
   std::vector<RansDecoder> decoders = Decoders(streams, num_streams);
+  offsets_ = offsets;
   bool ok = Dispatch<false>(rule, decoders.data(), cur, prev);
+  offsets_ = nullptr;
   for (const RansDecoder& d : decoders) ok = ok && d.Finished();
   if (!ok) return Status(StatusCode::kCorruptData, "attribute data damaged");
   return Status::Ok();
@@ -526,7 +543,8 @@ std::vector<RansDecoder> AttributeCodec::Decoders(const ByteSpan* streams, size_
 Status AttributeCodec::ShowKeyframeTail(const ByteSpan* streams, size_t num_streams, const ValueRule& rule,
                                         uint64_t unused) {
   const uint32_t n = uint32_t(loop_.size()), C = components_;
-  if (num_streams != coders_.size() || UnknownPredictor(rule.predictor) || UnknownRateCap(rule.rate_cap))
+  if (num_streams != coders_.size() || UnknownPredictor(rule.predictor) || UnknownRateCap(rule.rate_cap) ||
+      rule.predictor == ValuePredictor::kVelocity)  // a keyframe has no reference
     return Status(StatusCode::kCorruptData, "wrong number of attribute streams");
   Reset();
   SetRateCap(rule.rate_cap);

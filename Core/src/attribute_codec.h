@@ -44,8 +44,12 @@ enum class ValuePredictor : uint8_t {
   // Three components (format 2.6, kFeatureReplicaRule): the paper's Replica
   // on the values (replica_rule.h); ELP where it does not apply.
   kReplica = 6,
+  // Three components (format 2.8, kFeatureVelocityRule): v'(i) + d(i), d a
+  // per-frame offset field the caller gives (velocity_rule.h: a weight times
+  // another attribute's values in the reference frame, a velocity).
+  kVelocity = 7,
 };
-constexpr int kNumValuePredictors = 7;
+constexpr int kNumValuePredictors = 8;
 constexpr int kBlendOne = 16;  // the weights' unit
 const char* ValuePredictorName(ValuePredictor p);
 
@@ -55,6 +59,9 @@ struct ValueRule {
   ValuePredictor predictor = ValuePredictor::kTime;
   uint8_t change_weight = 0, space_weight = 0;  // A, B of kBlend
   uint8_t rate_cap = format::kBaseRateCap;      // 5..7; 5 before 2.7
+  // kVelocity: the attribute whose values make the offsets, and their weight.
+  uint32_t source = 0;
+  double weight = 0;
 };
 
 // The attribute coding features a file has (HEAD's feature bits).
@@ -65,6 +72,7 @@ struct AttributeCoding {
   // 2.7, kFeatureRateCaps: rate caps above 5, and the contexts of the
   // previous component's class and of wider classes for the high models.
   bool rate_caps = false;
+  bool velocity_rule = false;  // 2.8, kFeatureVelocityRule: predictor 7
 };
 // The features of a file's HEAD.
 AttributeCoding AttributeCodingOf(uint32_t required_features);
@@ -94,13 +102,18 @@ class AttributeCodec {
   int num_streams() const { return int(coders_.size()); }  // AttributeStreams(components)
 
   // The predictor that leaves the smallest residuals on a sample. prev is
-  // null at a keyframe.
-  ValueRule Choose(const int64_t* cur, const int64_t* prev) const;
+  // null at a keyframe; offsets, when not null, are the velocity rule's
+  // (which is then a candidate).
+  ValueRule Choose(const int64_t* cur, const int64_t* prev, const int64_t* offsets = nullptr) const;
 
-  // cur and prev (null at a keyframe): components x elements in coding order.
-  std::vector<std::vector<uint8_t>> Encode(const int64_t* cur, const int64_t* prev, const ValueRule& rule);
+  // cur and prev (null at a keyframe): components x elements in coding
+  // order; offsets: the velocity rule's, for that predictor only.
+  std::vector<std::vector<uint8_t>> Encode(const int64_t* cur, const int64_t* prev, const ValueRule& rule,
+                                           const int64_t* offsets = nullptr);
   Status Decode(const ByteSpan* streams, size_t num_streams, const int64_t* prev, const ValueRule& rule,
-                int64_t* cur);
+                int64_t* cur, const int64_t* offsets = nullptr);
+  // Whether the file's features let this codec use the velocity rule.
+  bool VelocityApplies() const { return coding_.velocity_rule && components_ == 3; }
   // A keyframe whose elements go on past the records with `unused` ones no
   // face uses: decodes the records' elements, then reads the others'
   // residuals without keeping them (in a keyframe their contexts are all
@@ -129,7 +142,8 @@ class AttributeCodec {
   // its floats (a file without kFeatureRatioRule, or not a lossless float).
   bool UnknownPredictor(ValuePredictor p) const {
     return int(p) >= kNumValuePredictors || (p == ValuePredictor::kRatio && float_bits_ == FloatBits::kNone) ||
-           (p == ValuePredictor::kReplica && !ReplicaApplies());
+           (p == ValuePredictor::kReplica && !ReplicaApplies()) ||
+           (p == ValuePredictor::kVelocity && !VelocityApplies());
   }
   bool ReplicaApplies() const { return coding_.replica_rule && components_ == 3; }
   // Replica's prediction of element i's three components, ELP's where the
@@ -175,6 +189,7 @@ class AttributeCodec {
   std::vector<AdaptiveModel<2>> sign_models_;  // 2.5: per component bucket, group and SignContext
   std::vector<uint8_t> last_length_;         // per element and component
   int rate_cap_ = format::kBaseRateCap;      // the models' (SetRateCap)
+  const int64_t* offsets_ = nullptr;         // kVelocity's, while a frame is coded
   std::vector<RansEncoder> coders_;
 };
 
@@ -196,6 +211,16 @@ struct AttributeStream {
 // float32 and float64), which the ratio and Replica rules read; none
 // otherwise.
 FloatBits LosslessFloats(const AttributeInfo& attribute);
+
+// The velocity rule (2.8) predicts a three-component point attribute coded
+// on integers that are its values' steps (not lossless floats' bits) from
+// another three-component point attribute.
+inline bool VelocitySource(const AttributeInfo& a) {
+  return a.spec.components == 3 && a.spec.association == Association::kPoint;
+}
+inline bool VelocityTarget(const AttributeInfo& a) {
+  return VelocitySource(a) && LosslessFloats(a) == FloatBits::kNone;
+}
 
 // Attribute 0 when the positions are coded in the attribute section:
 // lossless (float32 or float64) or "auto" (the quantizer's integers, int32).

@@ -21,6 +21,7 @@
 #include "release.h"
 #include "symbol_bounds.h"
 #include "value_mapping.h"
+#include "velocity_rule.h"
 
 namespace dynapack {
 
@@ -30,11 +31,15 @@ struct DecodedAttributeState : AttributeStream {
   using AttributeStream::AttributeStream;
   const int64_t* current = nullptr;  // the current frame's, in `held`
   bool enabled = true;
+  // 2.8: another attribute's velocity rule may read it, so it is decoded
+  // even when not enabled (it is then not given out).
+  bool drives = false;
+  bool Decoded() const { return enabled || drives; }
 };
 
 // The rule a frame's attribute section gives a coded attribute.
 inline ValueRule RuleOf(const CodedAttribute& c) {
-  return ValueRule{ValuePredictor(c.predictor), c.weights[0], c.weights[1], c.rate_cap};
+  return ValueRule{ValuePredictor(c.predictor), c.weights[0], c.weights[1], c.rate_cap, c.source, c.weight};
 }
 
 struct Decoder::Impl {
@@ -71,6 +76,8 @@ struct Decoder::Impl {
   CellOrder cell_order;
   std::vector<AttributeInfo> attribute_infos;  // the file's, as ATTR lists them
   std::vector<DecodedAttributeState> coded;  // lossless positions first, then the attributes
+  std::vector<double> velocity_numbers;      // a velocity rule's source, as numbers
+  std::vector<int64_t> velocity_offsets;     // and its offsets
   bool lossless = false, with_attributes = false;
   bool auto_positions = false;  // quantized positions in the attribute section
   bool in_section = false;      // lossless or auto: positions are attribute 0
@@ -261,6 +268,8 @@ struct Decoder::Impl {
       AddCoded(a, point ? &connectivity.order.input_vertex : &cell_order.input_cell,
                point ? &connectivity.order.records : &cell_order.records, window);
     }
+    if (header.required_features & format::kFeatureVelocityRule)
+      for (DecodedAttributeState& a : coded) a.drives = VelocitySource(a.info);
     return Status::Ok();
   }
 
@@ -476,7 +485,7 @@ struct Decoder::Impl {
 
   bool Sectioned() const { return header.required_features & format::kFeatureAttributes; }
   Result<AttributeSection> ParseSection(const ByteSpan& span, uint32_t frame) const {
-    return ParseAttributeSection(span, frame, (header.required_features & format::kFeatureRateCaps) != 0);
+    return ParseAttributeSection(span, frame, header.required_features);
   }
 
   // A copy repeats an earlier frame that is itself coded, and never stands
@@ -569,7 +578,7 @@ struct Decoder::Impl {
     if (HoldsFrame(frame)) {
       current = held.Find(frame);
       for (DecodedAttributeState& a : coded)
-        if (a.enabled) a.current = a.held.Find(frame);
+        if (a.Decoded()) a.current = a.held.Find(frame);
       current_frame = frame;
       return Status::Ok();
     }
@@ -587,7 +596,7 @@ struct Decoder::Impl {
         held.Hold(restart - 1);
       }
       for (DecodedAttributeState& a : coded) {
-        if (!a.enabled) continue;
+        if (!a.Decoded()) continue;
         int64_t* copy = a.held.Slot(restart - 1);
         if (copy != a.current) std::memcpy(copy, a.current, 8 * a.values);
         a.held.Hold(restart - 1);
@@ -603,7 +612,7 @@ struct Decoder::Impl {
       }
       current = held.Find(g);
       for (DecodedAttributeState& a : coded)
-        if (a.enabled) a.current = a.held.Find(g);
+        if (a.Decoded()) a.current = a.held.Find(g);
       current_frame = state_frame = g;
     }
     return Status::Ok();
@@ -646,7 +655,7 @@ struct Decoder::Impl {
       return Status(StatusCode::kCorruptData, "frame holds the wrong number of attributes");
     for (size_t i = 0; i < coded.size(); ++i) {
       DecodedAttributeState& a = coded[i];
-      if (!a.enabled) continue;
+      if (!a.Decoded()) continue;
       const CodedAttribute& stored = section.value().coded[i];
       const int64_t* previous = keyframe ? nullptr : a.held.Find(c.reference);
       if (!keyframe && !previous)
@@ -657,7 +666,12 @@ struct Decoder::Impl {
         if (!previous) return Status(StatusCode::kCorruptData, "a keyframe's attribute refers to an earlier frame");
         std::memcpy(values, previous, 8 * a.values);
       } else {
-        Status s = a.codec->Decode(stored.streams.data(), stored.streams.size(), previous, RuleOf(stored), values);
+        const int64_t* offsets = nullptr;
+        Status s = stored.predictor == uint8_t(ValuePredictor::kVelocity)
+                       ? VelocityOffsetsOf(i, stored, c.reference, previous, &offsets)
+                       : Status::Ok();
+        if (s.ok())
+          s = a.codec->Decode(stored.streams.data(), stored.streams.size(), previous, RuleOf(stored), values, offsets);
         if (!s.ok()) return Status(s.code(), (in_section && i == 0 ? std::string("points") : "array '" + a.info.spec.name + "'") + ": " + s.message());
       }
       a.held.Hold(g);
@@ -665,10 +679,30 @@ struct Decoder::Impl {
     return Status::Ok();
   }
 
+  // The velocity rule's offsets for attribute i of a frame predicted from
+  // `reference` (2.8): its source's values there, times the frame's weight.
+  Status VelocityOffsetsOf(size_t i, const CodedAttribute& stored, uint32_t reference, const int64_t* previous,
+                           const int64_t** offsets) {
+    if (!(header.required_features & format::kFeatureVelocityRule) || !previous) return Status::Ok();  // the codec refuses it
+    const DecodedAttributeState& source = coded[stored.source];  // the section parser checked the index
+    const int64_t* driving = source.held.Find(reference);
+    if (stored.source == i || !VelocityTarget(coded[i].info) || !VelocitySource(source.info) ||
+        source.values != coded[i].values)
+      return Status(StatusCode::kCorruptData, "the velocity rule names a source it cannot read");
+    if (!driving) return Status(StatusCode::kCorruptData, "the velocity rule's source is not held");
+    velocity_numbers.resize(source.values);
+    velocity_offsets.resize(source.values);
+    NumbersOf(source.mapping, LosslessFloats(source.info) != FloatBits::kNone, driving, source.values,
+              velocity_numbers.data());
+    VelocityOffsets(velocity_numbers.data(), stored.weight, source.values, velocity_offsets.data());
+    *offsets = velocity_offsets.data();
+    return Status::Ok();
+  }
+
   bool HoldsFrame(uint32_t frame) const {
     if (!in_section && !held.Find(frame)) return false;
     for (const DecodedAttributeState& a : coded)
-      if (a.enabled && !a.held.Find(frame)) return false;
+      if (a.Decoded() && !a.held.Find(frame)) return false;
     return in_section ? !coded.empty() : true;
   }
 
@@ -922,6 +956,7 @@ void Decoder::SetAttributeEnabled(size_t attribute, bool enabled) {
   DecodedAttributeState& a = d.coded[d.FirstAttribute() + attribute];
   if (a.enabled == enabled) return;
   a.enabled = enabled;
+  if (a.drives) return;  // decoded all along
   a.current = nullptr;
   if (enabled) d.ForgetFrames();  // it has no values for the frames held
 }

@@ -23,6 +23,7 @@
 #include "release.h"
 #include "thread_pool.h"
 #include "value_mapping.h"
+#include "velocity_rule.h"
 
 namespace dynapack {
 namespace {
@@ -283,6 +284,8 @@ struct Encoder::Impl {
   // Loose arrays by association and name: the frame that stored them last.
   std::map<std::pair<int, std::string>, std::pair<uint32_t, LooseArray>> loose_stored;
   std::vector<int64_t*> attribute_slots;  // this frame's, per coded attribute
+  std::vector<double> velocity_numbers;    // a velocity rule's source, as numbers
+  std::vector<int64_t> velocity_offsets;   // the velocity rule's offsets of this attribute
   std::vector<double> converted_positions;
   std::vector<float> converted_floats;
   std::unique_ptr<PiecedEncoding> pieced;  // options.pieces > 1
@@ -295,7 +298,8 @@ struct Encoder::Impl {
   void AddCoded(const AttributeInfo& info, const std::vector<uint32_t>* order,
                 const std::vector<VertexRecord>* records) {
     // Every coding feature; the header names those the attributes can use.
-    coded.emplace_back(info, order, records, options.reference_window, AttributeCoding{true, true, true, true});
+    coded.emplace_back(info, order, records, options.reference_window,
+                       AttributeCoding{true, true, true, true, true});
   }
 
   Status Emit(const std::vector<uint8_t>& bytes) {
@@ -335,6 +339,7 @@ struct Encoder::Impl {
     // The Replica rule may code three components.
     for (const AttributeStream& a : coded)
       if (a.info.spec.components == 3) h.required_features |= format::kFeatureReplicaRule;
+    if (VelocityPairs()) h.required_features |= format::kFeatureVelocityRule;
     if (options.predictor == Predictor::kAuto && !options.lossless) h.required_features |= format::kFeatureAutoPositions;
     if (options.lossless) {
       h.required_features |= format::kFeatureLosslessPositions;
@@ -456,17 +461,62 @@ struct Encoder::Impl {
   // models. A steady field gains from slow adaptation, one that changes
   // from fast, and which one a frame is shows only in its bytes.
   static std::vector<std::vector<uint8_t>> EncodeAtBestRate(AttributeCodec* codec, const int64_t* values,
-                                                            const int64_t* before, ValueRule* rule) {
+                                                            const int64_t* before, ValueRule* rule,
+                                                            const int64_t* offsets) {
     AttributeCodec slow = *codec;
     ValueRule slow_rule = *rule;
     rule->rate_cap = format::kBaseRateCap;
     slow_rule.rate_cap = format::kFinestRateCap;  // 6 between them seldom wins by much
-    std::vector<std::vector<uint8_t>> streams = codec->Encode(values, before, *rule);
-    std::vector<std::vector<uint8_t>> slow_streams = slow.Encode(values, before, slow_rule);
+    std::vector<std::vector<uint8_t>> streams = codec->Encode(values, before, *rule, offsets);
+    std::vector<std::vector<uint8_t>> slow_streams = slow.Encode(values, before, slow_rule, offsets);
     if (StreamBytes(slow_streams) >= StreamBytes(streams)) return streams;
     *codec = std::move(slow);
     *rule = slow_rule;
     return slow_streams;
+  }
+
+  // Whether an attribute may be predicted by another's velocity (2.8).
+  bool VelocityPairs() const {
+    for (size_t i = 0; i < coded.size(); ++i)
+      for (size_t j = 0; j < coded.size(); ++j)
+        if (i != j && VelocityTarget(coded[i].info) && VelocitySource(coded[j].info)) return true;
+    return false;
+  }
+
+  // The velocity rule's offsets for attribute i against `reference`: from
+  // the source whose fitted offsets leave the smallest residuals (by their
+  // bit lengths), into velocity_offsets; null when none applies.
+  const int64_t* VelocityCandidate(size_t i, uint32_t reference, const int64_t* values, const int64_t* before,
+                                   ValueRule* rule) {
+    if (!before || !(header_features & format::kFeatureVelocityRule) || !VelocityTarget(coded[i].info))
+      return nullptr;
+    const size_t count = coded[i].values;
+    uint64_t best_cost = ~uint64_t(0);
+    std::vector<int64_t> offsets(count);
+    for (size_t j = 0; j < coded.size(); ++j) {
+      const AttributeStream& source = coded[j];
+      const int64_t* driving = source.held.Find(reference);
+      if (j == i || !VelocitySource(source.info) || !driving || source.values != count) continue;
+      velocity_numbers.resize(count);
+      NumbersOf(source.mapping, LosslessFloats(source.info) != FloatBits::kNone, driving, count,
+                velocity_numbers.data());
+      const double weight = FitVelocityWeight(values, before, velocity_numbers.data(), count);
+      if (weight == 0) continue;
+      VelocityOffsets(velocity_numbers.data(), weight, count, offsets.data());
+      uint64_t cost = 0;
+      for (size_t v = 0; v < count; ++v) {
+        const uint64_t r = uint64_t(values[v]) - uint64_t(before[v]) - uint64_t(offsets[v]);
+        cost += BitLength(int64_t(r) < 0 ? uint64_t(0) - r : r);
+      }
+      if (cost < best_cost) {
+        best_cost = cost;
+        rule->source = uint32_t(j);
+        rule->weight = weight;
+        velocity_offsets.swap(offsets);
+        offsets.resize(count);
+      }
+    }
+    return best_cost == ~uint64_t(0) ? nullptr : velocity_offsets.data();
   }
 
   // Attribute section of a coded frame predicted from `reference`.
@@ -483,9 +533,19 @@ struct Encoder::Impl {
       if (before && std::equal(values, values + a.values, before)) {
         c.storage = AttributeStorage::kSameAsReference;
       } else {
-        ValueRule rule = a.codec->Choose(values, before);
-        s = EncodeAtBestRate(a.codec.get(), values, before, &rule);
+        ValueRule velocity;
+        const int64_t* offsets = VelocityCandidate(i, reference, values, before, &velocity);
+        ValueRule rule = a.codec->Choose(values, before, offsets);
+        if (rule.predictor == ValuePredictor::kVelocity) {
+          rule.source = velocity.source;
+          rule.weight = velocity.weight;
+        } else {
+          offsets = nullptr;
+        }
+        s = EncodeAtBestRate(a.codec.get(), values, before, &rule, offsets);
         c.predictor = uint8_t(rule.predictor);
+        c.source = rule.source;
+        c.weight = rule.weight;
         c.weights[0] = rule.change_weight;
         c.weights[1] = rule.space_weight;
         c.rate_cap = rule.rate_cap;
@@ -615,7 +675,7 @@ struct Encoder::Impl {
     if (has_section)
       SerializeAttributeSection(section, section_streams,
                                 LooseEntries(frame, attributes ? attributes->loose : std::vector<LooseArray>{}),
-                                (header_features & format::kFeatureRateCaps) != 0, &attribute_bytes);
+                                header_features, &attribute_bytes);
     std::vector<uint8_t> chunk;
     AppendChunk(format::kTagFrame,
                 FrameChunk::Serialize(frame, time, flags, reference, extra, streams,

@@ -13,7 +13,7 @@ namespace dynapack::format {
 // mangling of the file.
 constexpr uint8_t kMagic[8] = {0x89, 'D', 'P', 'K', '\r', '\n', 0x1a, '\n'};
 constexpr uint16_t kVersionMajor = 2;  // what this writer writes
-constexpr uint16_t kVersionMinor = 7;  // readers accept any minor
+constexpr uint16_t kVersionMinor = 8;  // readers accept any minor
 // A file says the oldest minor that has what it uses: 2.1, 2.2 with
 // pieces (kFeaturePieces), 2.3 with number runs (kFeatureNumberRuns), 2.4
 // with order contexts (kFeatureOrderContexts), 2.5 with the neighbour
@@ -27,6 +27,7 @@ constexpr uint16_t kVersionMinorOrderContexts = 4;
 constexpr uint16_t kVersionMinorNeighbourContexts = 5;
 constexpr uint16_t kVersionMinorReplicaRule = 6;
 constexpr uint16_t kVersionMinorRateCaps = 7;
+constexpr uint16_t kVersionMinorVelocityRule = 8;
 // Files of major 1 are read too: their frames are on the 1.0 range coder
 // (Core/src/frame_codec_v1.cc).
 constexpr uint16_t kVersionMajorRangeCodedFrames = 1;
@@ -106,9 +107,15 @@ constexpr uint32_t kFeatureRateCaps = 8192;
 // The rate caps a frame may name; before 2.7 every model's was the base.
 constexpr uint8_t kBaseRateCap = 5;
 constexpr uint8_t kFinestRateCap = 7;
+// 2.8: a three-component point attribute coded on integers (the "auto"
+// positions, a quantized vector) may be predicted by the velocity rule
+// (attribute predictor 7, Core/src/velocity_rule.h): its value in the
+// reference frame plus a weight times another three-component point
+// attribute's values there. Solvers write velocities beside positions.
+constexpr uint32_t kFeatureVelocityRule = 16384;
 // The attribute coding features, which need attributes.
 constexpr uint32_t kAttributeCodingFeatures =
-    kFeatureNeighbourContexts | kFeatureRatioRule | kFeatureReplicaRule | kFeatureRateCaps;
+    kFeatureNeighbourContexts | kFeatureRatioRule | kFeatureReplicaRule | kFeatureRateCaps | kFeatureVelocityRule;
 // The features of CONN's input-order layouts.
 constexpr uint32_t kConnectivityCodingFeatures = kFeatureNumberRuns | kFeatureOrderContexts;
 // The coding features a file of pieces shows in its HEAD when any piece

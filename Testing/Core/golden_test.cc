@@ -295,6 +295,10 @@ TEST(Version25, FieldsAndPiecesStillDecode) { ExpectOldFieldsDecode(5); }
 // and component contexts); its files of positions alone are today's.
 TEST(Version26, FieldsAndPiecesStillDecode) { ExpectOldFieldsDecode(6); }
 
+// Files of fields that version 2.7 wrote (before the velocity rule); its
+// files without a pair of three-component point attributes are today's.
+TEST(Version27, FieldsAndPiecesStillDecode) { ExpectOldFieldsDecode(7); }
+
 std::string CaseName(const ::testing::TestParamInfo<GoldenCase>& info) {
   std::string name = info.param.file;
   name = name.substr(7, name.size() - 11);  // golden-X.dpk -> X

@@ -26,14 +26,14 @@ void AttributeTable(FuzzInput& in) {
   FUZZ_CHECK(SerializeAttributeTable(again.value()) == once);
 }
 
-std::vector<uint8_t> Reserialize(const AttributeSection& section, bool rate_caps) {
+std::vector<uint8_t> Reserialize(const AttributeSection& section, uint32_t features) {
   std::vector<std::vector<std::vector<uint8_t>>> streams;
   for (const CodedAttribute& c : section.coded) {
     streams.emplace_back();
     for (const ByteSpan& s : c.streams) streams.back().emplace_back(s.data, s.data + s.size);
   }
   std::vector<uint8_t> out;
-  SerializeAttributeSection(section.coded, streams, section.loose, rate_caps, &out);
+  SerializeAttributeSection(section.coded, streams, section.loose, features, &out);
   return out;
 }
 
@@ -46,16 +46,17 @@ void CheckSection(const AttributeSection& section) {
 
 void Section(FuzzInput& in) {
   const uint32_t frame = in.Byte();
-  const bool rate_caps = frame & 1;  // a 2.7 file's sections, or an older one's
+  // A 2.8 file's sections, a 2.7 one's, or an older one's.
+  const uint32_t features = (frame & 1 ? format::kFeatureRateCaps : 0) | (frame & 2 ? format::kFeatureVelocityRule : 0);
   const std::vector<uint8_t> bytes = in.Rest();
-  Result<AttributeSection> section = ParseAttributeSection(ByteSpan{bytes.data(), bytes.size()}, frame, rate_caps);
+  Result<AttributeSection> section = ParseAttributeSection(ByteSpan{bytes.data(), bytes.size()}, frame, features);
   if (!section.ok()) return;
   CheckSection(section.value());
-  const std::vector<uint8_t> once = Reserialize(section.value(), rate_caps);
-  Result<AttributeSection> again = ParseAttributeSection(ByteSpan{once.data(), once.size()}, frame, rate_caps);
+  const std::vector<uint8_t> once = Reserialize(section.value(), features);
+  Result<AttributeSection> again = ParseAttributeSection(ByteSpan{once.data(), once.size()}, frame, features);
   FUZZ_CHECK(again.ok(), "a parsed section serializes to one that does not parse: %s",
              again.status().message().c_str());
-  FUZZ_CHECK(Reserialize(again.value(), rate_caps) == once);
+  FUZZ_CHECK(Reserialize(again.value(), features) == once);
 }
 
 void LegacyArrays(FuzzInput& in) {

@@ -601,14 +601,14 @@ def parse_head(payload):
     h["components"] = r.u32()
     h["window"] = r.u32() if h["features"] & 1 else 1
     f = h["features"]
-    check(not f & ~0x3FFF, "unknown required feature")
+    check(not f & ~0x7FFF, "unknown required feature")
     check(1 <= h["window"] <= 255, "reference window out of range")
     p = h["predictor"]
     check(p <= 4, "unknown predictor")
     check(p != 4 or f & (64 | 8), "predictor 4 without auto or lossless positions")
     check(not f & 64 or (p == 4 and f & 4 and not f & 8), "auto positions malformed")
     check(not f & 8 or f & 4, "lossless positions need attributes")
-    check(not f & (1024 | 2048 | 4096 | 8192) or f & (4 | 128), "attribute coding features without attributes")
+    check(not f & (1024 | 2048 | 4096 | 8192 | 16384) or f & (4 | 128), "attribute coding features without attributes")
     check(h["point_type"] <= 1, "unknown point type")
     check(h["bits"] <= 30, "bits out of range")
     return h
@@ -1236,16 +1236,23 @@ def parse_attr(payload):
     return out
 
 
-def parse_section(section, frame, rate_caps):
+def parse_section(section, frame, features):
+    rate_caps = bool(features & 8192)
+    velocity_rule = bool(features & 16384)
     r = Bytes(section)
     coded = []
-    for _ in range(r.varint()):
+    count = r.varint()
+    for _ in range(count):
         storage = r.u8()
         check(storage <= 1, "storage out of range")
         entry = {"storage": storage}
         if storage == 0:
             entry["predictor"] = r.u8()
             entry["weights"] = (r.u8(), r.u8()) if entry["predictor"] == 4 else (0, 0)
+            if velocity_rule and entry["predictor"] == 7:  # 2.8: the velocity rule's source and weight
+                entry["source"] = r.u32()
+                entry["weight"] = r.f64()
+                check(entry["source"] < count and math.isfinite(entry["weight"]), "velocity rule damaged")
             entry["rate_cap"] = r.u8() if rate_caps else 5
             check(5 <= entry["rate_cap"] <= 7, "rate cap out of range")
             streams = []
@@ -1415,6 +1422,8 @@ class AttributeCoder:
         self.float_bits = self.value_floats if features & 2048 else None  # when predictor 5 may code it
         self.replica = bool(features & 4096) and components == 3  # predictor 6
         self.rate_caps = bool(features & 8192)
+        # predictor 7 (2.8): three components coded on steps, not float bits
+        self.velocity = bool(features & 16384) and components == 3 and self.value_floats is None
         self.reset()
 
     def reset(self):
@@ -1494,14 +1503,15 @@ class AttributeCoder:
             return wrap64(before + d(a))
         return before
 
-    def decode(self, entry, prev, out):
+    def decode(self, entry, prev, out, offsets=None):
         C = self.C
         n = len(self.records)
         nstreams = 2 if C == 1 else C
         check(len(entry["streams"]) == nstreams, "wrong number of attribute streams")
         predictor, weights = entry["predictor"], entry["weights"]
         ATTRIBUTE_PREDICTORS_SEEN.add(predictor)
-        check((predictor <= 4 or (predictor == 5 and self.float_bits) or (predictor == 6 and self.replica))
+        check((predictor <= 4 or (predictor == 5 and self.float_bits) or (predictor == 6 and self.replica) or
+               (predictor == 7 and self.velocity and prev is not None and offsets is not None))
               and max(weights) <= 32, "unknown attribute predictor")
         check(entry["rate_cap"] == 5 or self.rate_caps, "rate cap without its feature")
         RATE_CAPS_SEEN.add(entry["rate_cap"])
@@ -1522,7 +1532,10 @@ class AttributeCoder:
                 if rep is None:
                     rep = [self.predict(2, weights, rec, out, prev, i, k) for k in range(3)]
             for k in range(C):
-                p = rep[k] if predictor == 6 else self.predict(predictor, weights, rec, out, prev, i, k)
+                if predictor == 7:
+                    p = wrap64(prev[i * C + k] + offsets[i * C + k])
+                else:
+                    p = rep[k] if predictor == 6 else self.predict(predictor, weights, rec, out, prev, i, k)
                 bucket = min(k, 3)
                 at = i * C + k
                 low, high = self.contexts(level, bucket, mem[at], mem[ma * C + k], mem[mb * C + k],
@@ -1553,6 +1566,27 @@ class AttributeCoder:
 def ordered_float_code(bits, width):
     s = as_signed(bits, width)
     return s if s >= 0 else s ^ ((1 << (width - 1)) - 1)
+
+
+def attribute_number(code, attribute):
+    """What a decoder gives back for an integer, as a float (the velocity
+    rule's source)."""
+    t = attribute["type"]
+    if attribute.get("step", 0) > 0 or t >= 8:
+        bits = value_bits(code, attribute)
+        if t == 8:
+            return struct.unpack("<f", struct.pack("<I", bits))[0]
+        return struct.unpack("<d", struct.pack("<Q", bits))[0]
+    return float(code & ((1 << 64) - 1)) if t == 7 else float(code)
+
+
+def velocity_offsets(numbers, weight):
+    """round(W u) per value, 0 where not finite or not below 2^62."""
+    out = []
+    for u in numbers:
+        d = weight * u
+        out.append(int(math.floor(d + 0.5)) if abs(d) < 2.0 ** 62 else 0)
+    return out
 
 
 def value_bits(code, attribute):
@@ -1665,7 +1699,6 @@ def decode(data):
 
     lossless = bool(features & 8)
     auto = bool(features & 64)
-    rate_caps = bool(features & 8192)
     in_section = lossless or auto
     attributes = parse_attr(attr) if features & 4 else []
     check(not features & 4 or attr is not None, "ATTR missing")
@@ -1722,9 +1755,9 @@ def decode(data):
                     check(all(a.finished() for a in axes), "frame data damaged")
             values = []
             if features & 4:
-                coded, _ = parse_section(f["section"], g, rate_caps)
+                coded, _ = parse_section(f["section"], g, features)
                 check(len(coded) == len(coders), "frame holds the wrong number of attributes")
-                for (a, coder, _), entry in zip(coders, coded):
+                for index, ((a, coder, _), entry) in enumerate(zip(coders, coded)):
                     if fresh:
                         coder.reset()
                     prev = None if keyframe else held[r][1][len(values)]
@@ -1733,7 +1766,14 @@ def decode(data):
                         values.append(prev)
                         continue
                     vals = [0] * (a["components"] * len(coder.records))
-                    coder.decode(entry, prev, vals)
+                    offsets = None
+                    if entry["storage"] == 0 and entry["predictor"] == 7 and "source" in entry and prev is not None:
+                        source = coders[entry["source"]][0]
+                        check(entry["source"] != index and source["components"] == 3 and source["association"] == 0
+                              and a["association"] == 0, "the velocity rule names a source it cannot read")
+                        driving = held[r][1][entry["source"]]
+                        offsets = velocity_offsets([attribute_number(c, source) for c in driving], entry["weight"])
+                    coder.decode(entry, prev, vals, offsets)
                     values.append(vals)
             if in_section:
                 cur = values[0]
@@ -1755,11 +1795,11 @@ def decode(data):
             frame_out["attribute_bits"].append([value_bits(c, a) for c in codes])
         # Loose arrays: the section's, or format 2.0's VTK arrays in E.
         if features & 4:
-            _, loose = parse_section(f["section"], g, rate_caps)
+            _, loose = parse_section(f["section"], g, features)
             arrays = []
             for e in loose:
                 if "frame" in e:
-                    _, there = parse_section(frames[e["frame"]]["section"], e["frame"], rate_caps)
+                    _, there = parse_section(frames[e["frame"]]["section"], e["frame"], features)
                     match = [t for t in there if "frame" not in t and t["name"] == e["name"]
                              and t["association"] == e["association"]]
                     check(match, "loose array refers to a frame that lacks it")

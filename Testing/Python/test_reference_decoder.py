@@ -35,7 +35,7 @@ import dpk_reference_decoder as ref  # noqa: E402
 GOLDEN = [
     "golden-space.dpk", "golden-time.dpk", "golden-elp.dpk", "golden-elp-w4.dpk",
     "golden-replica-k4.dpk", "golden-fields.dpk", "golden-fields-lossless.dpk",
-    "golden-fields-pieces.dpk",
+    "golden-fields-pieces.dpk", "golden-fields-velocity.dpk",
     "v2.1/golden-space.dpk", "v2.1/golden-time.dpk", "v2.1/golden-elp.dpk", "v2.1/golden-elp-w4.dpk",
     "v2.1/golden-replica-k4.dpk", "v2.1/golden-fields.dpk", "v2.1/golden-fields-lossless.dpk",
     "v2.2/golden-fields-pieces.dpk",
@@ -45,6 +45,7 @@ GOLDEN = [
     "v2.4/golden-fields.dpk", "v2.4/golden-fields-lossless.dpk", "v2.4/golden-fields-pieces.dpk",
     "v2.5/golden-fields.dpk", "v2.5/golden-fields-lossless.dpk", "v2.5/golden-fields-pieces.dpk",
     "v2.6/golden-fields.dpk", "v2.6/golden-fields-lossless.dpk", "v2.6/golden-fields-pieces.dpk",
+    "v2.7/golden-fields.dpk", "v2.7/golden-fields-lossless.dpk", "v2.7/golden-fields-pieces.dpk",
     "v1.0/golden-space.dpk", "v1.0/golden-time.dpk", "v1.0/golden-elp.dpk", "v1.0/golden-replica-k4.dpk",
     "v2.0/golden-space.dpk", "v2.0/golden-time.dpk", "v2.0/golden-elp.dpk", "v2.0/golden-elp-w4.dpk",
     "v2.0/golden-replica-k4.dpk",
@@ -400,7 +401,7 @@ def run(args, work):
         f = h["features"]
         covered["layouts"].add("adjacent" if f & 32 else "input" if f & 2 else "walk")
         covered["predictors"].add(h["predictor"])
-        covered["features"] |= {b for b in range(14) if f >> b & 1}
+        covered["features"] |= {b for b in range(15) if f >> b & 1}
         covered["attributes"] += len(mine["attributes"])
         covered["loose arrays"] += sum(len(fr["loose"]) for fr in mine["frames"])
         print("%-50s %s  %2d frames, copies %-24s %.1f s" % (
@@ -414,6 +415,8 @@ def run(args, work):
         sorted(ref.RATE_CAPS_SEEN)))
     if args.dynapack and not {2, 3, 4, 5, 6} <= ref.ATTRIBUTE_PREDICTORS_SEEN:
         failures.append("attribute predictors %s are not all covered" % sorted({2, 3, 4, 5, 6} - ref.ATTRIBUTE_PREDICTORS_SEEN))
+    if 7 not in ref.ATTRIBUTE_PREDICTORS_SEEN:  # golden-fields-velocity.dpk
+        failures.append("the velocity rule (attribute predictor 7) is not covered")
     if args.dynapack and not (None in ref.REPLICA_VALUES_SEEN and ref.REPLICA_VALUES_SEEN & {32, 64}):
         failures.append("the Replica rule did not read both floats and integers")
     if args.dynapack and not {5, 7} <= ref.RATE_CAPS_SEEN:
