@@ -143,7 +143,7 @@ void PrintSummary(const std::string& output, size_t frames, uint32_t vertices, u
   std::printf("%s: %zu frames, %u vertices, %u triangles, %zu arrays, %s, %s, "
               "%" PRIu64 " bytes, %.3f bpc, %.3f bpvf, %.2fs\n",
               output.c_str(), frames, vertices, triangles, arrays,
-              PredictorName(options.predictor),
+              PredictorName(encoder.predictor()),
               options.lossless ? "lossless points"
                                : ("step " + NumberText(encoder.step()) + " (max error " +
                                   NumberText(encoder.step() / 2) + ")").c_str(),

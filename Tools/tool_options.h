@@ -85,12 +85,15 @@ inline CLI::Option* AddBitsOption(CLI::App* app, int* bits) {
 inline CLI::Option* AddPredictorOption(CLI::App* app, Predictor* predictor) {
   std::vector<std::string> names;
   for (Predictor p : {Predictor::kSpace, Predictor::kTime, Predictor::kElp, Predictor::kReplica,
-                      Predictor::kAuto})
+                      Predictor::kAuto, Predictor::kDefault})
     names.push_back(PredictorName(p));
+  const std::string fallback = *predictor == Predictor::kDefault
+                                   ? std::string("auto for a file with arrays, else elp")
+                                   : std::string(PredictorName(*predictor));
   return app
       ->add_option_function<std::string>(
           "--predictor", [predictor](const std::string& name) { *predictor = *ParsePredictor(name); },
-          std::string("the predictor of the points (default ") + PredictorName(*predictor) + ")")
+          "the predictor of the points (default " + fallback + ")")
       ->type_name("NAME")
       ->check(CLI::IsMember(names));
 }

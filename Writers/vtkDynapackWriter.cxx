@@ -865,7 +865,8 @@ bool vtkDynapackWriter::PrepareFile(vtkPolyData* input)
 
   dynapack::EncoderOptions& options = internals.Options;
   options = dynapack::EncoderOptions();
-  options.predictor = static_cast<dynapack::Predictor>(this->Predictor);
+  options.predictor = this->Predictor == DEFAULT ? dynapack::Predictor::kDefault
+                                                 : static_cast<dynapack::Predictor>(this->Predictor);
   options.bits = this->QuantizationBits;
   options.step = this->MaxError > 0 ? 2 * this->MaxError : 0;
   options.keyframe_interval = static_cast<uint32_t>(this->KeyframeInterval);

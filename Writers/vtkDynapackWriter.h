@@ -75,6 +75,7 @@ public:
   /// Values of Predictor, as in dynapack::Predictor.
   enum PredictorType
   {
+    DEFAULT = -1, // the encoder's: AUTO when arrays are coded, else ELP
     SPACE = 0,   // parallelogram in the same frame
     TIME = 1,    // the vertex's position in the previous frame
     ELP = 2,     // extended Lorenzo: exact for translations
@@ -88,8 +89,9 @@ public:
   ///@}
 
   ///@{
-  /// The space-time predictor (default ELP).
-  vtkSetClampMacro(Predictor, int, SPACE, AUTO);
+  /// The space-time predictor (default DEFAULT: AUTO when the file codes
+  /// arrays, so a velocity array predicts the points; ELP otherwise).
+  vtkSetClampMacro(Predictor, int, DEFAULT, AUTO);
   vtkGetMacro(Predictor, int);
   ///@}
 
@@ -215,7 +217,7 @@ private:
   void Abandon();
 
   char* FileName = nullptr;
-  int Predictor = ELP;
+  int Predictor = DEFAULT;
   int QuantizationBits = 12;
   double MaxError = 0;
   int KeyframeInterval = 0;

@@ -243,9 +243,8 @@ __attribute__((always_inline)) inline uint32_t AttributeCodec::LowContext(bool p
 }
 
 uint32_t AttributeCodec::HighContext(bool partial, uint32_t k, uint32_t own, uint32_t a, uint32_t b) const {
+  if (!coding_.rate_caps) return LowContext(partial, k, own, a, b, 0);  // one context for both before 2.7
   const uint32_t bucket = std::min(k, kComponentBuckets - 1);
-  if (!coding_.rate_caps)
-    return (partial ? kGroupContexts : 0) + bucket * kComponentContexts + ContextWithin(own, a, b);
   const int near = int(std::max(a & 15, b & 15)) - int(own & 15);
   return (partial ? kComponentBuckets * kHighComponentContexts : 0) + bucket * kHighComponentContexts +
          (own & 15) * (2 * kNeighbourReach + 1) + uint32_t(kNeighbourReach + std::clamp(near, -kNeighbourReach,

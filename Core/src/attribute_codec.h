@@ -212,14 +212,10 @@ struct AttributeStream {
 // otherwise.
 FloatBits LosslessFloats(const AttributeInfo& attribute);
 
-// The velocity rule (2.8) predicts a three-component point attribute coded
-// on integers that are its values' steps (not lossless floats' bits) from
-// another three-component point attribute.
-inline bool VelocitySource(const AttributeInfo& a) {
+// The velocity rule (2.8) predicts a three-component point attribute from
+// another (velocity_rule.h).
+inline bool VelocityPoints(const AttributeInfo& a) {
   return a.spec.components == 3 && a.spec.association == Association::kPoint;
-}
-inline bool VelocityTarget(const AttributeInfo& a) {
-  return VelocitySource(a) && LosslessFloats(a) == FloatBits::kNone;
 }
 
 // Attribute 0 when the positions are coded in the attribute section:

@@ -31,8 +31,8 @@ struct DecodedAttributeState : AttributeStream {
   using AttributeStream::AttributeStream;
   const int64_t* current = nullptr;  // the current frame's, in `held`
   bool enabled = true;
-  // 2.8: another attribute's velocity rule may read it, so it is decoded
-  // even when not enabled (it is then not given out).
+  // 2.8: another attribute's velocity rule reads it (a frame named it), so
+  // it is decoded even when not enabled (it is then not given out).
   bool drives = false;
   bool Decoded() const { return enabled || drives; }
 };
@@ -78,6 +78,7 @@ struct Decoder::Impl {
   std::vector<DecodedAttributeState> coded;  // lossless positions first, then the attributes
   std::vector<double> velocity_numbers;      // a velocity rule's source, as numbers
   std::vector<int64_t> velocity_offsets;     // and its offsets
+  bool source_found = false;  // a frame named a source not decoded (Seek then starts again)
   bool lossless = false, with_attributes = false;
   bool auto_positions = false;  // quantized positions in the attribute section
   bool in_section = false;      // lossless or auto: positions are attribute 0
@@ -268,8 +269,6 @@ struct Decoder::Impl {
       AddCoded(a, point ? &connectivity.order.input_vertex : &cell_order.input_cell,
                point ? &connectivity.order.records : &cell_order.records, window);
     }
-    if (header.required_features & format::kFeatureVelocityRule)
-      for (DecodedAttributeState& a : coded) a.drives = VelocitySource(a.info);
     return Status::Ok();
   }
 
@@ -564,6 +563,16 @@ struct Decoder::Impl {
   // the copy's source gives), or on from the last frame decoded when that is
   // on the way (its references are then held).
   Status Seek(uint32_t frame, int depth = 0) {
+    for (;;) {
+      Status s = SeekOnce(frame, depth);
+      if (s.ok() || !source_found) return s;
+      // A velocity rule named a source that was not decoded: it is from now
+      // on, from the start of the run (once per attribute at most).
+      source_found = false;
+      ForgetFrames();
+    }
+  }
+  Status SeekOnce(uint32_t frame, int depth) {
     if (frame >= frames.size())
       return Status(StatusCode::kOutOfRange, "frame " + std::to_string(frame) + " of " +
                                                  std::to_string(frames.size()));
@@ -686,15 +695,20 @@ struct Decoder::Impl {
     if (!(header.required_features & format::kFeatureVelocityRule) || !previous) return Status::Ok();  // the codec refuses it
     const DecodedAttributeState& source = coded[stored.source];  // the section parser checked the index
     const int64_t* driving = source.held.Find(reference);
-    if (stored.source == i || !VelocityTarget(coded[i].info) || !VelocitySource(source.info) ||
+    if (stored.source == i || !VelocityPoints(coded[i].info) || !VelocityPoints(source.info) ||
         source.values != coded[i].values)
       return Status(StatusCode::kCorruptData, "the velocity rule names a source it cannot read");
+    if (!source.Decoded()) {
+      coded[stored.source].drives = source_found = true;  // Seek decodes the run again
+      return Status(StatusCode::kCorruptData, "the velocity rule's source was not decoded");
+    }
     if (!driving) return Status(StatusCode::kCorruptData, "the velocity rule's source is not held");
     velocity_numbers.resize(source.values);
     velocity_offsets.resize(source.values);
     NumbersOf(source.mapping, LosslessFloats(source.info) != FloatBits::kNone, driving, source.values,
               velocity_numbers.data());
-    VelocityOffsets(velocity_numbers.data(), stored.weight, source.values, velocity_offsets.data());
+    VelocityOffsets(LosslessFloats(coded[i].info), previous, velocity_numbers.data(), stored.weight, source.values,
+                    velocity_offsets.data());
     *offsets = velocity_offsets.data();
     return Status::Ok();
   }

@@ -479,7 +479,7 @@ struct Encoder::Impl {
   bool VelocityPairs() const {
     for (size_t i = 0; i < coded.size(); ++i)
       for (size_t j = 0; j < coded.size(); ++j)
-        if (i != j && VelocityTarget(coded[i].info) && VelocitySource(coded[j].info)) return true;
+        if (i != j && VelocityPoints(coded[i].info) && VelocityPoints(coded[j].info)) return true;
     return false;
   }
 
@@ -488,21 +488,22 @@ struct Encoder::Impl {
   // bit lengths), into velocity_offsets; null when none applies.
   const int64_t* VelocityCandidate(size_t i, uint32_t reference, const int64_t* values, const int64_t* before,
                                    ValueRule* rule) {
-    if (!before || !(header_features & format::kFeatureVelocityRule) || !VelocityTarget(coded[i].info))
+    if (!before || !(header_features & format::kFeatureVelocityRule) || !VelocityPoints(coded[i].info))
       return nullptr;
+    const FloatBits floats = LosslessFloats(coded[i].info);
     const size_t count = coded[i].values;
     uint64_t best_cost = ~uint64_t(0);
     std::vector<int64_t> offsets(count);
     for (size_t j = 0; j < coded.size(); ++j) {
       const AttributeStream& source = coded[j];
       const int64_t* driving = source.held.Find(reference);
-      if (j == i || !VelocitySource(source.info) || !driving || source.values != count) continue;
+      if (j == i || !VelocityPoints(source.info) || !driving || source.values != count) continue;
       velocity_numbers.resize(count);
       NumbersOf(source.mapping, LosslessFloats(source.info) != FloatBits::kNone, driving, count,
                 velocity_numbers.data());
-      const double weight = FitVelocityWeight(values, before, velocity_numbers.data(), count);
+      const double weight = FitVelocityWeight(floats, values, before, velocity_numbers.data(), count);
       if (weight == 0) continue;
-      VelocityOffsets(velocity_numbers.data(), weight, count, offsets.data());
+      VelocityOffsets(floats, before, velocity_numbers.data(), weight, count, offsets.data());
       uint64_t cost = 0;
       for (size_t v = 0; v < count; ++v) {
         const uint64_t r = uint64_t(values[v]) - uint64_t(before[v]) - uint64_t(offsets[v]);
@@ -696,8 +697,16 @@ struct Encoder::Impl {
 Encoder::Encoder() : impl_(new Impl) {}
 Encoder::~Encoder() = default;
 
-Result<std::unique_ptr<Encoder>> Encoder::Open(Sink* sink, const Mesh& mesh,
-                                               const EncoderOptions& options) {
+// EncoderOptions::predictor kDefault as coded: auto in a file that codes
+// attributes, ELP otherwise (lossless positions take no predictor).
+static EncoderOptions Resolved(EncoderOptions options, bool codes_attributes) {
+  if (options.predictor == Predictor::kDefault)
+    options.predictor = codes_attributes && !options.lossless ? Predictor::kAuto : Predictor::kElp;
+  return options;
+}
+
+Result<std::unique_ptr<Encoder>> Encoder::Open(Sink* sink, const Mesh& mesh, const EncoderOptions& given) {
+  const EncoderOptions options = Resolved(given, false);
   if (!sink) return Status(StatusCode::kInvalidArgument, "no sink");
   if (mesh.num_vertices > format::kMaxVertices || mesh.num_triangles() > format::kMaxTriangles)
     return Status(StatusCode::kInvalidArgument, "mesh too large for this format version");
@@ -743,7 +752,8 @@ Result<std::unique_ptr<Encoder>> Encoder::Open(Sink* sink, const Mesh& mesh,
 
 Result<std::unique_ptr<Encoder>> Encoder::Open(Sink* sink, const PolyMesh& poly,
                                                const std::vector<AttributeSpec>& attributes,
-                                               const EncoderOptions& options) {
+                                               const EncoderOptions& given) {
+  const EncoderOptions options = Resolved(given, !attributes.empty());
   Result<CellTriangles> cells = Status(StatusCode::kInvalidArgument, "cells too large for memory");
   try {
     cells = TriangulateCells(poly.cells, poly.num_points);
@@ -913,6 +923,9 @@ Status Encoder::Finish() {
 
 uint32_t Encoder::frames_written() const {
   return impl_->pieced ? impl_->pieced->writer->frames_written() : uint32_t(impl_->index.size());
+}
+Predictor Encoder::predictor() const {
+  return impl_->pieced ? impl_->pieced->options.predictor : impl_->options.predictor;
 }
 double Encoder::step() const {
   if (impl_->pieced) return impl_->pieced->step;

@@ -15,12 +15,14 @@ const char* PredictorName(Predictor predictor) {
     case Predictor::kElp: return "elp";
     case Predictor::kReplica: return "replica";
     case Predictor::kAuto: return "auto";
+    case Predictor::kDefault: return "default";
   }
   return "unknown";
 }
 
 std::optional<Predictor> ParsePredictor(const std::string& name) {
-  for (Predictor p : {Predictor::kSpace, Predictor::kTime, Predictor::kElp, Predictor::kReplica, Predictor::kAuto})
+  for (Predictor p : {Predictor::kSpace, Predictor::kTime, Predictor::kElp, Predictor::kReplica, Predictor::kAuto,
+                      Predictor::kDefault})
     if (name == PredictorName(p)) return p;
   return std::nullopt;
 }

@@ -4,6 +4,48 @@
 #include <cstring>
 
 namespace dynapack {
+namespace {
+
+// The float whose ordered bits `code` is, as a double.
+double FloatOf(FloatBits type, int64_t code) {
+  if (type == FloatBits::k32) {
+    const uint32_t bits = Float32BitsFromOrdered(code);
+    float f;
+    std::memcpy(&f, &bits, 4);
+    return f;
+  }
+  const uint64_t bits = Float64BitsFromOrdered(code);
+  double d;
+  std::memcpy(&d, &bits, 8);
+  return d;
+}
+
+// Zero or normal: what every floating-point mode reads as it is.
+bool Plain(double v) { return v == 0 || std::isnormal(v); }
+// The same of a float of the target's type (a float32 denormal is a
+// normal double).
+bool PlainIn(FloatBits type, double v) {
+  return type == FloatBits::k32 ? (v == 0 || std::isnormal(float(v))) : Plain(v);
+}
+
+// The ordered bits of x in the target's type; false where the float is
+// neither zero nor normal.
+bool CodeOf(FloatBits type, double x, int64_t* code) {
+  if (type == FloatBits::k32) {
+    const float f = float(x);
+    if (!(f == 0 || std::isnormal(f))) return false;
+    uint32_t bits;
+    std::memcpy(&bits, &f, 4);
+    *code = OrderedFromFloat32Bits(bits);
+    return true;
+  }
+  uint64_t bits;
+  std::memcpy(&bits, &x, 8);
+  *code = OrderedFromFloat64Bits(bits);
+  return true;
+}
+
+}  // namespace
 
 void NumbersOf(const ValueMapping& mapping, bool lossless_floats, const int64_t* codes, size_t count,
                double* numbers) {
@@ -11,43 +53,47 @@ void NumbersOf(const ValueMapping& mapping, bool lossless_floats, const int64_t*
     for (size_t i = 0; i < count; ++i) numbers[i] = mapping.Dequantized(codes[i]);
     return;
   }
-  if (lossless_floats && mapping.type == ValueType::kFloat32) {
-    for (size_t i = 0; i < count; ++i) {
-      const uint32_t bits = Float32BitsFromOrdered(codes[i]);
-      float f;
-      std::memcpy(&f, &bits, 4);
-      numbers[i] = f;
-    }
-    return;
-  }
-  if (lossless_floats && mapping.type == ValueType::kFloat64) {
-    for (size_t i = 0; i < count; ++i) {
-      const uint64_t bits = Float64BitsFromOrdered(codes[i]);
-      std::memcpy(&numbers[i], &bits, 8);
-    }
+  if (lossless_floats && (mapping.type == ValueType::kFloat32 || mapping.type == ValueType::kFloat64)) {
+    const FloatBits type = mapping.type == ValueType::kFloat32 ? FloatBits::k32 : FloatBits::k64;
+    for (size_t i = 0; i < count; ++i) numbers[i] = FloatOf(type, codes[i]);
     return;
   }
   const bool unsigned64 = mapping.type == ValueType::kUInt64;
   for (size_t i = 0; i < count; ++i) numbers[i] = unsigned64 ? double(uint64_t(codes[i])) : double(codes[i]);
 }
 
-double FitVelocityWeight(const int64_t* cur, const int64_t* prev, const double* source, size_t count) {
+double FitVelocityWeight(FloatBits target, const int64_t* cur, const int64_t* prev, const double* source,
+                         size_t count) {
   double moved = 0, squares = 0;
   for (size_t i = 0; i < count; ++i) {
     const double u = source[i];
-    if (!std::isfinite(u)) continue;
-    moved += u * double(int64_t(uint64_t(cur[i]) - uint64_t(prev[i])));
+    const double d = target == FloatBits::kNone ? double(int64_t(uint64_t(cur[i]) - uint64_t(prev[i])))
+                                                : FloatOf(target, cur[i]) - FloatOf(target, prev[i]);
+    if (!std::isfinite(u) || !std::isfinite(d)) continue;
+    moved += u * d;
     squares += u * u;
   }
   const double w = squares > 0 ? moved / squares : 0;
   return std::isfinite(w) ? w : 0;
 }
 
-void VelocityOffsets(const double* source, double weight, size_t count, int64_t* offsets) {
-  constexpr double kLimit = 4611686018427387904.0;  // 2^62
+void VelocityOffsets(FloatBits target, const int64_t* prev, const double* source, double weight, size_t count,
+                     int64_t* offsets) {
+  if (target == FloatBits::kNone) {
+    constexpr double kLimit = 4611686018427387904.0;  // 2^62
+    for (size_t i = 0; i < count; ++i) {
+      const double d = weight * source[i];
+      offsets[i] = std::fabs(d) < kLimit ? int64_t(std::floor(d + 0.5)) : 0;
+    }
+    return;
+  }
   for (size_t i = 0; i < count; ++i) {
-    const double d = weight * source[i];
-    offsets[i] = std::fabs(d) < kLimit ? int64_t(std::floor(d + 0.5)) : 0;
+    offsets[i] = 0;
+    const double before = FloatOf(target, prev[i]), d = weight * source[i];
+    if (!PlainIn(target, before) || !Plain(d)) continue;
+    const double x = before + d;
+    int64_t code;
+    if (Plain(x) && CodeOf(target, x, &code)) offsets[i] = int64_t(uint64_t(code) - uint64_t(prev[i]));
   }
 }
 

@@ -1,19 +1,22 @@
 // The velocity rule (format 2.8, attribute predictor 7): a three-component
-// point attribute coded on integers (the "auto" positions, a quantized
-// vector) predicted by its value in the reference frame plus W times
-// another three-component point attribute's values there, rounded:
-//   v(i) ~ v'(i) + round(W u'(i)).
-// Solvers write each step's velocity beside its positions, and a velocity
-// known to its own (finer) tolerance tells where a point goes next far
-// better than its neighbours' motion does; W takes in the frame interval
-// and the quantization step, so the encoder fits it to each frame (least
-// squares) and the frame names it with its source.
+// point attribute predicted by its value in the reference frame plus W
+// times another three-component point attribute's values there,
+//   v(i) ~ v'(i) + W u'(i),
+// on its steps (quantized values, integers, the "auto" positions: the
+// offset rounded to a whole step) or on its floats (lossless float32 and
+// float64, the lossless positions among them: the sum taken on the float,
+// then its ordered bits). Solvers write each step's velocity beside its
+// positions, and a velocity known to its own (finer) tolerance tells where
+// a point goes next far better than its neighbours' motion does; W takes in
+// the frame interval and the quantization steps, so the encoder fits it to
+// each frame (least squares) and the frame names it with its source.
 #ifndef DYNAPACK_VELOCITY_RULE_H_
 #define DYNAPACK_VELOCITY_RULE_H_
 
 #include <cstddef>
 #include <cstdint>
 
+#include "ratio_rule.h"
 #include "value_mapping.h"
 
 namespace dynapack {
@@ -24,13 +27,19 @@ namespace dynapack {
 void NumbersOf(const ValueMapping& mapping, bool lossless_floats, const int64_t* codes, size_t count,
                double* numbers);
 
-// The least-squares W of v - v' ~ W u' over count values; 0 when u' is all
-// zero or not finite.
-double FitVelocityWeight(const int64_t* cur, const int64_t* prev, const double* source, size_t count);
+// The least-squares W of v - v' ~ W u' over count values, v and v' the
+// target's steps (target kNone) or floats; 0 when u' is all zero or not
+// finite.
+double FitVelocityWeight(FloatBits target, const int64_t* cur, const int64_t* prev, const double* source,
+                         size_t count);
 
-// round(W u'), per value; 0 where the product is not finite or not below
-// 2^62 in magnitude (a NaN or infinite velocity predicts no motion).
-void VelocityOffsets(const double* source, double weight, size_t count, int64_t* offsets);
+// The offsets p - v' (modulo 2^64) of the predictions p: on steps,
+// round(W u') (0 where W u' is not finite or not below 2^62 in magnitude);
+// on floats, the ordered bits of the float v' + W u' (0 where v', W u', the
+// sum or the float it rounds to is neither zero nor normal, so that no
+// flush-to-zero mode can change it).
+void VelocityOffsets(FloatBits target, const int64_t* prev, const double* source, double weight, size_t count,
+                     int64_t* offsets);
 
 }  // namespace dynapack
 

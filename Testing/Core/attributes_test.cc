@@ -34,7 +34,10 @@ TEST(Attributes, LosslessRoundTripIsBitExact) {
   auto d = Decoder::OpenBuffer(bytes);
   ASSERT_TRUE(d.ok()) << d.status().message();
   Decoder& decoder = *d.value();
-  EXPECT_EQ(decoder.info().version_minor, 7);  // coded fields: the rate caps
+  // Coded fields: the rate caps; the default "auto" positions and the
+  // velocity array: the velocity rule.
+  EXPECT_EQ(decoder.info().version_minor, 8);
+  EXPECT_EQ(decoder.info().predictor, Predictor::kAuto);
   ASSERT_EQ(decoder.attributes().size(), 4u);
   EXPECT_EQ(decoder.attributes()[1].spec.components, 3u);
   EXPECT_EQ(decoder.attributes()[1].spec.role, 1);

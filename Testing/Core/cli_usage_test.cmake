@@ -26,7 +26,7 @@ if(NOT last_output MATCHES "^dynapack [0-9]+\\.[0-9]+")
 endif()
 run(${DYNAPACK} encode --help)
 mentions("${last_output}" "Usage: dynapack encode [OPTIONS] INPUT..." "-o,--output OUT.dpk REQUIRED"
-         --bits --max-error --lossless --array-tolerance "{space,time,elp,replica,auto}"
+         --bits --max-error --lossless --array-tolerance "{space,time,elp,replica,auto,default}" "(default auto for a"
          --keyframe-interval --reference-window "--pieces P:UINT in [1 - 4096]=1" "--threads N:UINT in [0 - 1024]=0" -q,--quiet
          "step/2 of the input")
 set(encode_help "${last_output}")

@@ -174,7 +174,7 @@ TEST(Golden, PiecesBytesAreUnchanged) {
   auto whole = Decoder::OpenBuffer(ReadFile(GoldenPath("golden-fields.dpk")));
   ASSERT_TRUE(pieces.ok() && whole.ok()) << pieces.status().message();
   EXPECT_EQ(pieces.value()->info().num_pieces, 3u);
-  EXPECT_EQ(pieces.value()->info().version_minor, 7);
+  EXPECT_EQ(pieces.value()->info().version_minor, 8);  // "auto" positions and a vector: the velocity rule
   for (uint32_t f : {0u, 5u, 2u}) {
     std::vector<float> a(3 * 63), b(3 * 63);
     ASSERT_TRUE(pieces.value()->DecodeFrame(f, a.data()).ok());

@@ -75,10 +75,11 @@ TEST(Pieces, WholeFileDecodesAsTheOnePieceFile) {
       auto b = Decoder::OpenBuffer(many);
       ASSERT_TRUE(a.ok() && b.ok()) << b.status().message();
       const FileInfo& info = b.value()->info();
-      // Pieces with coded fields: the rate caps; and the velocity rule when
-      // the lossless positions may drive the vector array.
-      EXPECT_EQ(info.version_minor, lossless ? 8 : 7);
-      EXPECT_EQ(a.value()->info().version_minor, lossless ? 8 : 7);
+      // Pieces with coded fields: the rate caps; and the velocity rule, as
+      // the positions (lossless, or by default "auto") and the vector array
+      // may drive each other.
+      EXPECT_EQ(info.version_minor, 8);
+      EXPECT_EQ(a.value()->info().version_minor, 8);
       EXPECT_EQ(info.num_pieces, pieces);
       EXPECT_GT(info.shared_points, 0u);
       EXPECT_EQ(info.num_vertices, f.mesh.num_points);

@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <cstdlib>
 #include <fstream>
 #include <iterator>
@@ -19,21 +20,51 @@
 namespace dynapack {
 namespace {
 
-TEST(VelocityRule, OffsetsRoundHalfUpAndSkipWhatIsNotFinite) {
+TEST(VelocityRule, StepOffsetsRoundHalfUpAndSkipWhatIsNotFinite) {
   const double inf = std::numeric_limits<double>::infinity();
   const std::vector<double> u = {1.0, 1.25, -1.25, 0.75, std::nan(""), inf, 1e300, -2.0};
+  const std::vector<int64_t> prev(u.size(), 7);  // offsets on steps do not read them
   std::vector<int64_t> offsets(u.size());
-  VelocityOffsets(u.data(), 2.0, u.size(), offsets.data());
+  VelocityOffsets(FloatBits::kNone, prev.data(), u.data(), 2.0, u.size(), offsets.data());
   EXPECT_EQ(offsets, (std::vector<int64_t>{2, 3, -2, 2, 0, 0, 0, -4}));
+}
+
+int64_t Code32(float f) {
+  uint32_t bits;
+  std::memcpy(&bits, &f, 4);
+  return OrderedFromFloat32Bits(bits);
+}
+
+TEST(VelocityRule, FloatOffsetsAddOnTheFloats) {
+  const float denormal = std::numeric_limits<float>::denorm_min();
+  const std::vector<float> before = {1.5f, -2.0f, 0.0f, 3.0f, denormal, 2e38f, 1.0f};
+  const std::vector<double> u = {0.25, 0.5, -1.0, std::nan(""), 1.0, 1e38, 1e-320};
+  std::vector<int64_t> prev, offsets(u.size());
+  for (float f : before) prev.push_back(Code32(f));
+  VelocityOffsets(FloatBits::k32, prev.data(), u.data(), 2.0, u.size(), offsets.data());
+  EXPECT_EQ(prev[0] + offsets[0], Code32(2.0f));
+  EXPECT_EQ(prev[1] + offsets[1], Code32(-1.0f));
+  EXPECT_EQ(prev[2] + offsets[2], Code32(-2.0f));  // from zero
+  EXPECT_EQ(offsets[3], 0);  // a NaN velocity
+  EXPECT_EQ(offsets[4], 0);  // from a denormal
+  EXPECT_EQ(offsets[5], 0);  // past the largest float32
+  EXPECT_EQ(offsets[6], 0);  // a denormal step
 }
 
 TEST(VelocityRule, FitRecoversTheWeight) {
   const std::vector<double> u = {1, -2, 3.5, 0, std::nan(""), 10};
   std::vector<int64_t> prev = {5, 5, 5, 5, 5, 5}, cur(6);
   for (size_t i = 0; i < u.size(); ++i) cur[i] = prev[i] + (std::isfinite(u[i]) ? int64_t(4 * u[i]) : 99);
-  EXPECT_DOUBLE_EQ(FitVelocityWeight(cur.data(), prev.data(), u.data(), u.size()), 4.0);
+  EXPECT_DOUBLE_EQ(FitVelocityWeight(FloatBits::kNone, cur.data(), prev.data(), u.data(), u.size()), 4.0);
   const std::vector<double> zeros(6, 0.0);
-  EXPECT_EQ(FitVelocityWeight(cur.data(), prev.data(), zeros.data(), 6), 0.0);
+  EXPECT_EQ(FitVelocityWeight(FloatBits::kNone, cur.data(), prev.data(), zeros.data(), 6), 0.0);
+  // On floats: the change of the values, not of their bits.
+  std::vector<int64_t> prev32, cur32;
+  for (size_t i = 0; i < 4; ++i) {
+    prev32.push_back(Code32(10.0f));
+    cur32.push_back(Code32(float(10.0 + 0.5 * u[i])));
+  }
+  EXPECT_DOUBLE_EQ(FitVelocityWeight(FloatBits::k32, cur32.data(), prev32.data(), u.data(), 4), 0.5);
 }
 
 TEST(VelocityRule, NumbersAreWhatTheDecoderGivesBack) {
@@ -86,9 +117,9 @@ Sheet SwingingSheet(int nx, int ny, int frames, double dt) {
   return s;
 }
 
-// The sheet with auto positions; `shuffled`: each point is given another
-// point's velocity, which then tells nothing of its motion.
-std::vector<uint8_t> EncodeSheet(const Sheet& s, bool shuffled) {
+// The sheet with auto positions (or lossless ones); `shuffled`: each point
+// is given another point's velocity, which then tells nothing of its motion.
+std::vector<uint8_t> EncodeSheet(const Sheet& s, bool shuffled, bool lossless = false) {
   PolyMesh mesh;
   mesh.num_points = s.mesh.num_vertices;
   mesh.cells.polys.offsets.push_back(0);
@@ -103,6 +134,7 @@ std::vector<uint8_t> EncodeSheet(const Sheet& s, bool shuffled) {
   EncoderOptions options;
   options.predictor = Predictor::kAuto;
   options.bits = 10;
+  options.lossless = lossless;
   MemorySink sink;
   auto encoder = Encoder::Open(&sink, mesh, {velocity}, options);
   EXPECT_TRUE(encoder.ok()) << encoder.status().message();
@@ -164,18 +196,37 @@ TEST(VelocityRule, PositionsDecodeWithTheVelocityNotEnabled) {
   EXPECT_EQ(v, w);
 }
 
-// The golden file of the rule (regenerate with DYNAPACK_REGENERATE_GOLDEN=1):
-// its bytes are pinned, and the Python reference decoder reads it.
+TEST(VelocityRule, AVelocityShrinksLosslessPositions) {
+  const Sheet s = SwingingSheet(24, 20, 12, 0.1);
+  const std::vector<uint8_t> real = EncodeSheet(s, false, true), shuffled = EncodeSheet(s, true, true);
+  auto d = Decoder::OpenBuffer(real);
+  ASSERT_TRUE(d.ok()) << d.status().message();
+  EXPECT_EQ(d.value()->info().version_minor, 8);
+  for (uint32_t f = 0; f < s.xyz.size(); ++f) {
+    std::vector<float> xyz(s.xyz[f].size());
+    ASSERT_TRUE(d.value()->DecodeFrame(f, xyz.data()).ok());
+    ASSERT_EQ(std::memcmp(xyz.data(), s.xyz[f].data(), 4 * xyz.size()), 0) << "frame " << f;
+  }
+  EXPECT_LT(double(real.size()), 0.95 * double(shuffled.size())) << real.size() << " against " << shuffled.size();
+  std::printf("velocity rule, lossless: %zu bytes, %zu with the velocities shuffled\n", real.size(), shuffled.size());
+}
+
+// The golden files of the rule, on steps and on floats (regenerate with
+// DYNAPACK_REGENERATE_GOLDEN=1): their bytes are pinned, and the Python
+// reference decoder reads them.
 TEST(VelocityRule, GoldenBytesAreUnchanged) {
-  const std::vector<uint8_t> bytes = EncodeSheet(SwingingSheet(9, 7, 6, 0.1), false);
-  const std::string path = std::string(DYNAPACK_SOURCE_DIR) + "/Testing/Data/golden-fields-velocity.dpk";
-  if (std::getenv("DYNAPACK_REGENERATE_GOLDEN"))
-    std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()),
-                                                std::streamsize(bytes.size()));
-  std::ifstream in(path, std::ios::binary);
-  const std::vector<uint8_t> golden{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-  ASSERT_FALSE(golden.empty()) << "missing " << path;
-  EXPECT_TRUE(bytes == golden) << path << ": the encoder's output changed; if on purpose, regenerate";
+  for (bool lossless : {false, true}) {
+    const std::vector<uint8_t> bytes = EncodeSheet(SwingingSheet(9, 7, 6, 0.1), false, lossless);
+    const std::string path = std::string(DYNAPACK_SOURCE_DIR) + "/Testing/Data/golden-fields-velocity" +
+                             (lossless ? "-lossless" : "") + ".dpk";
+    if (std::getenv("DYNAPACK_REGENERATE_GOLDEN"))
+      std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()),
+                                                  std::streamsize(bytes.size()));
+    std::ifstream in(path, std::ios::binary);
+    const std::vector<uint8_t> golden{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+    ASSERT_FALSE(golden.empty()) << "missing " << path;
+    EXPECT_TRUE(bytes == golden) << path << ": the encoder's output changed; if on purpose, regenerate";
+  }
 }
 
 }  // namespace

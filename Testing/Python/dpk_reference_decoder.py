@@ -487,6 +487,8 @@ ATTRIBUTE_PREDICTORS_SEEN = set()
 REPLICA_VALUES_SEEN = set()
 # Every rate cap a decode met (2.7; the tests check that 5 and 7 both are).
 RATE_CAPS_SEEN = set()
+# The targets the velocity rule predicted: None (steps), 32 or 64 (floats).
+VELOCITY_TARGETS_SEEN = set()
 
 
 def sign_context(side, own, a, b):
@@ -1422,8 +1424,8 @@ class AttributeCoder:
         self.float_bits = self.value_floats if features & 2048 else None  # when predictor 5 may code it
         self.replica = bool(features & 4096) and components == 3  # predictor 6
         self.rate_caps = bool(features & 8192)
-        # predictor 7 (2.8): three components coded on steps, not float bits
-        self.velocity = bool(features & 16384) and components == 3 and self.value_floats is None
+        # predictor 7 (2.8): three components
+        self.velocity = bool(features & 16384) and components == 3
         self.reset()
 
     def reset(self):
@@ -1580,12 +1582,42 @@ def attribute_number(code, attribute):
     return float(code & ((1 << 64) - 1)) if t == 7 else float(code)
 
 
-def velocity_offsets(numbers, weight):
-    """round(W u) per value, 0 where not finite or not below 2^62."""
+def plain(v):
+    """Zero or normal (a double)."""
+    return v == 0 or (math.isfinite(v) and abs(v) >= 2.0 ** -1022)
+
+
+def velocity_offsets(floats, prev, numbers, weight):
+    """The velocity rule's offsets p - v' (mod 2^64): on steps (floats None)
+    round(W u), 0 where not finite or not below 2^62; on floats (32 or 64)
+    the ordered bits of v' + W u, 0 where v', W u, the sum or its float is
+    neither zero nor normal."""
     out = []
-    for u in numbers:
+    for code, u in zip(prev, numbers):
         d = weight * u
-        out.append(int(math.floor(d + 0.5)) if abs(d) < 2.0 ** 62 else 0)
+        if floats is None:
+            out.append(int(math.floor(d + 0.5)) if abs(d) < 2.0 ** 62 else 0)
+            continue
+        width = floats
+        bits = ordered_float_code(code, width) & ((1 << width) - 1)
+        before = struct.unpack("<f", struct.pack("<I", bits))[0] if width == 32 else \
+            struct.unpack("<d", struct.pack("<Q", bits))[0]
+        offset = 0
+        x = before + d
+        before_plain = before == 0 or abs(before) >= (2.0 ** -126 if width == 32 else 2.0 ** -1022)
+        if before_plain and plain(d) and plain(x):
+            if width == 32:
+                try:
+                    f = struct.unpack("<f", struct.pack("<f", x))[0]  # to nearest, ties to even
+                except OverflowError:
+                    f = None
+                if f is not None and (f == 0 or abs(f) >= 2.0 ** -126):
+                    fb = struct.unpack("<I", struct.pack("<f", f))[0]
+                    offset = wrap64(ordered_float_code(fb, 32) - code)
+            else:
+                xb = struct.unpack("<Q", struct.pack("<d", x))[0]
+                offset = wrap64(ordered_float_code(xb, 64) - code)
+        out.append(offset)
     return out
 
 
@@ -1772,7 +1804,9 @@ def decode(data):
                         check(entry["source"] != index and source["components"] == 3 and source["association"] == 0
                               and a["association"] == 0, "the velocity rule names a source it cannot read")
                         driving = held[r][1][entry["source"]]
-                        offsets = velocity_offsets([attribute_number(c, source) for c in driving], entry["weight"])
+                        VELOCITY_TARGETS_SEEN.add(coder.value_floats)
+                        offsets = velocity_offsets(coder.value_floats, prev,
+                                                   [attribute_number(c, source) for c in driving], entry["weight"])
                     coder.decode(entry, prev, vals, offsets)
                     values.append(vals)
             if in_section:

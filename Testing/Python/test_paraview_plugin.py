@@ -113,7 +113,7 @@ def main():
     series = OpenDataFile(pvd_path)
     writer = CreateWriter(dpk, series)
     check(writer.GetXMLName() == "DynapackWriter", "the .dpk writer is " + writer.GetXMLName())
-    check(writer.QuantizationBits == 12 and writer.Predictor == "ELP" and writer.MaxError == 0
+    check(writer.QuantizationBits == 12 and writer.Predictor == "Default" and writer.MaxError == 0
           and writer.KeyframeInterval == 0 and writer.ReferenceWindow == 1
           and writer.WriteAllTimeSteps == 1,
           "writer defaults differ")

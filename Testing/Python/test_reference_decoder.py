@@ -35,7 +35,7 @@ import dpk_reference_decoder as ref  # noqa: E402
 GOLDEN = [
     "golden-space.dpk", "golden-time.dpk", "golden-elp.dpk", "golden-elp-w4.dpk",
     "golden-replica-k4.dpk", "golden-fields.dpk", "golden-fields-lossless.dpk",
-    "golden-fields-pieces.dpk", "golden-fields-velocity.dpk",
+    "golden-fields-pieces.dpk", "golden-fields-velocity.dpk", "golden-fields-velocity-lossless.dpk",
     "v2.1/golden-space.dpk", "v2.1/golden-time.dpk", "v2.1/golden-elp.dpk", "v2.1/golden-elp-w4.dpk",
     "v2.1/golden-replica-k4.dpk", "v2.1/golden-fields.dpk", "v2.1/golden-fields-lossless.dpk",
     "v2.2/golden-fields-pieces.dpk",
@@ -410,13 +410,13 @@ def run(args, work):
     print("covered: layouts %s; predictors %s; feature bits %s; %d attributes; %d loose arrays" % (
         sorted(covered["layouts"]), sorted(covered["predictors"]), sorted(covered["features"]),
         covered["attributes"], covered["loose arrays"]))
-    print("attribute predictors: %s; the Replica rule on %s; rate caps %s" % (
+    print("attribute predictors: %s; the Replica rule on %s; rate caps %s; the velocity rule on %s" % (
         sorted(ref.ATTRIBUTE_PREDICTORS_SEEN), sorted(str(v) for v in ref.REPLICA_VALUES_SEEN),
-        sorted(ref.RATE_CAPS_SEEN)))
+        sorted(ref.RATE_CAPS_SEEN), sorted(str(v) for v in ref.VELOCITY_TARGETS_SEEN)))
     if args.dynapack and not {2, 3, 4, 5, 6} <= ref.ATTRIBUTE_PREDICTORS_SEEN:
         failures.append("attribute predictors %s are not all covered" % sorted({2, 3, 4, 5, 6} - ref.ATTRIBUTE_PREDICTORS_SEEN))
-    if 7 not in ref.ATTRIBUTE_PREDICTORS_SEEN:  # golden-fields-velocity.dpk
-        failures.append("the velocity rule (attribute predictor 7) is not covered")
+    if not {None, 32} <= ref.VELOCITY_TARGETS_SEEN:  # golden-fields-velocity{,-lossless}.dpk
+        failures.append("the velocity rule (attribute predictor 7) did not predict both steps and floats")
     if args.dynapack and not (None in ref.REPLICA_VALUES_SEEN and ref.REPLICA_VALUES_SEEN & {32, 64}):
         failures.append("the Replica rule did not read both floats and integers")
     if args.dynapack and not {5, 7} <= ref.RATE_CAPS_SEEN:

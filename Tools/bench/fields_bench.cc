@@ -43,7 +43,8 @@ const char kUsage[] =
     "  --scratch DIR   for the .vtp series (default: a fresh temp folder, removed)\n"
     "  --targets       check the targets of issue 10; exit status 3 when one fails\n"
     "  --write-pvd DIR write each generated case as a .pvd series of .vtp into DIR\n"
-    "  --predictor P   the positions' predictor at a tolerance (default elp; auto)\n"
+    "  --predictor P   the positions' predictor at a tolerance (default: the encoder's, auto\n"
+    "                  for a file with arrays; elp, auto, ...)\n"
     "  --pieces LIST   also code each case and mode in these piece counts, and give\n"
     "                  their bytes and ratio to one piece (e.g. 2,4,16,64)\n";
 
@@ -471,7 +472,7 @@ int Run(int argc, char** argv) {
   std::vector<std::string> cases = {"heat", "cloth"}, inputs, modes = {"lossless", "rel:1e-3", "rel:1e-4"};
   std::vector<uint32_t> piece_counts;
   bool small = false, targets = false;
-  Predictor predictor = Predictor::kElp;
+  Predictor predictor = Predictor::kDefault;
   std::string scratch, write_pvd;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -536,7 +537,7 @@ int Run(int argc, char** argv) {
     for (const Stack& s : stacks) values_per_frame += s.is_points ? 0 : size_t(s.tuples) * s.components;
     std::printf("\n## %s: %u points, %llu cells, %zu frames, %zu arrays; positions at a tolerance: %s\n",
                 a.name.c_str(), a.num_points, static_cast<unsigned long long>(a.cells.num_cells()), a.num_frames(),
-                stacks.size() - 1, PredictorName(predictor));
+                stacks.size() - 1, predictor == Predictor::kDefault ? "default (auto: the file has arrays)" : PredictorName(predictor));
     uint64_t vtp_zlib = 0, vtp_lzma = 0;
 #ifdef DYNAPACK_HAVE_VTK_IO
     vtp_zlib = VtpSeries(a, (fs::path(scratch) / "zlib").string(), io::VtpCompressor::kZlib, false);
@@ -604,10 +605,15 @@ int Run(int argc, char** argv) {
       if (vtp_zlib) std::printf(" | vtp zlib %s (%s smaller) | vtp lzma %s", Bytes(vtp_zlib).c_str(),
                                 Ratio(double(vtp_zlib), double(d.bytes)).c_str(), Bytes(vtp_lzma).c_str());
       if (!piece_cost.empty()) std::printf("\npieces: 1 piece %s bytes%s", Bytes(d.bytes).c_str(), piece_cost.c_str());
-      std::printf("\ndecode checked: %s; encode %.2fs; decode %.3fs (%.1f ns per array value, %.1f ns per position coordinate)\n",
+      // With the velocity rule (2.8) the positions alone decode the velocity
+      // they read too, so the split is rough; the whole frame's cost per
+      // value (coordinates and array values) is exact.
+      const double coordinates = 3.0 * a.num_points * a.num_frames();
+      std::printf("\ndecode checked: %s; encode %.2fs; decode %.3fs (%.1f ns per array value, %.1f ns per position "
+                  "coordinate; %.1f ns per value of the whole frame)\n",
                   d.exact && d.within ? "exact / within every bound" : "FAILED", d.encode_seconds, d.decode_seconds,
-                  values > 0 ? 1e9 * array_seconds / values : 0.0,
-                  1e9 * d.positions_seconds / (3.0 * a.num_points * a.num_frames()));
+                  values > 0 ? 1e9 * array_seconds / values : 0.0, 1e9 * d.positions_seconds / coordinates,
+                  1e9 * d.decode_seconds / (values + coordinates));
       const double to_baseline = double(d.bytes) / double(baseline_total);
       if (relative <= 0)
         verdicts.push_back({a.name + " lossless: .dpk / baseline = " + Ratio(double(d.bytes), double(baseline_total)) + " (target <= 0.90x)",

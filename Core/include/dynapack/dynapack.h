@@ -81,9 +81,14 @@ enum class Predictor : uint8_t {
   // smallest residuals, on the attribute codec (format 2.1). Decodes more
   // slowly than the fixed predictors.
   kAuto = 4,
+  // EncoderOptions only, never in a file: auto for a file that codes
+  // attributes (its positions then share the attribute codec with the
+  // arrays, and a velocity array predicts them: format 2.8), ELP for
+  // positions alone and for lossless positions.
+  kDefault = 255,
 };
 const char* PredictorName(Predictor predictor);
-// Parses "space", "time", "elp" or "replica".
+// Parses "space", "time", "elp", "replica", "auto" or "default".
 std::optional<Predictor> ParsePredictor(const std::string& name);
 
 // The floating-point type the caller's points had; the decoder reports it so
@@ -104,7 +109,7 @@ constexpr uint32_t kMaxReferenceWindow = 255;
 constexpr int kMaxBits = 30;
 
 struct EncoderOptions {
-  Predictor predictor = Predictor::kElp;
+  Predictor predictor = Predictor::kDefault;
   // Quantization. When step > 0 it is the absolute step (max error step/2 on
   // every coordinate) and wins. Otherwise step = largest extent / (2^bits - 1)
   // of `bounds` when given (the whole sequence's box, the paper's definition),
@@ -366,6 +371,7 @@ class Encoder {
 
   uint32_t frames_written() const;
   double step() const;  // 0 until known (before the first frame with bits)
+  Predictor predictor() const;  // as coded (kDefault resolved)
   uint64_t bytes_written() const;
   // The attributes as the encoder codes them: tolerance turned absolute,
   // and kept lossless where the type's precision or non-finite values ask.
