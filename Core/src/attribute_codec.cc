@@ -95,11 +95,6 @@ inline int64_t Predict(Neighbourhood level, uint32_t a, uint32_t b, uint32_t o, 
   }
 }
 
-// What a residual of magnitude m costs, roughly: its bit length.
-inline int CostOf(int64_t r) {
-  const uint64_t m = r < 0 ? uint64_t(0) - uint64_t(r) : uint64_t(r);
-  return BitLength(m);
-}
 
 }  // namespace
 
@@ -282,17 +277,17 @@ ValueRule AttributeCodec::Choose(const int64_t* cur, const int64_t* prev, const 
     for (uint32_t k = 0; k < C; ++k) {
       const int64_t v = cur[i * C + k];
       auto residual = [&](int64_t p) { return S(U(v) - U(p)); };
-      cost_fixed[0] += CostOf(residual(Predict<ValuePredictor::kSpace>(e.level, e.a, e.b, e.o, cur, prev, i, k, C, none, float_bits_)));
+      cost_fixed[0] += MagnitudeBits(residual(Predict<ValuePredictor::kSpace>(e.level, e.a, e.b, e.o, cur, prev, i, k, C, none, float_bits_)));
       if (float_bits_ != FloatBits::kNone)
-        cost_fixed[5] += CostOf(residual(Predict<ValuePredictor::kRatio>(e.level, e.a, e.b, e.o, cur, prev, i, k, C, none, float_bits_)));
+        cost_fixed[5] += MagnitudeBits(residual(Predict<ValuePredictor::kRatio>(e.level, e.a, e.b, e.o, cur, prev, i, k, C, none, float_bits_)));
       if (!prev) continue;
-      cost_fixed[2] += CostOf(residual(Predict<ValuePredictor::kElp>(e.level, e.a, e.b, e.o, cur, prev, i, k, C, none, float_bits_)));
-      cost_fixed[3] += CostOf(residual(Predict<ValuePredictor::kMean>(e.level, e.a, e.b, e.o, cur, prev, i, k, C, none, float_bits_)));
+      cost_fixed[2] += MagnitudeBits(residual(Predict<ValuePredictor::kElp>(e.level, e.a, e.b, e.o, cur, prev, i, k, C, none, float_bits_)));
+      cost_fixed[3] += MagnitudeBits(residual(Predict<ValuePredictor::kMean>(e.level, e.a, e.b, e.o, cur, prev, i, k, C, none, float_bits_)));
       if (ReplicaApplies()) {
         if (k == 0) ReplicaPredictions(e, cur, prev, uint32_t(i), replica);
-        cost_fixed[6] += CostOf(residual(replica[k]));
+        cost_fixed[6] += MagnitudeBits(residual(replica[k]));
       }
-      if (velocity) cost_fixed[7] += CostOf(residual(S(U(prev[i * C + k]) + U(offsets[i * C + k]))));
+      if (velocity) cost_fixed[7] += MagnitudeBits(residual(S(U(prev[i * C + k]) + U(offsets[i * C + k]))));
       const size_t ia = size_t(e.a) * C + k, ib = size_t(e.b) * C + k, io = size_t(e.o) * C + k;
       samples.push_back({v, prev[i * C + k], SpaceRule(e.level, ia, ib, io, cur, i, k, C),
                          SpaceRule(e.level, ia, ib, io, prev, i, k, C)});
@@ -312,7 +307,7 @@ ValueRule AttributeCodec::Choose(const int64_t* cur, const int64_t* prev, const 
     if (change < 0 || space < 0 || change > 2 * kBlendOne || space > 2 * kBlendOne) return;
     uint64_t cost = 0;
     for (const Sample& x : samples)
-      cost += CostOf(S(U(x.value) - U(BlendRule(x.before, x.space, x.space_before, change, space))));
+      cost += MagnitudeBits(S(U(x.value) - U(BlendRule(x.before, x.space, x.space_before, change, space))));
     if (cost < best_cost) {
       best_cost = cost;
       best.predictor = ValuePredictor::kBlend;

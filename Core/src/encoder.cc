@@ -505,10 +505,8 @@ struct Encoder::Impl {
       if (weight == 0) continue;
       VelocityOffsets(floats, before, velocity_numbers.data(), weight, count, offsets.data());
       uint64_t cost = 0;
-      for (size_t v = 0; v < count; ++v) {
-        const uint64_t r = uint64_t(values[v]) - uint64_t(before[v]) - uint64_t(offsets[v]);
-        cost += BitLength(int64_t(r) < 0 ? uint64_t(0) - r : r);
-      }
+      for (size_t v = 0; v < count; ++v)
+        cost += MagnitudeBits(int64_t(uint64_t(values[v]) - uint64_t(before[v]) - uint64_t(offsets[v])));
       if (cost < best_cost) {
         best_cost = cost;
         rule->source = uint32_t(j);

@@ -66,7 +66,8 @@ bool FrameCodec::Run(Coder* coder, int32_t* cur, const int32_t* prev) {
         case Predictor::kTime: PredictTime(prev, i, exact); break;
         case Predictor::kElp: PredictElp(records[i], cur, prev, i, exact); break;
         case Predictor::kReplica: PredictReplica(records[i], cur, prev, i, exact); break;
-        case Predictor::kAuto: break;  // coded by the attribute codec, never here
+        case Predictor::kAuto:
+        case Predictor::kDefault: break;  // coded by the attribute codec, or resolved by the encoder: never here
       }
       for (int k = 0; k < 3; ++k) predicted[k] = Wrap32(exact[k]);
     }
@@ -105,7 +106,8 @@ bool FrameCodec::Dispatch(Predictor p, Coder* coder, int32_t* cur, const int32_t
     case Predictor::kTime: return Run<kEncode, Predictor::kTime>(coder, cur, prev);
     case Predictor::kElp: return Run<kEncode, Predictor::kElp>(coder, cur, prev);
     case Predictor::kReplica: return Run<kEncode, Predictor::kReplica>(coder, cur, prev);
-    case Predictor::kAuto: break;  // positions on the attribute codec (encoder.cc)
+    case Predictor::kAuto:     // positions on the attribute codec (encoder.cc)
+    case Predictor::kDefault: break;  // resolved by the encoder before any frame
   }
   return false;
 }

@@ -27,20 +27,27 @@ namespace dynapack {
 // The float type an attribute's integers are the ordered bits of.
 enum class FloatBits : uint8_t { kNone, k32, k64 };
 
-inline bool NormalDoubleOf(FloatBits type, int64_t code, double* out) {
+// The float (of `type`, k32 or k64) whose ordered bits `code` is, as a
+// double.
+inline double FloatValueOf(FloatBits type, int64_t code) {
   if (type == FloatBits::k32) {
     const uint32_t bits = Float32BitsFromOrdered(code);
     float f;
     std::memcpy(&f, &bits, 4);
-    // Classified as a float: a denormal float is a normal double, which a
-    // denormals-are-zero mode would have read as 0.
-    if (!std::isnormal(f)) return false;
-    *out = f;
-  } else {
-    const uint64_t bits = Float64BitsFromOrdered(code);
-    std::memcpy(out, &bits, 8);
+    return f;
   }
-  return std::isnormal(*out);
+  const uint64_t bits = Float64BitsFromOrdered(code);
+  double d;
+  std::memcpy(&d, &bits, 8);
+  return d;
+}
+
+inline bool NormalDoubleOf(FloatBits type, int64_t code, double* out) {
+  *out = FloatValueOf(type, code);
+  // Classified as a float: a denormal float is a normal double, which a
+  // denormals-are-zero mode would have read as 0 (the float32 value is exact
+  // in its double).
+  return type == FloatBits::k32 ? std::isnormal(float(*out)) : std::isnormal(*out);
 }
 
 // a * b / o on the floats the codes stand for, as a code; `fallback` where

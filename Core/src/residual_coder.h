@@ -36,6 +36,9 @@ struct ClassModel {
 constexpr uint64_t kEscapeBase = uint64_t(1) << 13;  // t = m - 1 at the escape
 
 inline int BitLength(uint64_t x) { return x ? 64 - __builtin_clzll(x) : 0; }
+// The bit length of a residual's magnitude (modulo 2^64): what the
+// encoders' choosers take for its cost.
+inline int MagnitudeBits(int64_t r) { return BitLength(r < 0 ? uint64_t(0) - uint64_t(r) : uint64_t(r)); }
 
 // Encodes magnitude m; returns its class (callers use it as context).
 // The class of magnitude m >= 3 (see the table above).

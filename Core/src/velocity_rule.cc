@@ -6,20 +6,6 @@
 namespace dynapack {
 namespace {
 
-// The float whose ordered bits `code` is, as a double.
-double FloatOf(FloatBits type, int64_t code) {
-  if (type == FloatBits::k32) {
-    const uint32_t bits = Float32BitsFromOrdered(code);
-    float f;
-    std::memcpy(&f, &bits, 4);
-    return f;
-  }
-  const uint64_t bits = Float64BitsFromOrdered(code);
-  double d;
-  std::memcpy(&d, &bits, 8);
-  return d;
-}
-
 // Zero or normal: what every floating-point mode reads as it is.
 bool Plain(double v) { return v == 0 || std::isnormal(v); }
 // The same of a float of the target's type (a float32 denormal is a
@@ -55,7 +41,7 @@ void NumbersOf(const ValueMapping& mapping, bool lossless_floats, const int64_t*
   }
   if (lossless_floats && (mapping.type == ValueType::kFloat32 || mapping.type == ValueType::kFloat64)) {
     const FloatBits type = mapping.type == ValueType::kFloat32 ? FloatBits::k32 : FloatBits::k64;
-    for (size_t i = 0; i < count; ++i) numbers[i] = FloatOf(type, codes[i]);
+    for (size_t i = 0; i < count; ++i) numbers[i] = FloatValueOf(type, codes[i]);
     return;
   }
   const bool unsigned64 = mapping.type == ValueType::kUInt64;
@@ -68,7 +54,7 @@ double FitVelocityWeight(FloatBits target, const int64_t* cur, const int64_t* pr
   for (size_t i = 0; i < count; ++i) {
     const double u = source[i];
     const double d = target == FloatBits::kNone ? double(int64_t(uint64_t(cur[i]) - uint64_t(prev[i])))
-                                                : FloatOf(target, cur[i]) - FloatOf(target, prev[i]);
+                                                : FloatValueOf(target, cur[i]) - FloatValueOf(target, prev[i]);
     if (!std::isfinite(u) || !std::isfinite(d)) continue;
     moved += u * d;
     squares += u * u;
@@ -89,7 +75,7 @@ void VelocityOffsets(FloatBits target, const int64_t* prev, const double* source
   }
   for (size_t i = 0; i < count; ++i) {
     offsets[i] = 0;
-    const double before = FloatOf(target, prev[i]), d = weight * source[i];
+    const double before = FloatValueOf(target, prev[i]), d = weight * source[i];
     if (!PlainIn(target, before) || !Plain(d)) continue;
     const double x = before + d;
     int64_t code;
