@@ -237,7 +237,9 @@ __attribute__((always_inline)) inline uint32_t AttributeCodec::LowContext(bool p
   return low;
 }
 
-uint32_t AttributeCodec::HighContext(bool partial, uint32_t k, uint32_t own, uint32_t a, uint32_t b) const {
+// Forced inline, as LowContext: these are asked in the attribute loops.
+__attribute__((always_inline)) inline uint32_t AttributeCodec::HighContext(bool partial, uint32_t k, uint32_t own,
+                                                                           uint32_t a, uint32_t b) const {
   if (!coding_.rate_caps) return LowContext(partial, k, own, a, b, 0);  // one context for both before 2.7
   const uint32_t bucket = std::min(k, kComponentBuckets - 1);
   const int near = int(std::max(a & 15, b & 15)) - int(own & 15);
@@ -246,11 +248,13 @@ uint32_t AttributeCodec::HighContext(bool partial, uint32_t k, uint32_t own, uin
                                                                                          kNeighbourReach));
 }
 
-AdaptiveModel<2>* AttributeCodec::SignModelAt(uint32_t bucket, bool partial, uint32_t context) {
+__attribute__((always_inline)) inline AdaptiveModel<2>* AttributeCodec::SignModelAt(uint32_t bucket, bool partial,
+                                                                                   uint32_t context) {
   return &sign_models_[(bucket * 2 + (partial ? 1 : 0)) * kSignContexts + context];
 }
 
-uint32_t AttributeCodec::SignContext(uint32_t side, uint32_t own, uint32_t a, uint32_t b) {
+__attribute__((always_inline)) inline uint32_t AttributeCodec::SignContext(uint32_t side, uint32_t own, uint32_t a,
+                                                                           uint32_t b) {
   // Per class memory: still, positive or negative.
   auto way = [](uint32_t m) { return (m & 15) == 0 ? 0u : 1u + (m >> 4); };
   return side * 27 + way(own) * 9 + way(a) * 3 + way(b);

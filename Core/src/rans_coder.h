@@ -74,8 +74,10 @@ class RansDecoder {
   }
 
   // The first half of a step: its symbol. EndStep must follow.
+  // Forced inline, as are the steps below: in the attribute codec's long
+  // loops the compiler otherwise calls them, a call per value.
   template <int N>
-  int DecodeSymbol(AdaptiveModel<N>& model) {
+  __attribute__((always_inline)) int DecodeSymbol(AdaptiveModel<N>& model) {
     const uint32_t slot = uint32_t(x_) & (kProbabilityOne - 1);
     const unsigned s = unsigned(model.Find(slot));
     const uint32_t start = model.Low(s), freq = model.Low(s + 1) - start;
@@ -84,7 +86,7 @@ class RansDecoder {
     return int(s);
   }
   // The step's n <= 16 raw bits (a step of raw bits alone is just this).
-  uint32_t EndStep(int n) {
+  __attribute__((always_inline)) uint32_t EndStep(int n) {
     const uint64_t x = x_ >> n;
     const uint32_t raw = uint32_t(x_ - (x << n));
     x_ = x < kRansLowerBound ? x << 32 | NextWord() : x;
@@ -92,14 +94,14 @@ class RansDecoder {
   }
   // EndStep for a step of at most one raw bit (has_bit 0 or 1), whose mask
   // is has_bit itself.
-  uint32_t EndStepWithBit(uint32_t has_bit) {
+  __attribute__((always_inline)) uint32_t EndStepWithBit(uint32_t has_bit) {
     const uint32_t raw = uint32_t(x_) & has_bit;
     const uint64_t x = x_ >> has_bit;
     x_ = x < kRansLowerBound ? x << 32 | NextWord() : x;
     return raw;
   }
   template <int N>
-  int Decode(AdaptiveModel<N>& model) {
+  __attribute__((always_inline)) int Decode(AdaptiveModel<N>& model) {
     const int s = DecodeSymbol(model);
     EndStep(0);
     return s;
