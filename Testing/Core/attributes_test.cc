@@ -84,12 +84,12 @@ TEST(Attributes, SpecialValuesAndIntegerTypes) {
   const uint16_t u16[6] = {65535, 0, 1, 2, 40000, 7};
   const int64_t i64[6] = {std::numeric_limits<int64_t>::min(), std::numeric_limits<int64_t>::max(), 0, -1, 1, 3};
   const uint64_t u64[6] = {~0ull, 0, 1ull << 63, 12345, 1, 2};
-  std::vector<AttributeSpec> specs = {{"f32", Association::kPoint, ValueType::kFloat32, 1},
-                                      {"f64", Association::kPoint, ValueType::kFloat64, 1},
-                                      {"i8", Association::kPoint, ValueType::kInt8, 1},
-                                      {"u16", Association::kPoint, ValueType::kUInt16, 1},
-                                      {"i64", Association::kPoint, ValueType::kInt64, 1},
-                                      {"u64", Association::kPoint, ValueType::kUInt64, 1}};
+  std::vector<AttributeSpec> specs = {testing::SpecOf("f32", Association::kPoint, ValueType::kFloat32, 1),
+                                      testing::SpecOf("f64", Association::kPoint, ValueType::kFloat64, 1),
+                                      testing::SpecOf("i8", Association::kPoint, ValueType::kInt8, 1),
+                                      testing::SpecOf("u16", Association::kPoint, ValueType::kUInt16, 1),
+                                      testing::SpecOf("i64", Association::kPoint, ValueType::kInt64, 1),
+                                      testing::SpecOf("u64", Association::kPoint, ValueType::kUInt64, 1)};
   specs[0].tolerance = {Tolerance::Mode::kAbsolute, 0.1};
   specs[0].has_non_finite = true;  // what a first pass reports: kept lossless
   MemorySink sink;
@@ -296,8 +296,9 @@ TEST(Attributes, OrderPreservingMapIsABijection) {
     float fa, fb;
     std::memcpy(&fa, &a, 4);
     std::memcpy(&fb, &b, 4);
-    if (!std::isnan(fa) && !std::isnan(fb) && fa < fb)
+    if (!std::isnan(fa) && !std::isnan(fb) && fa < fb) {
       ASSERT_LT(OrderedFromFloat32Bits(a), OrderedFromFloat32Bits(b));
+    }
     const uint64_t w = uint64_t(a) << 32 | b;
     EXPECT_EQ(Float64BitsFromOrdered(OrderedFromFloat64Bits(w)), w);
   }

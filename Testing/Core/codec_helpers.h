@@ -8,11 +8,24 @@
 #include <cmath>
 #include <cstring>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "crc32.h"
 
 namespace dynapack::testing {
+
+// An array declared by its name, association, type and components, the
+// rest left as declared (lossless, no range): a test's shorthand that
+// initializes every member.
+inline AttributeSpec SpecOf(const std::string& name, Association association, ValueType type, uint32_t components) {
+  AttributeSpec spec;
+  spec.name = name;
+  spec.association = association;
+  spec.type = type;
+  spec.components = components;
+  return spec;
+}
 
 inline std::vector<uint8_t> EncodeFrames(const Mesh& mesh,
                                          const std::vector<std::vector<double>>& frames,

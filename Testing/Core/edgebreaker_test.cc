@@ -51,7 +51,7 @@ void ExpectRoundTrip(const TestMesh& m, MapLayout layout, bool number_runs, bool
     EXPECT_EQ(a.records[i].b, b.records[i].b);
     EXPECT_EQ(a.records[i].o, b.records[i].o);
     // Neighbours always come earlier in the coding order.
-    if (a.records[i].level != Neighbourhood::kNone) EXPECT_LT(a.records[i].a, i);
+    if (a.records[i].level != Neighbourhood::kNone) { EXPECT_LT(a.records[i].a, i); }
   }
   // Every input vertex is coded exactly once.
   std::vector<int> seen(m.mesh.num_vertices, 0);

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstring>
 
+#include "codec_helpers.h"
+
 namespace dynapack::testing {
 
 Field MakeField(int nx, int ny, int frames) {
@@ -65,12 +67,12 @@ Field MakeField(int nx, int ny, int frames) {
 }
 
 std::vector<AttributeSpec> FieldSpecs() {
-  AttributeSpec temperature{"temperature", Association::kPoint, ValueType::kFloat32, 1};
+  AttributeSpec temperature = SpecOf("temperature", Association::kPoint, ValueType::kFloat32, 1);
   temperature.role = 0;
-  AttributeSpec velocity{"velocity", Association::kPoint, ValueType::kFloat64, 3};
+  AttributeSpec velocity = SpecOf("velocity", Association::kPoint, ValueType::kFloat64, 3);
   velocity.role = 1;
-  AttributeSpec material{"material", Association::kCell, ValueType::kInt32, 1};
-  AttributeSpec stress{"stress", Association::kCell, ValueType::kFloat64, 1};
+  AttributeSpec material = SpecOf("material", Association::kCell, ValueType::kInt32, 1);
+  AttributeSpec stress = SpecOf("stress", Association::kCell, ValueType::kFloat64, 1);
   return {temperature, velocity, material, stress};
 }
 

@@ -102,9 +102,9 @@ std::vector<uint8_t> EncodeFields(bool lossless, uint32_t pieces = 1) {
     }
   mesh.cells.lines = {{0, 3}, {0, 1, 2}};
   const uint64_t cells = mesh.cells.num_cells();
-  std::vector<AttributeSpec> specs = {{"heat", Association::kPoint, ValueType::kFloat32, 1},
-                                      {"flow", Association::kPoint, ValueType::kFloat64, 3},
-                                      {"zone", Association::kCell, ValueType::kInt32, 1}};
+  std::vector<AttributeSpec> specs = {testing::SpecOf("heat", Association::kPoint, ValueType::kFloat32, 1),
+                                      testing::SpecOf("flow", Association::kPoint, ValueType::kFloat64, 3),
+                                      testing::SpecOf("zone", Association::kCell, ValueType::kInt32, 1)};
   specs[1].tolerance = {Tolerance::Mode::kAbsolute, 1e-3};
   specs[1].range = std::array<double, 2>{-2, 2};
   EncoderOptions options;

@@ -99,7 +99,7 @@ TEST(Pieces, WholeFileDecodesAsTheOnePieceFile) {
       const Decoded da = DecodeAll(*a.value()), db = DecodeAll(*b.value());
       EXPECT_EQ(db.positions, da.positions);
       EXPECT_EQ(db.arrays, da.arrays);
-      if (lossless) EXPECT_EQ(db.positions, f.points);
+      if (lossless) { EXPECT_EQ(db.positions, f.points); }
       auto loose = b.value()->DecodeLooseArrays(4);
       ASSERT_TRUE(loose.ok());
       ASSERT_EQ(loose.value().size(), 2u);
@@ -269,7 +269,7 @@ TEST(Pieces, PiecesCodedApartJoinIntoOneFile) {
         quads.offsets.push_back(quads.connectivity.size());
       }
   }
-  AttributeSpec temperature{"temperature", Association::kPoint, ValueType::kFloat32, 1};
+  AttributeSpec temperature = testing::SpecOf("temperature", Association::kPoint, ValueType::kFloat32, 1);
   std::vector<std::unique_ptr<PieceEncoder>> ranks;
   for (int r = 0; r < 2; ++r) {
     auto e = PieceEncoder::Open(meshes[r], {temperature}, options);

@@ -41,10 +41,9 @@ std::vector<uint8_t> EncodeSteps(const std::vector<Step>& steps) {
   return enc.Finish();
 }
 
-// Decodes `steps` from `bytes`; false at the first step that differs.
+// Decodes `steps` with `dec`; false at the first step that differs.
 template <int N>
-bool DecodeSteps(const std::vector<Step>& steps, const std::vector<uint8_t>& bytes,
-                 RansDecoder* dec) {
+bool DecodeSteps(const std::vector<Step>& steps, RansDecoder* dec) {
   AdaptiveModel<N> model;
   for (const Step& s : steps) {
     if (s.symbol >= 0 && dec->DecodeSymbol(model) != s.symbol) return false;
@@ -58,7 +57,7 @@ void RoundTrip(uint32_t seed) {
   const std::vector<Step> steps = RandomSteps<N>(seed, 20000);
   const std::vector<uint8_t> bytes = EncodeSteps<N>(steps);
   RansDecoder dec(bytes.data(), bytes.size());
-  EXPECT_TRUE(DecodeSteps<N>(steps, bytes, &dec));
+  EXPECT_TRUE(DecodeSteps<N>(steps, &dec));
   EXPECT_TRUE(dec.Finished());
 }
 
@@ -86,14 +85,14 @@ TEST(RansCoder, DamageIsNoticed) {
     std::vector<uint8_t> cut = bytes;
     cut.resize(size);
     RansDecoder dec(cut.data(), cut.size());
-    const bool same = DecodeSteps<8>(steps, cut, &dec);
+    const bool same = DecodeSteps<8>(steps, &dec);
     EXPECT_FALSE(same && dec.Finished()) << size;
   }
   for (size_t i = 0; i < bytes.size(); ++i) {
     std::vector<uint8_t> bad = bytes;
     bad[i] ^= 0x10;
     RansDecoder dec(bad.data(), bad.size());
-    DecodeSteps<8>(steps, bad, &dec);
+    DecodeSteps<8>(steps, &dec);
     EXPECT_FALSE(dec.Finished()) << i;
   }
 }

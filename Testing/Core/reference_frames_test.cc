@@ -97,7 +97,7 @@ TEST(ReferenceFrames, AnySeekOrderGivesTheSameFramesAndKeyframesBoundIt) {
         EXPECT_EQ(q, expected[f]) << "frame " << f << ", window " << window;
         // References never reach across a keyframe, so a jump still decodes
         // at most a keyframe interval.
-        if (keyframes) EXPECT_LE(d.value()->frames_decoded() - before, keyframes);
+        if (keyframes) { EXPECT_LE(d.value()->frames_decoded() - before, keyframes); }
       }
     }
   }

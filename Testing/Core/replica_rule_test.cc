@@ -165,7 +165,7 @@ TEST(ReplicaRule, CodesTurningPositionsSmallerAndExactly) {
     for (size_t f = 0; f < frames.size(); ++f) {
       const int64_t* prev = f ? frames[f - 1].data() : nullptr;
       const ValueRule rule = encoder.Choose(frames[f].data(), prev);
-      if (f && replica) EXPECT_EQ(rule.predictor, ValuePredictor::kReplica) << "frame " << f;
+      if (f && replica) { EXPECT_EQ(rule.predictor, ValuePredictor::kReplica) << "frame " << f; }
       const std::vector<std::vector<uint8_t>> streams = encoder.Encode(frames[f].data(), prev, rule);
       std::vector<ByteSpan> spans;
       for (const std::vector<uint8_t>& s : streams) {

@@ -15,6 +15,7 @@
 #include <iterator>
 #include <limits>
 
+#include "codec_helpers.h"
 #include "velocity_rule.h"
 
 namespace dynapack {
@@ -129,7 +130,7 @@ std::vector<uint8_t> EncodeSheet(const Sheet& s, bool shuffled, bool lossless = 
     mesh.cells.polys.offsets.push_back(mesh.cells.polys.connectivity.size());
   }
   // At a tolerance, so that the positions are most of the file.
-  AttributeSpec velocity{"velocity", Association::kPoint, ValueType::kFloat32, 3};
+  AttributeSpec velocity = testing::SpecOf("velocity", Association::kPoint, ValueType::kFloat32, 3);
   velocity.tolerance = {Tolerance::Mode::kAbsolute, 1e-3};
   EncoderOptions options;
   options.predictor = Predictor::kAuto;
