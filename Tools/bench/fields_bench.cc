@@ -278,6 +278,7 @@ struct DynapackResult {
   bool exact = true;                  // every lossless value bit-exact
   bool within = true;                 // every value within its bound
   double encode_seconds = 0, decode_seconds = 0, positions_seconds = 0;
+  std::vector<double> array_seconds;  // per coded array: its decode time over the positions'
   std::vector<double> bounds;
 };
 
@@ -343,29 +344,60 @@ Status RunDynapack(const FieldAnimation& a, const std::vector<Stack>& stacks, do
   out->encode_seconds = std::chrono::duration<double>(Clock::now() - start).count();
   out->bytes = sink.bytes().size();
 
-  // Positions alone, then everything (the arrays' decode time is the
-  // difference), both timed; then a pass that checks every value.
-  for (int pass = 0; pass < 3; ++pass) {
+  // Decode times, each the median of three runs: the positions alone, the
+  // positions with each array in turn (that array's time is the
+  // difference), and everything.
+  auto timed_decode = [&](int only) -> Result<double> {  // only: -1 none, -2 every array
+    std::vector<double> runs;
+    for (int run = 0; run < 3; ++run) {
+      Result<std::unique_ptr<Decoder>> decoder = Decoder::OpenBuffer(sink.bytes());
+      if (!decoder.ok()) return decoder.status();
+      Decoder& d = *decoder.value();
+      for (size_t i = 0; i < specs.size(); ++i) d.SetAttributeEnabled(i, only == -2 || only == int(i));
+      std::vector<uint8_t> points(a.points[0].values.size());
+      std::vector<std::vector<uint8_t>> values(specs.size());
+      for (size_t i = 0; i < specs.size(); ++i) values[i].resize(a.arrays[0][coded_index[i]].values.size());
+      const auto begin = Clock::now();
+      for (uint32_t f = 0; f < a.num_frames(); ++f) {
+        Status st = points_double ? d.DecodeFrame(f, reinterpret_cast<double*>(points.data()))
+                                  : d.DecodeFrame(f, reinterpret_cast<float*>(points.data()));
+        if (!st.ok()) return st;
+        for (size_t i = 0; i < specs.size(); ++i)
+          if ((only == -2 || only == int(i)) && !(st = d.DecodeAttribute(f, i, values[i].data())).ok()) return st;
+      }
+      runs.push_back(std::chrono::duration<double>(Clock::now() - begin).count());
+    }
+    std::sort(runs.begin(), runs.end());
+    return runs[1];
+  };
+  Result<double> timed = timed_decode(-1);
+  if (!timed.ok()) return timed.status();
+  out->positions_seconds = timed.value();
+  if (!(timed = timed_decode(-2)).ok()) return timed.status();
+  out->decode_seconds = timed.value();
+  out->array_seconds.clear();
+  for (size_t i = 0; i < specs.size(); ++i) {
+    if (!(timed = timed_decode(int(i))).ok()) return timed.status();
+    out->array_seconds.push_back(std::max(0.0, timed.value() - out->positions_seconds));
+  }
+
+  // Then a pass that checks every value.
+  {
     Result<std::unique_ptr<Decoder>> decoder = Decoder::OpenBuffer(sink.bytes());
     if (!decoder.ok()) return decoder.status();
     Decoder& d = *decoder.value();
-    for (size_t i = 0; i < specs.size(); ++i) d.SetAttributeEnabled(i, pass >= 1);
     std::vector<uint8_t> points(a.points[0].values.size());
     std::vector<std::vector<uint8_t>> values(specs.size());
     for (size_t i = 0; i < specs.size(); ++i) values[i].resize(a.arrays[0][coded_index[i]].values.size());
-    const auto begin = Clock::now();
     for (uint32_t f = 0; f < a.num_frames(); ++f) {
       s = points_double ? d.DecodeFrame(f, reinterpret_cast<double*>(points.data()))
                         : d.DecodeFrame(f, reinterpret_cast<float*>(points.data()));
       if (!s.ok()) return s;
-      for (size_t i = 0; pass >= 1 && i < specs.size(); ++i)
+      for (size_t i = 0; i < specs.size(); ++i)
         if (!(s = d.DecodeAttribute(f, i, values[i].data())).ok()) return s;
-      if (pass < 2) continue;
-      Stack decoded = stacks[0];
-      decoded.bytes = points;
       Stack original = stacks[0];
       original.bytes = a.points[f].values;
-      decoded.frames = original.frames = 1;
+      original.frames = 1;
       if (relative <= 0) out->exact = out->exact && points == a.points[f].values;
       out->point_error = std::max(out->point_error, MaxError(original, points));
       out->max_error.resize(specs.size(), 0);
@@ -385,21 +417,17 @@ Status RunDynapack(const FieldAnimation& a, const std::vector<Stack>& stacks, do
           out->within = out->within && e <= d.attributes()[i].max_error;
       }
     }
-    const double seconds = std::chrono::duration<double>(Clock::now() - begin).count();
-    if (pass < 2) (pass == 0 ? out->positions_seconds : out->decode_seconds) = seconds;
-    if (pass == 2) {
-      out->point_bound = d.info().max_error;
-      Result<std::vector<uint64_t>> bytes = d.MeasureAttributeBytes();
-      if (!bytes.ok()) return bytes.status();
-      out->array_bytes = bytes.value();
-      out->bounds.clear();
-      for (const AttributeInfo& info : d.attributes()) out->bounds.push_back(info.max_error);
-      // Float points add their own rounding (half an ulp) to the bound.
-      double largest = 0;
-      for (size_t i = 0; i < stacks[0].values(); ++i) largest = std::max(largest, std::fabs(stacks[0].Value(i)));
-      const double rounding = points_double ? 0 : largest * 0x1p-24;
-      out->within = out->within && (relative <= 0 || out->point_error <= d.info().max_error * (1 + 1e-12) + rounding);
-    }
+    out->point_bound = d.info().max_error;
+    Result<std::vector<uint64_t>> bytes = d.MeasureAttributeBytes();
+    if (!bytes.ok()) return bytes.status();
+    out->array_bytes = bytes.value();
+    out->bounds.clear();
+    for (const AttributeInfo& info : d.attributes()) out->bounds.push_back(info.max_error);
+    // Float points add their own rounding (half an ulp) to the bound.
+    double largest = 0;
+    for (size_t i = 0; i < stacks[0].values(); ++i) largest = std::max(largest, std::fabs(stacks[0].Value(i)));
+    const double rounding = points_double ? 0 : largest * 0x1p-24;
+    out->within = out->within && (relative <= 0 || out->point_error <= d.info().max_error * (1 + 1e-12) + rounding);
   }
   return Status::Ok();
 }
@@ -561,8 +589,14 @@ int Run(int argc, char** argv) {
       }
       checks_ok = checks_ok && d.exact && d.within;
       std::printf("\n### %s, %s\n\n", a.name.c_str(), mode.c_str());
-      std::printf("| array | values | tolerance | dynapack | max error | baseline (xz) | fpzip | zfp |\n");
-      std::printf("|---|---:|---:|---:|---:|---:|---:|---:|\n");
+      // Decode cost per value beside the bits a value takes, since a
+      // value's cost grows with what it carries. An array's time is that
+      // of the positions with it less that of the positions alone, which
+      // already decode any array the velocity rule has them read.
+      std::printf("| array | values | tolerance | dynapack | bits per value | max error | decode ns per value | baseline (xz) | fpzip | zfp |\n");
+      std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+      uint64_t all_arrays = 0;
+      for (uint64_t b : d.array_bytes) all_arrays += b;  // the loose arrays' too
       uint64_t baseline_total = 0, fpzip_total = 0, zfp_total = 0, arrays_dpk = 0;
       for (size_t k = 0; k < stacks.size(); ++k) {
         const Stack& st = stacks[k];
@@ -582,19 +616,24 @@ int Run(int argc, char** argv) {
         fpzip_total += fp_bytes;
         zfp_total += zf_bytes;
         std::string ours = "", error = "";
+        double seconds = 0, bits = 0;
         if (st.is_points) {
           ours = "(rest of file)";
           error = Num(d.point_error);
+          seconds = d.positions_seconds;
+          bits = 8.0 * double(d.bytes - all_arrays) / double(st.values());
         } else {
           const size_t i = k - 1;
           ours = Bytes(d.array_bytes[i]);
           arrays_dpk += d.array_bytes[i];
           error = Num(d.max_error[i]);
+          seconds = d.array_seconds[i];
+          bits = 8.0 * double(d.array_bytes[i]) / double(st.values());
         }
-        std::printf("| %s%s | %zu | %s | %s | %s | %s | %s | %s |\n", st.name.c_str(),
+        std::printf("| %s%s | %zu | %s | %s | %.2f | %s | %.1f | %s | %s | %s |\n", st.name.c_str(),
                     st.association == Association::kCell ? " (cell)" : "", st.values(),
-                    tolerance > 0 ? Num(tolerance).c_str() : "lossless", ours.c_str(), error.c_str(),
-                    Bytes(base).c_str(), fp.c_str(), zf.c_str());
+                    tolerance > 0 ? Num(tolerance).c_str() : "lossless", ours.c_str(), bits, error.c_str(),
+                    1e9 * seconds / double(st.values()), Bytes(base).c_str(), fp.c_str(), zf.c_str());
       }
       const double values = double(values_per_frame) * double(a.num_frames());
       const double array_seconds = std::max(0.0, d.decode_seconds - d.positions_seconds);
