@@ -398,9 +398,12 @@ bool AttributeCodec::Run(Coder* coders, int64_t* cur, const int64_t* prev, const
     // The high model is looked up only for a residual past the low model.
     auto high_model = [&]() -> ResidualHighModel& { return high_models[HighContext(group != 0, k, own, a, b)]; };
     // A large residual's models; looked up only when one comes.
-    auto length_model = [&]() {
-      return LengthModelAt(bucket, LengthContext(last_length[at], last_length[size_t(e.a) * C + k],
-                                                 last_length[size_t(e.b) * C + k]));
+    // Its inputs by value: this closure goes by reference to the large
+    // residual's out-of-line path, and capturing the value's locals by
+    // reference would keep them in memory for every value.
+    auto length_model = [this, bucket, own_length = last_length + at, a_length = last_length + size_t(e.a) * C + k,
+                         b_length = last_length + size_t(e.b) * C + k]() {
+      return LengthModelAt(bucket, LengthContext(*own_length, *a_length, *b_length));
     };
     auto sign_model = [&]() -> AdaptiveModel<2>* {
       if (!coding_.neighbour_contexts) return nullptr;

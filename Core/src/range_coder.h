@@ -75,7 +75,7 @@ class alignas(32) AdaptiveModel {
   constexpr uint32_t Low(int s) const { return uint16_t(low_[s]); }
 
   // The symbol s with Low(s) <= target < Low(s + 1).
-  int Find(uint32_t target) const {
+  __attribute__((always_inline)) int Find(uint32_t target) const {
 #if defined(__SSE2__)
     if constexpr (N % 8 == 0) {
       // Lanes 1..N; lane N (-32768 signed) is never above the target. The
@@ -96,7 +96,8 @@ class alignas(32) AdaptiveModel {
   // Moves the distribution toward s: c += (target - c) >> rate on the
   // unfloored values, written on low_ directly (the floor i cancels). Lane N
   // wraps to itself. Branch-free so it compiles to a few SIMD operations.
-  constexpr void Update(int s) {
+  // Forced inline, as the rANS decoder's steps that call it.
+  __attribute__((always_inline)) constexpr void Update(int s) {
     const int rate = kRates[count_];
 #if defined(__SSE2__)
     if constexpr (N % 8 == 0) {
