@@ -28,12 +28,24 @@ void MapExact(const void* values, const std::vector<uint32_t>& order, uint32_t c
     for (uint32_t k = 0; k < components; ++k)
       codes[i * components + k] = code_of(Load<T>(values, size_t(order[i]) * components + k));
 }
+// kComponents: 1 or 3 as a constant (a frame's values go through here, and
+// a loop of unknown length per element cost as much as the store), 0 for
+// any count.
+template <uint32_t kComponents, typename T, typename F>
+void UnmapElements(const int64_t* codes, const std::vector<uint32_t>& order, uint32_t components, void* values,
+                   F value_of) {
+  const uint32_t C = kComponents ? kComponents : components;
+  for (size_t i = 0; i < order.size(); ++i)
+    for (uint32_t k = 0; k < C; ++k) Store<T>(values, size_t(order[i]) * C + k, value_of(codes[i * C + k]));
+}
 template <typename T, typename F>
 void UnmapExact(const int64_t* codes, const std::vector<uint32_t>& order, uint32_t components,
                 void* values, F value_of) {
-  for (size_t i = 0; i < order.size(); ++i)
-    for (uint32_t k = 0; k < components; ++k)
-      Store<T>(values, size_t(order[i]) * components + k, value_of(codes[i * components + k]));
+  switch (components) {
+    case 1: return UnmapElements<1, T>(codes, order, components, values, value_of);
+    case 3: return UnmapElements<3, T>(codes, order, components, values, value_of);
+    default: return UnmapElements<0, T>(codes, order, components, values, value_of);
+  }
 }
 
 }  // namespace
