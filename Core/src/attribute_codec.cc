@@ -37,8 +37,9 @@ constexpr size_t kChooserMinSamples = 1024;
 
 inline uint64_t U(int64_t v) { return uint64_t(v); }
 inline int64_t S(uint64_t v) { return int64_t(v); }
-// floor((x + y) / 2) without overflow: deterministic for any int64 pair.
-inline int64_t Mean(int64_t x, int64_t y) { return (x >> 1) + (y >> 1) + (x & y & 1); }
+// floor((x + y) / 2) without overflow, for any int64 pair: x + y is
+// 2 (x & y) + (x ^ y), and >> floors.
+inline int64_t Mean(int64_t x, int64_t y) { return (x & y) + ((x ^ y) >> 1); }
 
 // The space rule on `values` (this frame's or the reference frame's).
 inline int64_t SpaceRule(Neighbourhood level, size_t ia, size_t ib, size_t io, const int64_t* values,
