@@ -344,28 +344,44 @@ Status RunDynapack(const FieldAnimation& a, const std::vector<Stack>& stacks, do
   out->encode_seconds = std::chrono::duration<double>(Clock::now() - start).count();
   out->bytes = sink.bytes().size();
 
+  // Decodes every frame: the positions, and the arrays `only` names (-1
+  // none, -2 all); on_frame(decoder, frame, points, values) after each
+  // frame, outside the time; *seconds: the frames' decoding time. Gives the
+  // decoder back.
+  auto decode_all = [&](int only, auto&& on_frame, double* seconds) -> Result<std::unique_ptr<Decoder>> {
+    Result<std::unique_ptr<Decoder>> decoder = Decoder::OpenBuffer(sink.bytes());
+    if (!decoder.ok()) return decoder;
+    Decoder& d = *decoder.value();
+    auto selected = [&](size_t i) { return only == -2 || only == int(i); };
+    for (size_t i = 0; i < specs.size(); ++i) d.SetAttributeEnabled(i, selected(i));
+    std::vector<uint8_t> points(a.points[0].values.size());
+    std::vector<std::vector<uint8_t>> values(specs.size());
+    for (size_t i = 0; i < specs.size(); ++i) values[i].resize(a.arrays[0][coded_index[i]].values.size());
+    *seconds = 0;
+    for (uint32_t f = 0; f < a.num_frames(); ++f) {
+      const auto begin = Clock::now();
+      Status st = points_double ? d.DecodeFrame(f, reinterpret_cast<double*>(points.data()))
+                                : d.DecodeFrame(f, reinterpret_cast<float*>(points.data()));
+      if (!st.ok()) return st;
+      for (size_t i = 0; i < specs.size(); ++i)
+        if (selected(i) && !(st = d.DecodeAttribute(f, i, values[i].data())).ok()) return st;
+      *seconds += std::chrono::duration<double>(Clock::now() - begin).count();
+      on_frame(d, f, points, values);
+    }
+    return decoder;
+  };
   // Decode times, each the median of three runs: the positions alone, the
   // positions with each array in turn (that array's time is the
   // difference), and everything.
-  auto timed_decode = [&](int only) -> Result<double> {  // only: -1 none, -2 every array
+  auto timed_decode = [&](int only) -> Result<double> {
     std::vector<double> runs;
     for (int run = 0; run < 3; ++run) {
-      Result<std::unique_ptr<Decoder>> decoder = Decoder::OpenBuffer(sink.bytes());
-      if (!decoder.ok()) return decoder.status();
-      Decoder& d = *decoder.value();
-      for (size_t i = 0; i < specs.size(); ++i) d.SetAttributeEnabled(i, only == -2 || only == int(i));
-      std::vector<uint8_t> points(a.points[0].values.size());
-      std::vector<std::vector<uint8_t>> values(specs.size());
-      for (size_t i = 0; i < specs.size(); ++i) values[i].resize(a.arrays[0][coded_index[i]].values.size());
-      const auto begin = Clock::now();
-      for (uint32_t f = 0; f < a.num_frames(); ++f) {
-        Status st = points_double ? d.DecodeFrame(f, reinterpret_cast<double*>(points.data()))
-                                  : d.DecodeFrame(f, reinterpret_cast<float*>(points.data()));
-        if (!st.ok()) return st;
-        for (size_t i = 0; i < specs.size(); ++i)
-          if ((only == -2 || only == int(i)) && !(st = d.DecodeAttribute(f, i, values[i].data())).ok()) return st;
-      }
-      runs.push_back(std::chrono::duration<double>(Clock::now() - begin).count());
+      double seconds;
+      Result<std::unique_ptr<Decoder>> decoded = decode_all(
+          only, [](const Decoder&, uint32_t, const std::vector<uint8_t>&, const std::vector<std::vector<uint8_t>>&) {},
+          &seconds);
+      if (!decoded.ok()) return decoded.status();
+      runs.push_back(seconds);
     }
     std::sort(runs.begin(), runs.end());
     return runs[1];
@@ -382,53 +398,45 @@ Status RunDynapack(const FieldAnimation& a, const std::vector<Stack>& stacks, do
   }
 
   // Then a pass that checks every value.
-  {
-    Result<std::unique_ptr<Decoder>> decoder = Decoder::OpenBuffer(sink.bytes());
-    if (!decoder.ok()) return decoder.status();
-    Decoder& d = *decoder.value();
-    std::vector<uint8_t> points(a.points[0].values.size());
-    std::vector<std::vector<uint8_t>> values(specs.size());
-    for (size_t i = 0; i < specs.size(); ++i) values[i].resize(a.arrays[0][coded_index[i]].values.size());
-    for (uint32_t f = 0; f < a.num_frames(); ++f) {
-      s = points_double ? d.DecodeFrame(f, reinterpret_cast<double*>(points.data()))
-                        : d.DecodeFrame(f, reinterpret_cast<float*>(points.data()));
-      if (!s.ok()) return s;
-      for (size_t i = 0; i < specs.size(); ++i)
-        if (!(s = d.DecodeAttribute(f, i, values[i].data())).ok()) return s;
-      Stack original = stacks[0];
-      original.bytes = a.points[f].values;
-      original.frames = 1;
-      if (relative <= 0) out->exact = out->exact && points == a.points[f].values;
-      out->point_error = std::max(out->point_error, MaxError(original, points));
-      out->max_error.resize(specs.size(), 0);
-      for (size_t i = 0; i < specs.size(); ++i) {
-        const LooseArray& x = a.arrays[f][coded_index[i]];
-        Stack one;
-        one.type = x.type;
-        one.components = x.components;
-        one.tuples = x.tuples;
-        one.frames = 1;
-        one.bytes = x.values;
-        const double e = MaxError(one, values[i]);
-        out->max_error[i] = std::max(out->max_error[i], e);
-        if (d.attributes()[i].spec.tolerance.mode == Tolerance::Mode::kLossless)
-          out->exact = out->exact && values[i] == x.values;
-        else
-          out->within = out->within && e <= d.attributes()[i].max_error;
-      }
+  out->max_error.assign(specs.size(), 0);
+  auto check = [&](const Decoder& d, uint32_t f, const std::vector<uint8_t>& points,
+                   const std::vector<std::vector<uint8_t>>& values) {
+    Stack original = stacks[0];
+    original.bytes = a.points[f].values;
+    original.frames = 1;
+    if (relative <= 0) out->exact = out->exact && points == a.points[f].values;
+    out->point_error = std::max(out->point_error, MaxError(original, points));
+    for (size_t i = 0; i < specs.size(); ++i) {
+      const LooseArray& x = a.arrays[f][coded_index[i]];
+      Stack one;
+      one.type = x.type;
+      one.components = x.components;
+      one.tuples = x.tuples;
+      one.frames = 1;
+      one.bytes = x.values;
+      const double e = MaxError(one, values[i]);
+      out->max_error[i] = std::max(out->max_error[i], e);
+      if (d.attributes()[i].spec.tolerance.mode == Tolerance::Mode::kLossless)
+        out->exact = out->exact && values[i] == x.values;
+      else
+        out->within = out->within && e <= d.attributes()[i].max_error;
     }
-    out->point_bound = d.info().max_error;
-    Result<std::vector<uint64_t>> bytes = d.MeasureAttributeBytes();
-    if (!bytes.ok()) return bytes.status();
-    out->array_bytes = bytes.value();
-    out->bounds.clear();
-    for (const AttributeInfo& info : d.attributes()) out->bounds.push_back(info.max_error);
-    // Float points add their own rounding (half an ulp) to the bound.
-    double largest = 0;
-    for (size_t i = 0; i < stacks[0].values(); ++i) largest = std::max(largest, std::fabs(stacks[0].Value(i)));
-    const double rounding = points_double ? 0 : largest * 0x1p-24;
-    out->within = out->within && (relative <= 0 || out->point_error <= d.info().max_error * (1 + 1e-12) + rounding);
-  }
+  };
+  double seconds;
+  Result<std::unique_ptr<Decoder>> checked = decode_all(-2, check, &seconds);
+  if (!checked.ok()) return checked.status();
+  Decoder& d = *checked.value();
+  out->point_bound = d.info().max_error;
+  Result<std::vector<uint64_t>> bytes = d.MeasureAttributeBytes();
+  if (!bytes.ok()) return bytes.status();
+  out->array_bytes = bytes.value();
+  out->bounds.clear();
+  for (const AttributeInfo& info : d.attributes()) out->bounds.push_back(info.max_error);
+  // Float points add their own rounding (half an ulp) to the bound.
+  double largest = 0;
+  for (size_t i = 0; i < stacks[0].values(); ++i) largest = std::max(largest, std::fabs(stacks[0].Value(i)));
+  const double rounding = points_double ? 0 : largest * 0x1p-24;
+  out->within = out->within && (relative <= 0 || out->point_error <= d.info().max_error * (1 + 1e-12) + rounding);
   return Status::Ok();
 }
 
