@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstring>
 #include <string>
+#include <type_traits>
 
 #include "rounding.h"
 
@@ -20,32 +21,34 @@ void Store(void* values, size_t index, T v) {
   std::memcpy(static_cast<uint8_t*>(values) + index * sizeof(T), &v, sizeof(T));
 }
 
+// Calls body(C) with the component count C, a constant for 1 and 3: a
+// frame's values go through the loops below, and a loop of unknown length
+// per element cost about as much as the load or store.
+template <typename Body>
+void WithComponents(uint32_t components, Body body) {
+  switch (components) {
+    case 1: return body(std::integral_constant<uint32_t, 1>());
+    case 3: return body(std::integral_constant<uint32_t, 3>());
+    default: return body(components);
+  }
+}
+
 // Integers (and exact floats through their bits) element by element.
 template <typename T, typename F>
 void MapExact(const void* values, const std::vector<uint32_t>& order, uint32_t components,
               int64_t* codes, F code_of) {
-  for (size_t i = 0; i < order.size(); ++i)
-    for (uint32_t k = 0; k < components; ++k)
-      codes[i * components + k] = code_of(Load<T>(values, size_t(order[i]) * components + k));
-}
-// kComponents: 1 or 3 as a constant (a frame's values go through here, and
-// a loop of unknown length per element cost as much as the store), 0 for
-// any count.
-template <uint32_t kComponents, typename T, typename F>
-void UnmapElements(const int64_t* codes, const std::vector<uint32_t>& order, uint32_t components, void* values,
-                   F value_of) {
-  const uint32_t C = kComponents ? kComponents : components;
-  for (size_t i = 0; i < order.size(); ++i)
-    for (uint32_t k = 0; k < C; ++k) Store<T>(values, size_t(order[i]) * C + k, value_of(codes[i * C + k]));
+  WithComponents(components, [&](auto C) {
+    for (size_t i = 0; i < order.size(); ++i)
+      for (uint32_t k = 0; k < C; ++k) codes[i * C + k] = code_of(Load<T>(values, size_t(order[i]) * C + k));
+  });
 }
 template <typename T, typename F>
 void UnmapExact(const int64_t* codes, const std::vector<uint32_t>& order, uint32_t components,
                 void* values, F value_of) {
-  switch (components) {
-    case 1: return UnmapElements<1, T>(codes, order, components, values, value_of);
-    case 3: return UnmapElements<3, T>(codes, order, components, values, value_of);
-    default: return UnmapElements<0, T>(codes, order, components, values, value_of);
-  }
+  WithComponents(components, [&](auto C) {
+    for (size_t i = 0; i < order.size(); ++i)
+      for (uint32_t k = 0; k < C; ++k) Store<T>(values, size_t(order[i]) * C + k, value_of(codes[i * C + k]));
+  });
 }
 
 }  // namespace
