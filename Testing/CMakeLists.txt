@@ -10,6 +10,7 @@ add_executable(dynapack_core_tests
   Core/predictor_test.cc
   Core/replica_rule_test.cc
   Core/rate_caps_test.cc
+  Core/still_blocks_test.cc
   Core/velocity_rule_test.cc
   Core/range_coder_test.cc
   Core/rans_coder_test.cc

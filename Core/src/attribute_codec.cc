@@ -119,6 +119,7 @@ AttributeCoding AttributeCodingOf(uint32_t required_features) {
   coding.replica_rule = required_features & format::kFeatureReplicaRule;
   coding.rate_caps = required_features & format::kFeatureRateCaps;
   coding.velocity_rule = required_features & format::kFeatureVelocityRule;
+  coding.still_blocks = required_features & format::kFeatureStillBlocks;
   return coding;
 }
 
@@ -182,6 +183,11 @@ void AttributeCodec::Reset() {
   top_bit_models_.assign(kComponentBuckets, TopBitModels());
   sign_models_.assign(coding_.neighbour_contexts ? kComponentBuckets * 2 * kSignContexts : 0, AdaptiveModel<2>());
   last_length_.assign(size_t(components_) * (loop_.size() + 1), 0);  // and the sentinel's
+  if (coding_.still_blocks) {
+    still_models_.assign(kStillBuckets * 4, AdaptiveModel<2>());
+    const size_t blocks = (loop_.size() + format::kStillBlockElements - 1) / format::kStillBlockElements;
+    still_memory_.assign(blocks * components_, 0);
+  }
 }
 
 uint32_t AttributeCodec::LengthContext(uint32_t own, uint32_t a, uint32_t b) const {
@@ -213,6 +219,7 @@ void AttributeCodec::SetRateCap(int cap) {
     for (AdaptiveModel<2>& m : t.by_class) m.SetRateCap(cap);
   }
   for (AdaptiveModel<2>& m : sign_models_) m.SetRateCap(cap);
+  for (AdaptiveModel<2>& m : still_models_) m.SetRateCap(cap);
 }
 
 void AttributeCodec::SetRowRateCap(std::vector<LengthModel>* row, int cap) {
@@ -223,12 +230,12 @@ void AttributeCodec::SetRowRateCap(std::vector<LengthModel>* row, int cap) {
 }
 
 // Inlined into each value's step, where k and the file's features fold in.
-__attribute__((always_inline)) inline uint32_t AttributeCodec::LowContext(bool partial, uint32_t k, uint32_t own,
-                                                                          uint32_t a, uint32_t b,
-                                                                          uint32_t previous) const {
+__attribute__((always_inline)) inline uint32_t AttributeCodec::LowContext(bool rate_caps, bool partial, uint32_t k,
+                                                                          uint32_t own, uint32_t a, uint32_t b,
+                                                                          uint32_t previous) {
   const uint32_t bucket = std::min(k, kComponentBuckets - 1);
   const uint32_t within = ContextWithin(own, a, b);
-  if (!coding_.rate_caps) return (partial ? kGroupContexts : 0) + bucket * kComponentContexts + within;
+  if (!rate_caps) return (partial ? kGroupContexts : 0) + bucket * kComponentContexts + within;
   uint32_t low = (partial ? kLowGroupContexts : 0) + within;
   if (bucket > 0) {
     const uint32_t c = previous & 15;
@@ -239,9 +246,9 @@ __attribute__((always_inline)) inline uint32_t AttributeCodec::LowContext(bool p
 }
 
 // Forced inline, as LowContext: these are asked in the attribute loops.
-__attribute__((always_inline)) inline uint32_t AttributeCodec::HighContext(bool partial, uint32_t k, uint32_t own,
-                                                                           uint32_t a, uint32_t b) const {
-  if (!coding_.rate_caps) return LowContext(partial, k, own, a, b, 0);  // one context for both before 2.7
+__attribute__((always_inline)) inline uint32_t AttributeCodec::HighContext(bool rate_caps, bool partial, uint32_t k,
+                                                                           uint32_t own, uint32_t a, uint32_t b) {
+  if (!rate_caps) return LowContext(false, partial, k, own, a, b, 0);  // one context for both before 2.7
   const uint32_t bucket = std::min(k, kComponentBuckets - 1);
   const int near = int(std::max(a & 15, b & 15)) - int(own & 15);
   return (partial ? kComponentBuckets * kHighComponentContexts : 0) + bucket * kHighComponentContexts +
@@ -249,9 +256,10 @@ __attribute__((always_inline)) inline uint32_t AttributeCodec::HighContext(bool 
                                                                                          kNeighbourReach));
 }
 
-__attribute__((always_inline)) inline AdaptiveModel<2>* AttributeCodec::SignModelAt(uint32_t bucket, bool partial,
+__attribute__((always_inline)) inline AdaptiveModel<2>* AttributeCodec::SignModelAt(AdaptiveModel<2>* models,
+                                                                                   uint32_t bucket, bool partial,
                                                                                    uint32_t context) {
-  return &sign_models_[(bucket * 2 + (partial ? 1 : 0)) * kSignContexts + context];
+  return &models[(bucket * 2 + (partial ? 1 : 0)) * kSignContexts + context];
 }
 
 __attribute__((always_inline)) inline uint32_t AttributeCodec::SignContext(uint32_t side, uint32_t own, uint32_t a,
@@ -373,31 +381,48 @@ bool AttributeCodec::Run(Coder* coders, int64_t* cur, const int64_t* prev, const
   uint8_t* last_length = last_length_.data();
   ResidualLowModel* low_models = low_models_.data();
   ResidualHighModel* high_models = high_models_.data();
+  // The members the loops read, in locals: the loops' byte stores (class
+  // memories, lengths) could alias the members, which would then be loaded
+  // again for every value.
+  const bool rate_caps = coding_.rate_caps, neighbour_contexts = coding_.neighbour_contexts;
+  const bool blocks = coding_.still_blocks;
+  const FloatBits float_bits = float_bits_;
+  const int64_t* const offsets = offsets_;
+  AdaptiveModel<2>* const sign_models = sign_models_.data();
+  TopBitModels* const top_models = top_bit_models_.data();
+  const ValueRule weights = rule;  // the blend's
   bool corrupt = false;
   int64_t replica[3];  // kReplica: the element's three predictions, made at component 0
   uint32_t previous_component = 0;  // the class and sign of the element's component k - 1
+  // The prediction of element i, component k; asked once per value, in
+  // coding order (Replica's three are made at component 0).
+  auto predict = [&](uint32_t i, uint32_t k) __attribute__((always_inline)) -> int64_t {
+    if constexpr (kPredictor == ValuePredictor::kReplica) {
+      if (k == 0) ReplicaPredictions(loop[i], cur, prev, i, replica);
+      return replica[k];
+    } else if constexpr (kPredictor == ValuePredictor::kVelocity) {
+      return S(U(prev[size_t(i) * C + k]) + U(offsets[size_t(i) * C + k]));
+    } else {
+      const LoopElement& e = loop[i];
+      return Predict<kPredictor>(e.level, e.a, e.b, e.o, cur, prev, i, k, C, weights, float_bits);
+    }
+  };
   // One value: element i, component k, on `coder`; inlined, so that k is a
   // constant at each call (a call per value cost a third of decoding).
   auto value = [&](Coder& coder, uint32_t i, uint32_t k) __attribute__((always_inline)) {
     const LoopElement& e = loop[i];
     const uint32_t group = e.level == Neighbourhood::kTriangle ? 0 : kGroupContexts;
-    int64_t predicted;
-    if constexpr (kPredictor == ValuePredictor::kReplica) {
-      if (k == 0) ReplicaPredictions(e, cur, prev, i, replica);
-      predicted = replica[k];
-    } else if constexpr (kPredictor == ValuePredictor::kVelocity) {
-      predicted = S(U(prev[size_t(i) * C + k]) + U(offsets_[size_t(i) * C + k]));
-    } else {
-      predicted = Predict<kPredictor>(e.level, e.a, e.b, e.o, cur, prev, i, k, C, rule, float_bits_);
-    }
+    const int64_t predicted = predict(i, k);
     const size_t at = size_t(i) * C + k;
     const uint32_t own = uint32_t(previous_class[at]);
     const uint32_t a = uint32_t(previous_class[size_t(e.a) * C + k]);
     const uint32_t b = uint32_t(previous_class[size_t(e.b) * C + k]);
     const uint32_t bucket = std::min(k, kComponentBuckets - 1);
-    ResidualLowModel& low = low_models[LowContext(group != 0, k, own, a, b, previous_component)];
+    ResidualLowModel& low = low_models[LowContext(rate_caps, group != 0, k, own, a, b, previous_component)];
     // The high model is looked up only for a residual past the low model.
-    auto high_model = [&]() -> ResidualHighModel& { return high_models[HighContext(group != 0, k, own, a, b)]; };
+    auto high_model = [&]() -> ResidualHighModel& {
+      return high_models[HighContext(rate_caps, group != 0, k, own, a, b)];
+    };
     // A large residual's models; looked up only when one comes.
     // Its inputs by value: this closure goes by reference to the large
     // residual's out-of-line path, and capturing the value's locals by
@@ -407,7 +432,7 @@ bool AttributeCodec::Run(Coder* coders, int64_t* cur, const int64_t* prev, const
       return LengthModelAt(bucket, LengthContext(*own_length, *a_length, *b_length));
     };
     auto sign_model = [&]() -> AdaptiveModel<2>* {
-      if (!coding_.neighbour_contexts) return nullptr;
+      if (!neighbour_contexts) return nullptr;
       // The side of the prediction the alternative lies on: the space rule,
       // or for the space predictor the element's value in the reference;
       // none for an element without neighbours (whose keyframe residuals
@@ -420,9 +445,9 @@ bool AttributeCodec::Run(Coder* coders, int64_t* cur, const int64_t* prev, const
                 : SpaceRule(e.level, size_t(e.a) * C + k, size_t(e.b) * C + k, size_t(e.o) * C + k, cur, i, k, C);
         side = S(U(alternative) - U(predicted));
       }
-      return SignModelAt(bucket, group != 0, SignContext(side == 0 ? 0 : side > 0 ? 1 : 2, own, a, b));
+      return SignModelAt(sign_models, bucket, group != 0, SignContext(side == 0 ? 0 : side > 0 ? 1 : 2, own, a, b));
     };
-    TopBitModels* top = &top_bit_models_[bucket];
+    TopBitModels* top = &top_models[bucket];
     uint8_t class_and_sign;
     if constexpr (kEncode) {
       class_and_sign = EncodeAttributeResidual(coder, low, high_model, sign_model, length_model, top,
@@ -435,31 +460,111 @@ bool AttributeCodec::Run(Coder* coders, int64_t* cur, const int64_t* prev, const
     previous_class[at] = ClassMemory(class_and_sign);
     previous_component = class_and_sign;
   };
+  // A value of a still block (2.9): its prediction, and memories of a zero
+  // residual, as value() would leave them.
+  auto still = [&](uint32_t i, uint32_t k) __attribute__((always_inline)) {
+    const size_t at = size_t(i) * C + k;
+    const int64_t predicted = predict(i, k);
+    if constexpr (!kEncode) cur[at] = predicted;
+    previous_class[at] = ClassMemory(0);
+    last_length[at] = 0;
+    previous_component = 0;
+  };
+  // 2.9: per component, whether the block is still (block 0's context:
+  // the block before it was not).
+  block_still_.assign(C, 0);
+  uint8_t* block_still = block_still_.data();
+  // The encoder's look first: which components of the block [begin, end)
+  // have only zero residuals (predictions asked in coding order, as the
+  // coding asks them).
+  std::vector<uint8_t> looked(kEncode ? C : 0);
+  auto look = [&](uint32_t begin, uint32_t end) {
+    for (uint32_t k = 0; k < C; ++k) looked[k] = 1;
+    for (uint32_t i = begin; i < end; ++i)
+      for (uint32_t k = 0; k < C; ++k)
+        if (cur[size_t(i) * C + k] != predict(i, k)) looked[k] = 0;
+  };
+  // The still symbol of the block at `begin`, component k, on `coder`.
+  auto block = [&](Coder& coder, uint32_t begin, uint32_t k) __attribute__((always_inline)) {
+    uint8_t& last_time = still_memory_[size_t(begin / format::kStillBlockElements) * C + k];
+    AdaptiveModel<2>& model = StillModel(k, block_still[k], last_time);
+    if constexpr (kEncode) {
+      block_still[k] = looked[k];
+      coder.Encode(model, block_still[k]);
+    } else {
+      block_still[k] = uint8_t(coder.Decode(model));
+    }
+    last_time = block_still[k];
+  };
+  // Without still blocks, one span of all the elements: the loops are then
+  // those of files before 2.9, with no step at each block.
+  const uint32_t span = blocks ? format::kStillBlockElements : std::max(n, 1u);
   // Local coders, not an array: the compiler then keeps the decoders' state
   // in registers (as the frame codec does).
   if constexpr (kComponents == 1) {
     Coder even = std::move(coders[0]), odd = std::move(coders[1]);
-    uint32_t i = 0;
-    for (; i + 1 < n; i += 2) {
-      value(even, i, 0);
-      value(odd, i + 1, 0);
+    for (uint32_t begin = 0; begin < n; begin += span) {
+      const uint32_t end = std::min(n, begin + span);
+      if (blocks) {
+        if constexpr (kEncode) look(begin, end);
+        block(even, begin, 0);
+        if (block_still[0]) {
+          for (uint32_t i = begin; i < end; ++i) still(i, 0);
+          continue;
+        }
+      }
+      uint32_t i = begin;
+      for (; i + 1 < end; i += 2) {
+        value(even, i, 0);
+        value(odd, i + 1, 0);
+      }
+      if (i < end) value(even, i, 0);
     }
-    if (i < n) value(even, i, 0);
     coders[0] = std::move(even);
     coders[1] = std::move(odd);
   } else if constexpr (kComponents == 3) {
     Coder x = std::move(coders[0]), y = std::move(coders[1]), z = std::move(coders[2]);
-    for (uint32_t i = 0; i < n; ++i) {
-      value(x, i, 0);
-      value(y, i, 1);
-      value(z, i, 2);
+    for (uint32_t begin = 0; begin < n; begin += span) {
+      const uint32_t end = std::min(n, begin + span);
+      if (blocks) {
+        if constexpr (kEncode) look(begin, end);
+        block(x, begin, 0);
+        block(y, begin, 1);
+        block(z, begin, 2);
+        // In locals: the loops' byte stores could otherwise alias them.
+        const bool sx = block_still[0], sy = block_still[1], sz = block_still[2];
+        if (sx || sy || sz) {
+          for (uint32_t i = begin; i < end; ++i) {
+            if (sx) still(i, 0); else value(x, i, 0);
+            if (sy) still(i, 1); else value(y, i, 1);
+            if (sz) still(i, 2); else value(z, i, 2);
+          }
+          continue;
+        }
+      }
+      for (uint32_t i = begin; i < end; ++i) {
+        value(x, i, 0);
+        value(y, i, 1);
+        value(z, i, 2);
+      }
     }
     coders[0] = std::move(x);
     coders[1] = std::move(y);
     coders[2] = std::move(z);
   } else {
-    for (uint32_t i = 0; i < n; ++i)
-      for (uint32_t k = 0; k < C; ++k) value(coders[k], i, k);
+    for (uint32_t begin = 0; begin < n; begin += span) {
+      const uint32_t end = std::min(n, begin + span);
+      if (blocks) {
+        if constexpr (kEncode) look(begin, end);
+        for (uint32_t k = 0; k < C; ++k) block(coders[k], begin, k);
+      }
+      for (uint32_t i = begin; i < end; ++i)
+        for (uint32_t k = 0; k < C; ++k)
+          if (blocks && block_still[k])
+            still(i, k);
+          else
+            value(coders[k], i, k);
+    }
   }
   return !corrupt;
 }
@@ -557,20 +662,33 @@ Status AttributeCodec::ShowKeyframeTail(const ByteSpan* streams, size_t num_stre
   // last class and length a keyframe has reset.
   bool corrupt = false;
   uint8_t class_and_sign = 0;
+  // 2.9: the tail goes on in the last block Run coded, then in blocks of
+  // its own, whose memories a keyframe has reset.
+  std::vector<uint8_t> still(block_still_);
+  still.resize(C, 0);
   for (uint64_t i = n; i < n + unused; ++i) {
     if (i % 4096 == 0)
       for (const RansDecoder& d : decoders)
         if (d.overran()) return Status(StatusCode::kCorruptData, "frame 0 does not hold the vertices the header claims");
+    if (coding_.still_blocks && i % format::kStillBlockElements == 0)
+      for (uint32_t k = 0; k < C; ++k) still[k] = uint8_t(decoders[C == 1 ? 0 : k].Decode(StillModel(k, still[k], 0)));
     for (uint32_t k = 0; k < C; ++k) {
+      if (coding_.still_blocks && still[k]) {
+        class_and_sign = 0;
+        continue;
+      }
       const uint32_t bucket = std::min(k, kComponentBuckets - 1);
       // The previous component's class and sign: this element's, just read.
-      const uint32_t low = LowContext(true, k, 0, 0, 0, k > 0 ? class_and_sign : 0);
-      const uint32_t high = HighContext(true, k, 0, 0, 0);
+      const uint32_t low = LowContext(coding_.rate_caps, true, k, 0, 0, 0, k > 0 ? class_and_sign : 0);
+      const uint32_t high = HighContext(coding_.rate_caps, true, k, 0, 0, 0);
       uint8_t last_length = 0;
       // No neighbours: the sentinel's memories (0), and no side.
       DecodeAttributeResidual(
           decoders[C == 1 ? i % 2 : k], low_models_[low], [&]() -> ResidualHighModel& { return high_models_[high]; },
-          [&]() { return coding_.neighbour_contexts ? SignModelAt(bucket, true, SignContext(0, 0, 0, 0)) : nullptr; },
+          [&]() {
+            return coding_.neighbour_contexts ? SignModelAt(sign_models_.data(), bucket, true, SignContext(0, 0, 0, 0))
+                                              : nullptr;
+          },
           [&]() { return LengthModelAt(bucket, LengthContext(0, 0, 0)); }, &top_bit_models_[bucket], &last_length,
           &class_and_sign, &corrupt);
     }

@@ -12,6 +12,7 @@
 
 #include <dynapack/dynapack.h>
 
+#include <algorithm>
 #include <vector>
 
 #include "container.h"
@@ -73,6 +74,7 @@ struct AttributeCoding {
   // previous component's class and of wider classes for the high models.
   bool rate_caps = false;
   bool velocity_rule = false;  // 2.8, kFeatureVelocityRule: predictor 7
+  bool still_blocks = false;   // 2.9, kFeatureStillBlocks
 };
 // The features of a file's HEAD.
 AttributeCoding AttributeCodingOf(uint32_t required_features);
@@ -163,16 +165,24 @@ class AttributeCodec {
   // own, a, b are class memories, previous the class and sign of the
   // element's previous component this frame (read for k > 0); partial: no
   // full neighbourhood.
-  uint32_t LowContext(bool partial, uint32_t k, uint32_t own, uint32_t a, uint32_t b, uint32_t previous) const;
-  uint32_t HighContext(bool partial, uint32_t k, uint32_t own, uint32_t a, uint32_t b) const;
+  // rate_caps: the file's (the loops pass a copy held in a register).
+  static uint32_t LowContext(bool rate_caps, bool partial, uint32_t k, uint32_t own, uint32_t a, uint32_t b,
+                             uint32_t previous);
+  static uint32_t HighContext(bool rate_caps, bool partial, uint32_t k, uint32_t own, uint32_t a, uint32_t b);
   static constexpr uint32_t kLengthRows = 15;
   // 2.5: the sign model of a large residual, from the side of the
   // prediction its alternative lies on (0 on it, 1 above, 2 below) and the
   // class memories of the element and of a and b.
   static uint32_t SignContext(uint32_t side, uint32_t own, uint32_t a, uint32_t b);
   // partial: the element has no full (triangle) neighbourhood.
-  AdaptiveModel<2>* SignModelAt(uint32_t bucket, bool partial, uint32_t context);
+  static AdaptiveModel<2>* SignModelAt(AdaptiveModel<2>* models, uint32_t bucket, bool partial, uint32_t context);
   static constexpr uint32_t kSignContexts = 81;
+  // 2.9: the model of block j's still symbol for component k, by whether
+  // block j - 1 was still in k this frame and block j when last coded.
+  AdaptiveModel<2>& StillModel(uint32_t k, uint32_t previous_block, uint32_t last_time) {
+    return still_models_[std::min(k, kStillBuckets - 1) * 4 + previous_block * 2 + last_time];
+  }
+  static constexpr uint32_t kStillBuckets = 4;  // components 0, 1, 2 and the rest share
 
   uint32_t components_;
   AttributeCoding coding_;
@@ -188,6 +198,11 @@ class AttributeCodec {
   std::vector<TopBitModels> top_bit_models_;  // per component bucket
   std::vector<AdaptiveModel<2>> sign_models_;  // 2.5: per component bucket, group and SignContext
   std::vector<uint8_t> last_length_;         // per element and component
+  std::vector<AdaptiveModel<2>> still_models_;  // 2.9: kStillBuckets x 4
+  std::vector<uint8_t> still_memory_;         // 2.9: per block and component, still when last coded
+  // 2.9: per component, whether the block Run coded last was still (what
+  // ShowKeyframeTail goes on from).
+  std::vector<uint8_t> block_still_;
   int rate_cap_ = format::kBaseRateCap;      // the models' (SetRateCap)
   const int64_t* offsets_ = nullptr;         // kVelocity's, while a frame is coded
   std::vector<RansEncoder> coders_;

@@ -317,6 +317,7 @@ Result<std::vector<IndexEntry>> ParseIndex(const std::vector<uint8_t>& payload,
 }
 
 uint16_t MinorFor(uint32_t required_features) {
+  if (required_features & format::kFeatureStillBlocks) return format::kVersionMinorStillBlocks;
   if (required_features & format::kFeatureVelocityRule) return format::kVersionMinorVelocityRule;
   if (required_features & format::kFeatureRateCaps) return format::kVersionMinorRateCaps;
   if (required_features & format::kFeatureReplicaRule) return format::kVersionMinorReplicaRule;

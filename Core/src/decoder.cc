@@ -282,6 +282,7 @@ struct Decoder::Impl {
     Result<AttributeSection> section = ParseSection(f.value().attributes, 0);
     if (!section.ok()) return Status(section.status().code(), "frame 0: " + section.status().message());
     const size_t first = in_section ? 1 : 0;
+    const bool still_blocks = header.required_features & format::kFeatureStillBlocks;
     if (section.value().coded.size() != first + attribute_infos.size())
       return Status(StatusCode::kCorruptData, "frame 0 holds the wrong number of attributes");
     for (size_t i = 0; i < attribute_infos.size(); ++i) {
@@ -290,7 +291,7 @@ struct Decoder::Impl {
           spec.association == Association::kPoint ? connectivity.order.records.size() : cell_order.records.size();
       const std::vector<ByteSpan>& streams = section.value().coded[first + i].streams;
       uint64_t most = 0;
-      for (const ByteSpan& stream : streams) most += MaxSymbolsIn(stream.size);
+      for (const ByteSpan& stream : streams) most += MaxValuesIn(stream.size, still_blocks);
       if (streams.size() != AttributeStreams(spec.components) || elements * spec.components > most)
         return Status(StatusCode::kCorruptData, "array '" + spec.name + "': more values than frame 0 can hold");
     }
@@ -331,8 +332,12 @@ struct Decoder::Impl {
   Status CheckClaims() const {
     if (header.num_triangles > MaxSymbolsIn(connectivity_bytes.size()))
       return Status(StatusCode::kCorruptData, "more triangles than the connectivity can hold");
+    // Positions in the attribute section may hold still blocks (2.9).
+    const bool still_blocks = (header.required_features & format::kFeatureStillBlocks) &&
+                              (header.required_features &
+                               (format::kFeatureLosslessPositions | format::kFeatureAutoPositions));
     const uint64_t vertex_limit =
-        frames.empty() ? 3ull * header.num_triangles + 65536 : MaxSymbolsIn(frames[0].size / 3);
+        frames.empty() ? 3ull * header.num_triangles + 65536 : MaxValuesIn(frames[0].size / 3, still_blocks);
     if (header.num_vertices > vertex_limit)
       return Status(StatusCode::kCorruptData, "more vertices than the frames can hold");
     return Status::Ok();

@@ -299,7 +299,7 @@ struct Encoder::Impl {
                 const std::vector<VertexRecord>* records) {
     // Every coding feature; the header names those the attributes can use.
     coded.emplace_back(info, order, records, options.reference_window,
-                       AttributeCoding{true, true, true, true, true});
+                       AttributeCoding{true, true, true, true, true, true});
   }
 
   Status Emit(const std::vector<uint8_t>& bytes) {
@@ -332,7 +332,9 @@ struct Encoder::Impl {
     if (with_attributes) h.required_features |= format::kFeatureCells;
     if (with_attributes || PositionsInSection()) h.required_features |= format::kFeatureAttributes;
     // Only a file with coded values uses the neighbour contexts and the rate caps.
-    if (!coded.empty()) h.required_features |= format::kFeatureNeighbourContexts | format::kFeatureRateCaps;
+    if (!coded.empty())
+      h.required_features |=
+          format::kFeatureNeighbourContexts | format::kFeatureRateCaps | format::kFeatureStillBlocks;
     // The ratio rule may code lossless floats.
     for (const AttributeStream& a : coded)
       if (LosslessFloats(a.info) != FloatBits::kNone) h.required_features |= format::kFeatureRatioRule;

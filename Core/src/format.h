@@ -13,13 +13,15 @@ namespace dynapack::format {
 // mangling of the file.
 constexpr uint8_t kMagic[8] = {0x89, 'D', 'P', 'K', '\r', '\n', 0x1a, '\n'};
 constexpr uint16_t kVersionMajor = 2;  // what this writer writes
-constexpr uint16_t kVersionMinor = 8;  // readers accept any minor
+constexpr uint16_t kVersionMinor = 9;  // readers accept any minor
 // A file says the oldest minor that has what it uses: 2.1, 2.2 with
 // pieces (kFeaturePieces), 2.3 with number runs (kFeatureNumberRuns), 2.4
 // with order contexts (kFeatureOrderContexts), 2.5 with the neighbour
 // contexts of attribute residuals (kFeatureNeighbourContexts), 2.6 with the
 // attributes' Replica rule (kFeatureReplicaRule), 2.7 with the attributes'
-// rate caps and component contexts (kFeatureRateCaps).
+// rate caps and component contexts (kFeatureRateCaps), 2.8 with the
+// velocity rule (kFeatureVelocityRule), 2.9 with still blocks
+// (kFeatureStillBlocks).
 constexpr uint16_t kVersionMinorBase = 1;
 constexpr uint16_t kVersionMinorPieces = 2;
 constexpr uint16_t kVersionMinorNumberRuns = 3;
@@ -28,6 +30,7 @@ constexpr uint16_t kVersionMinorNeighbourContexts = 5;
 constexpr uint16_t kVersionMinorReplicaRule = 6;
 constexpr uint16_t kVersionMinorRateCaps = 7;
 constexpr uint16_t kVersionMinorVelocityRule = 8;
+constexpr uint16_t kVersionMinorStillBlocks = 9;
 // Files of major 1 are read too: their frames are on the 1.0 range coder
 // (Core/src/frame_codec_v1.cc).
 constexpr uint16_t kVersionMajorRangeCodedFrames = 1;
@@ -113,9 +116,17 @@ constexpr uint8_t kFinestRateCap = 7;
 // reference frame plus a weight times another three-component point
 // attribute's values there. Solvers write velocities beside positions.
 constexpr uint32_t kFeatureVelocityRule = 16384;
+// 2.9: each component of each block of kStillBlockElements elements (in
+// coding order) starts with a binary symbol that says whether all its
+// residuals are zero; a still block codes nothing more. A field that
+// changes in a region only (heat near its source, a flow around a body)
+// then costs next to nothing where it holds still, in bytes and in
+// decoding time.
+constexpr uint32_t kFeatureStillBlocks = 32768;
+constexpr uint32_t kStillBlockElements = 16;
 // The attribute coding features, which need attributes.
-constexpr uint32_t kAttributeCodingFeatures =
-    kFeatureNeighbourContexts | kFeatureRatioRule | kFeatureReplicaRule | kFeatureRateCaps | kFeatureVelocityRule;
+constexpr uint32_t kAttributeCodingFeatures = kFeatureNeighbourContexts | kFeatureRatioRule | kFeatureReplicaRule |
+                                              kFeatureRateCaps | kFeatureVelocityRule | kFeatureStillBlocks;
 // The features of CONN's input-order layouts.
 constexpr uint32_t kConnectivityCodingFeatures = kFeatureNumberRuns | kFeatureOrderContexts;
 // The coding features a file of pieces shows in its HEAD when any piece

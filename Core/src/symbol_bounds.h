@@ -14,6 +14,7 @@
 
 #include <cstdint>
 
+#include "format.h"
 #include "range_coder.h"
 
 namespace dynapack {
@@ -38,6 +39,11 @@ static_assert(kMostProbableFrequency < kProbabilityOne && kMaxSymbolsPerByte > 1
 constexpr uint64_t kStreamSlackBytes = 9;
 
 constexpr uint64_t MaxSymbolsIn(uint64_t bytes) { return (bytes + kStreamSlackBytes) * kMaxSymbolsPerByte; }
+// The most values an attribute stream of n bytes can hold: a symbol each,
+// or from 2.9 (still blocks) a symbol for a block of kStillBlockElements.
+constexpr uint64_t MaxValuesIn(uint64_t bytes, bool still_blocks) {
+  return MaxSymbolsIn(bytes) * (still_blocks ? format::kStillBlockElements : 1);
+}
 
 }  // namespace dynapack
 

@@ -174,7 +174,7 @@ TEST(Golden, PiecesBytesAreUnchanged) {
   auto whole = Decoder::OpenBuffer(ReadFile(GoldenPath("golden-fields.dpk")));
   ASSERT_TRUE(pieces.ok() && whole.ok()) << pieces.status().message();
   EXPECT_EQ(pieces.value()->info().num_pieces, 3u);
-  EXPECT_EQ(pieces.value()->info().version_minor, 8);  // "auto" positions and a vector: the velocity rule
+  EXPECT_EQ(pieces.value()->info().version_minor, 9);  // coded attributes: the still blocks
   for (uint32_t f : {0u, 5u, 2u}) {
     std::vector<float> a(3 * 63), b(3 * 63);
     ASSERT_TRUE(pieces.value()->DecodeFrame(f, a.data()).ok());
@@ -269,9 +269,11 @@ TEST_P(Version23, FilesStillDecode) { ExpectOldFileDecodes(GetParam(), 3); }
 
 // The field, lossless and pieces golden files of format 2.`minor` (folder
 // v2.`minor`) decode to what today's files of the same frames do.
-void ExpectOldFieldsDecode(int minor) {
+void ExpectOldFieldsDecode(int minor, std::vector<std::string> names = {"golden-fields.dpk",
+                                                                        "golden-fields-lossless.dpk",
+                                                                        "golden-fields-pieces.dpk"}) {
   const std::string folder = "v2." + std::to_string(minor) + "/";
-  for (const char* name : {"golden-fields.dpk", "golden-fields-lossless.dpk", "golden-fields-pieces.dpk"}) {
+  for (const std::string& name : names) {
     SCOPED_TRACE(folder + name);
     const std::vector<uint8_t> old = ReadFile(GoldenPath(folder + name));
     auto d = Decoder::OpenBuffer(old);
@@ -298,6 +300,13 @@ TEST(Version26, FieldsAndPiecesStillDecode) { ExpectOldFieldsDecode(6); }
 // Files of fields that version 2.7 wrote (before the velocity rule); its
 // files without a pair of three-component point attributes are today's.
 TEST(Version27, FieldsAndPiecesStillDecode) { ExpectOldFieldsDecode(7); }
+
+// Files of fields that version 2.8 wrote (before the still blocks); its
+// files that code no attribute are today's.
+TEST(Version28, FieldsPiecesAndVelocityStillDecode) {
+  ExpectOldFieldsDecode(8, {"golden-fields.dpk", "golden-fields-lossless.dpk", "golden-fields-pieces.dpk",
+                            "golden-fields-velocity.dpk", "golden-fields-velocity-lossless.dpk"});
+}
 
 std::string CaseName(const ::testing::TestParamInfo<GoldenCase>& info) {
   std::string name = info.param.file;

@@ -7,6 +7,7 @@
 #include <random>
 
 #include "attribute_codec.h"
+#include "attribute_coding_helpers.h"
 #include "coding_order_of.h"
 #include "test_meshes.h"
 
@@ -30,26 +31,8 @@ std::vector<std::vector<int64_t>> NoisyFrames(size_t elements, int frames, Sprea
 
 // The bytes of `frames` coded with every frame at `cap`; checks the decode.
 size_t CodedBytes(const CodingOrder& order, const std::vector<std::vector<int64_t>>& frames, int cap) {
-  const AttributeCoding coding{true, true, true, true};
-  AttributeCodec encoder(&order.records, 3, coding, FloatBits::kNone);
-  AttributeCodec decoder(&order.records, 3, coding, FloatBits::kNone);
-  std::vector<int64_t> decoded(frames[0].size()), before;
-  size_t bytes = 0;
-  for (size_t f = 0; f < frames.size(); ++f) {
-    const int64_t* prev = f ? frames[f - 1].data() : nullptr;
-    ValueRule rule = encoder.Choose(frames[f].data(), prev);
-    rule.rate_cap = uint8_t(cap);
-    const std::vector<std::vector<uint8_t>> streams = encoder.Encode(frames[f].data(), prev, rule);
-    std::vector<ByteSpan> spans;
-    for (const std::vector<uint8_t>& s : streams) {
-      spans.push_back({s.data(), s.size()});
-      bytes += s.size();
-    }
-    EXPECT_TRUE(decoder.Decode(spans.data(), spans.size(), f ? before.data() : nullptr, rule, decoded.data()).ok());
-    EXPECT_EQ(decoded, frames[f]) << "frame " << f << " at cap " << cap;
-    before = decoded;
-  }
-  return bytes;
+  SCOPED_TRACE(cap);
+  return testing::CodedAttributeBytes(order, 3, AttributeCoding{true, true, true, true}, frames, cap);
 }
 
 TEST(RateCaps, SlowRatesCodeASteadyFieldSmallerAndFastOnesAJumpingOne) {

@@ -489,6 +489,8 @@ REPLICA_VALUES_SEEN = set()
 RATE_CAPS_SEEN = set()
 # The targets the velocity rule predicted: None (steps), 32 or 64 (floats).
 VELOCITY_TARGETS_SEEN = set()
+# Still blocks (2.9) decoded: how many said still and how many did not.
+STILL_BLOCKS_SEEN = {0: 0, 1: 0}
 
 
 def sign_context(side, own, a, b):
@@ -603,14 +605,15 @@ def parse_head(payload):
     h["components"] = r.u32()
     h["window"] = r.u32() if h["features"] & 1 else 1
     f = h["features"]
-    check(not f & ~0x7FFF, "unknown required feature")
+    check(not f & ~0xFFFF, "unknown required feature")
     check(1 <= h["window"] <= 255, "reference window out of range")
     p = h["predictor"]
     check(p <= 4, "unknown predictor")
     check(p != 4 or f & (64 | 8), "predictor 4 without auto or lossless positions")
     check(not f & 64 or (p == 4 and f & 4 and not f & 8), "auto positions malformed")
     check(not f & 8 or f & 4, "lossless positions need attributes")
-    check(not f & (1024 | 2048 | 4096 | 8192 | 16384) or f & (4 | 128), "attribute coding features without attributes")
+    check(not f & (1024 | 2048 | 4096 | 8192 | 16384 | 32768) or f & (4 | 128),
+          "attribute coding features without attributes")
     check(h["point_type"] <= 1, "unknown point type")
     check(h["bits"] <= 30, "bits out of range")
     return h
@@ -1414,7 +1417,8 @@ class AttributeCoder:
     81 sign models per group and neighbourhood kind; with rate_caps (2.7),
     1800 low models (the previous component's class too) and 896 high ones
     (the element's whole class and its neighbours' against it), and a rate
-    cap a frame."""
+    cap a frame; with still_blocks (2.9), a still symbol per block of 16
+    elements and component, from 16 models."""
 
     def __init__(self, records, components, features, value_type, step):
         self.records = records
@@ -1426,6 +1430,7 @@ class AttributeCoder:
         self.rate_caps = bool(features & 8192)
         # predictor 7 (2.8): three components
         self.velocity = bool(features & 16384) and components == 3
+        self.still_blocks = bool(features & 32768)
         self.reset()
 
     def reset(self):
@@ -1439,12 +1444,14 @@ class AttributeCoder:
             lengths = [(Model(4), [Model(16) for _ in range(4)]) for _ in range(15 * 65)]
             self.groups.append((lengths, [Model(2) for _ in range(65)], [Model(2) for _ in range(15)]))
         self.signs = [Model(2) for _ in range(4 * 2 * 81)]
+        self.still = [Model(2) for _ in range(16)]
+        self.still_memory = [0] * (self.C * ((len(self.records) + 15) // 16))  # S of each block, last time
 
     def set_cap(self, cap):
         if cap == self.cap:
             return
         self.cap = cap
-        models = self.low + self.high + self.signs
+        models = self.low + self.high + self.signs + self.still
         for lengths, by_length, by_class in self.groups:
             models += by_length + by_class
             for quarter, within in lengths:
@@ -1523,8 +1530,16 @@ class AttributeCoder:
         coders = [Rans(s) for s in entry["streams"]]
         mem = self.memory
         sentinel = n
+        still = [0] * C  # the S of the block, per component
         for i, rec in enumerate(self.records):
             level, a, b, o = rec
+            if self.still_blocks and i % 16 == 0:
+                for k in range(C):
+                    j = (i // 16) * C + k
+                    model = self.still[4 * min(k, 3) + 2 * still[k] + self.still_memory[j]]
+                    still[k] = (coders[0] if C == 1 else coders[k]).decode(model)
+                    self.still_memory[j] = still[k]
+                    STILL_BLOCKS_SEEN[still[k]] += 1
             ma, mb = memory_neighbours(rec, sentinel)
             group = 0 if level == 3 else 360
             if predictor == 6:
@@ -1540,6 +1555,11 @@ class AttributeCoder:
                     p = rep[k] if predictor == 6 else self.predict(predictor, weights, rec, out, prev, i, k)
                 bucket = min(k, 3)
                 at = i * C + k
+                if self.still_blocks and still[k]:  # the residual 0, not coded
+                    out[at] = p
+                    mem[at] = 0
+                    self.last_length[at] = 0
+                    continue
                 low, high = self.contexts(level, bucket, mem[at], mem[ma * C + k], mem[mb * C + k],
                                           mem[at - 1] if k else 0)
                 st = coders[i % 2] if C == 1 else coders[k]

@@ -46,6 +46,8 @@ GOLDEN = [
     "v2.5/golden-fields.dpk", "v2.5/golden-fields-lossless.dpk", "v2.5/golden-fields-pieces.dpk",
     "v2.6/golden-fields.dpk", "v2.6/golden-fields-lossless.dpk", "v2.6/golden-fields-pieces.dpk",
     "v2.7/golden-fields.dpk", "v2.7/golden-fields-lossless.dpk", "v2.7/golden-fields-pieces.dpk",
+    "v2.8/golden-fields.dpk", "v2.8/golden-fields-lossless.dpk", "v2.8/golden-fields-pieces.dpk",
+    "v2.8/golden-fields-velocity.dpk", "v2.8/golden-fields-velocity-lossless.dpk",
     "v1.0/golden-space.dpk", "v1.0/golden-time.dpk", "v1.0/golden-elp.dpk", "v1.0/golden-replica-k4.dpk",
     "v2.0/golden-space.dpk", "v2.0/golden-time.dpk", "v2.0/golden-elp.dpk", "v2.0/golden-elp-w4.dpk",
     "v2.0/golden-replica-k4.dpk",
@@ -401,7 +403,7 @@ def run(args, work):
         f = h["features"]
         covered["layouts"].add("adjacent" if f & 32 else "input" if f & 2 else "walk")
         covered["predictors"].add(h["predictor"])
-        covered["features"] |= {b for b in range(15) if f >> b & 1}
+        covered["features"] |= {b for b in range(16) if f >> b & 1}
         covered["attributes"] += len(mine["attributes"])
         covered["loose arrays"] += sum(len(fr["loose"]) for fr in mine["frames"])
         print("%-50s %s  %2d frames, copies %-24s %.1f s" % (
@@ -421,6 +423,9 @@ def run(args, work):
         failures.append("the Replica rule did not read both floats and integers")
     if args.dynapack and not {5, 7} <= ref.RATE_CAPS_SEEN:
         failures.append("rate caps %s are not all covered" % sorted({5, 7} - ref.RATE_CAPS_SEEN))
+    print("still blocks (2.9): %d still, %d coded" % (ref.STILL_BLOCKS_SEEN[1], ref.STILL_BLOCKS_SEEN[0]))
+    if not (ref.STILL_BLOCKS_SEEN[1] and ref.STILL_BLOCKS_SEEN[0]):  # the 2.9 golden files have both
+        failures.append("still blocks were not decoded both still and coded")
     print("copy frames in: %s" % (", ".join(covered["copy frames"]) or "none"))
     print("coded frames after a copy in: %s" % (", ".join(covered["frames after a copy"]) or "none"))
     print("reference frames in: %s" % (", ".join(covered["reference frames"]) or "none"))
