@@ -42,12 +42,16 @@ void MapExact(const void* values, const std::vector<uint32_t>& order, uint32_t c
       for (uint32_t k = 0; k < C; ++k) codes[i * C + k] = code_of(Load<T>(values, size_t(order[i]) * C + k));
   });
 }
+// value_of takes its inputs by value: the byte stores here may alias
+// anything a reference reaches, which would then be loaded for every value.
 template <typename T, typename F>
 void UnmapExact(const int64_t* codes, const std::vector<uint32_t>& order, uint32_t components,
                 void* values, F value_of) {
+  const uint32_t* const elements = order.data();
+  const size_t n = order.size();
   WithComponents(components, [&](auto C) {
-    for (size_t i = 0; i < order.size(); ++i)
-      for (uint32_t k = 0; k < C; ++k) Store<T>(values, size_t(order[i]) * C + k, value_of(codes[i * C + k]));
+    for (size_t i = 0; i < n; ++i)
+      for (uint32_t k = 0; k < C; ++k) Store<T>(values, size_t(elements[i]) * C + k, value_of(codes[i * C + k]));
   });
 }
 
@@ -114,9 +118,9 @@ void ValueMapping::FromCodes(const int64_t* codes, const std::vector<uint32_t>& 
                              uint32_t components, void* values) const {
   if (step > 0) {
     if (type == ValueType::kFloat32)
-      UnmapExact<float>(codes, order, components, values, [&](int64_t q) { return float(double(q) * step); });
+      UnmapExact<float>(codes, order, components, values, [s = step](int64_t q) { return float(double(q) * s); });
     else
-      UnmapExact<double>(codes, order, components, values, [&](int64_t q) { return double(q) * step; });
+      UnmapExact<double>(codes, order, components, values, [s = step](int64_t q) { return double(q) * s; });
     return;
   }
   switch (type) {
