@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "blend_rule.h"
 #include "replica_rule.h"
 #include "residual_contexts.h"
 
@@ -51,14 +52,6 @@ inline int64_t SpaceRule(Neighbourhood level, size_t ia, size_t ib, size_t io, c
     case Neighbourhood::kNone: return i ? values[(i - 1) * C + k] : 0;
   }
   return 0;
-}
-
-// v' + (A (s - s') + B (s - v')) / 16, exactly, then modulo 2^64.
-inline int64_t BlendRule(int64_t before, int64_t space, int64_t space_before, int change_weight,
-                         int space_weight) {
-  const __int128 sum = __int128(change_weight) * (__int128(space) - space_before) +
-                       __int128(space_weight) * (__int128(space) - before);
-  return S(U(before) + uint64_t(int64_t(sum >> 4)));
 }
 
 // Prediction of element i, component k (C components), modulo 2^64.

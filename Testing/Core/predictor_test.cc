@@ -9,6 +9,7 @@
 #include <random>
 
 #include "attribute_codec.h"
+#include "blend_rule.h"
 #include "connectivity_codec.h"
 #include "test_meshes.h"
 
@@ -125,6 +126,28 @@ TEST(Predictors, WrappedParallelogramsEqualTheExactOnesModulo2To32) {
 // A lossless field whose noise level moves over the surface: format 2.5's
 // length contexts (the neighbours' lengths beside the element's own last
 // one) follow it, and both codings decode exactly.
+// The blend rule's 64-bit path gives what exact arithmetic gives, at the
+// edges of its range and past them (where the 128-bit path takes over), for
+// every pair of weights.
+TEST(Predictors, BlendRuleIsExactEverywhere) {
+  auto exact = [](int64_t before, int64_t space, int64_t space_before, int a, int b) {
+    const __int128 sum = __int128(a) * (__int128(space) - space_before) + __int128(b) * (__int128(space) - before);
+    return int64_t(uint64_t(before) + uint64_t(int64_t(sum >> 4)));
+  };
+  const int64_t edge = int64_t(1) << 56;
+  std::vector<int64_t> values = {0, 1, -1, 15, -17, edge - 1, -edge, edge, -edge - 1, edge / 2 + 3, -(edge / 2),
+                                 std::numeric_limits<int64_t>::max(), std::numeric_limits<int64_t>::min()};
+  std::mt19937_64 random(5);
+  for (int i = 0; i < 40; ++i) values.push_back(int64_t(random()) >> (random() % 16));
+  for (int64_t before : values)
+    for (int64_t space : values)
+      for (int64_t space_before : values)
+        for (int a : {0, 1, 7, 16, 31, 32})
+          for (int b : {0, 3, 16, 32})
+            ASSERT_EQ(BlendRule(before, space, space_before, a, b), exact(before, space, space_before, a, b))
+                << before << " " << space << " " << space_before << " " << a << " " << b;
+}
+
 TEST(AttributeCodec, NeighbourLengthsFollowANoiseLevelThatMoves) {
   const testing::TestMesh m = testing::SphereLike(40);
   const CodingOrder order = OrderOf(m.mesh);
