@@ -256,17 +256,21 @@ class Candidates {
   const std::vector<uint32_t>& faces() const { return faces_; }
   bool Has(uint32_t j) const { return listed_.Marked(j); }
 
-  // (UnplacedAround gives unplaced faces only.)
+  // (UnplacedAround gives unplaced faces only.) With `wanted` below
+  // kFaceEscape the list stops after that many: the first ones are the same,
+  // and a decoder that knows a triangle's rank needs no more (the others
+  // cost most of the search).
   void Find(const Walk& walk, const FaceIncidence& around, UnplacedAround& unplaced,
-            const std::vector<uint32_t>& recent) {
+            const std::vector<uint32_t>& recent, size_t wanted = kFaceEscape) {
     listed_.NewRound(walk.faces.size());
     faces_.clear();
     auto add = [&](uint32_t j) {
-      if (faces_.size() < size_t(kFaceEscape) && !listed_.Marked(j)) listed_.Mark(j), faces_.push_back(j);
+      if (faces_.size() < wanted && !listed_.Marked(j)) listed_.Mark(j), faces_.push_back(j);
     };
     // Once full, nothing more is added: the scan stops.
-    auto full = [&] { return faces_.size() == size_t(kFaceEscape); };
+    auto full = [&] { return faces_.size() == wanted; };
     for (uint32_t prev : recent) {
+      if (full()) return;
       const WalkedFace& p = walk.faces[prev];
       const uint32_t corner[3] = {p.tip, p.b, p.a};
       for (int e = 0; e < 3; ++e) {
@@ -742,7 +746,7 @@ Result<Connectivity> DecodeConnectivity(const uint8_t* data, size_t size, uint32
           j = WrappingAdd(previous_face + 1, DecodeSigned(rc, bits, models.face_delta, &cls, &bad));
         }
       } else {
-        candidates.Find(out.walk, around, unplaced, recent);
+        candidates.Find(out.walk, around, unplaced, recent, size_t(rank) + 1);
         if (size_t(rank) >= candidates.faces().size()) return corrupt("triangle order out of range");
         j = candidates.faces()[rank];
       }
