@@ -489,6 +489,12 @@ bool AttributeCodec::Run(Coder* coders, int64_t* cur, const int64_t* prev, const
     }
     last_time = block_still[k];
   };
+  // Opens the block [begin, end): the encoder's look, then each component's
+  // still symbol on coder_of(k) (the shapes below hold their coders apart).
+  auto open_block = [&](uint32_t begin, uint32_t end, auto coder_of) __attribute__((always_inline)) {
+    if constexpr (kEncode) look(begin, end);
+    for (uint32_t k = 0; k < C; ++k) block(coder_of(k), begin, k);
+  };
   // Without still blocks, one span of all the elements: the loops are then
   // those of files before 2.9, with no step at each block.
   const uint32_t span = blocks ? format::kStillBlockElements : std::max(n, 1u);
@@ -499,8 +505,7 @@ bool AttributeCodec::Run(Coder* coders, int64_t* cur, const int64_t* prev, const
     for (uint32_t begin = 0; begin < n; begin += span) {
       const uint32_t end = std::min(n, begin + span);
       if (blocks) {
-        if constexpr (kEncode) look(begin, end);
-        block(even, begin, 0);
+        open_block(begin, end, [&](uint32_t) -> Coder& { return even; });
         if (block_still[0]) {
           for (uint32_t i = begin; i < end; ++i) still(i, 0);
           continue;
@@ -520,10 +525,7 @@ bool AttributeCodec::Run(Coder* coders, int64_t* cur, const int64_t* prev, const
     for (uint32_t begin = 0; begin < n; begin += span) {
       const uint32_t end = std::min(n, begin + span);
       if (blocks) {
-        if constexpr (kEncode) look(begin, end);
-        block(x, begin, 0);
-        block(y, begin, 1);
-        block(z, begin, 2);
+        open_block(begin, end, [&](uint32_t k) -> Coder& { return k == 0 ? x : k == 1 ? y : z; });
         // In locals: the loops' byte stores could otherwise alias them.
         const bool sx = block_still[0], sy = block_still[1], sz = block_still[2];
         if (sx || sy || sz) {
@@ -547,10 +549,7 @@ bool AttributeCodec::Run(Coder* coders, int64_t* cur, const int64_t* prev, const
   } else {
     for (uint32_t begin = 0; begin < n; begin += span) {
       const uint32_t end = std::min(n, begin + span);
-      if (blocks) {
-        if constexpr (kEncode) look(begin, end);
-        for (uint32_t k = 0; k < C; ++k) block(coders[k], begin, k);
-      }
+      if (blocks) open_block(begin, end, [&](uint32_t k) -> Coder& { return coders[k]; });
       for (uint32_t i = begin; i < end; ++i)
         for (uint32_t k = 0; k < C; ++k)
           if (blocks && block_still[k])
