@@ -400,12 +400,20 @@ bool AttributeCodec::Run(Coder* coders, int64_t* cur, const int64_t* prev, const
       return Predict<kPredictor>(e.level, e.a, e.b, e.o, cur, prev, i, k, C, weights, float_bits);
     }
   };
+  // 2.9, the encoder: the predictions of the block its look (below) made,
+  // which the coding then reads instead of making them again.
+  std::vector<int64_t> looked_predictions(kEncode ? size_t(C) * format::kStillBlockElements : 0);
+  uint32_t looked_begin = 0;
   // One value: element i, component k, on `coder`; inlined, so that k is a
   // constant at each call (a call per value cost a third of decoding).
   auto value = [&](Coder& coder, uint32_t i, uint32_t k) __attribute__((always_inline)) {
     const LoopElement& e = loop[i];
     const uint32_t group = e.level == Neighbourhood::kTriangle ? 0 : kGroupContexts;
-    const int64_t predicted = predict(i, k);
+    int64_t predicted;
+    if constexpr (kEncode)
+      predicted = blocks ? looked_predictions[size_t(i - looked_begin) * C + k] : predict(i, k);
+    else
+      predicted = predict(i, k);
     const size_t at = size_t(i) * C + k;
     const uint32_t own = uint32_t(previous_class[at]);
     const uint32_t a = uint32_t(previous_class[size_t(e.a) * C + k]);
@@ -457,8 +465,7 @@ bool AttributeCodec::Run(Coder* coders, int64_t* cur, const int64_t* prev, const
   // residual, as value() would leave them.
   auto still = [&](uint32_t i, uint32_t k) __attribute__((always_inline)) {
     const size_t at = size_t(i) * C + k;
-    const int64_t predicted = predict(i, k);
-    if constexpr (!kEncode) cur[at] = predicted;
+    if constexpr (!kEncode) cur[at] = predict(i, k);  // the encoder's look made it
     previous_class[at] = ClassMemory(0);
     last_length[at] = 0;
     previous_component = 0;
@@ -468,14 +475,18 @@ bool AttributeCodec::Run(Coder* coders, int64_t* cur, const int64_t* prev, const
   block_still_.assign(C, 0);
   uint8_t* block_still = block_still_.data();
   // The encoder's look first: which components of the block [begin, end)
-  // have only zero residuals (predictions asked in coding order, as the
-  // coding asks them).
+  // have only zero residuals, with the block's predictions kept for its
+  // coding (asked in coding order, which Replica's need).
   std::vector<uint8_t> looked(kEncode ? C : 0);
   auto look = [&](uint32_t begin, uint32_t end) {
+    looked_begin = begin;
     for (uint32_t k = 0; k < C; ++k) looked[k] = 1;
     for (uint32_t i = begin; i < end; ++i)
-      for (uint32_t k = 0; k < C; ++k)
-        if (cur[size_t(i) * C + k] != predict(i, k)) looked[k] = 0;
+      for (uint32_t k = 0; k < C; ++k) {
+        const int64_t p = predict(i, k);
+        looked_predictions[size_t(i - begin) * C + k] = p;
+        if (cur[size_t(i) * C + k] != p) looked[k] = 0;
+      }
   };
   // The still symbol of the block at `begin`, component k, on `coder`.
   auto block = [&](Coder& coder, uint32_t begin, uint32_t k) __attribute__((always_inline)) {
