@@ -32,7 +32,8 @@
  * requesters' pieces is in both outputs, with the same value. Field data is
  * in the output of the requester of piece 0. The request for piece 0 of 1
  * (and any requester that gets every piece) reads the whole file as above,
- * in its original point order, the pieces decoded on NumberOfThreads threads.
+ * in its original point order, the pieces (or a frame's positions and arrays)
+ * decoded on NumberOfThreads threads.
  */
 #ifndef vtkDynapackReader_h
 #define vtkDynapackReader_h
@@ -63,7 +64,8 @@ public:
   ///@}
 
   ///@{
-  /// Threads decoding the file's pieces at once when the whole file is read
+  /// Threads decoding the file's pieces at once when the whole file is read,
+  /// or a frame's positions and arrays at once in a file of one piece
   /// (default 0: the machine's cores).
   vtkSetClampMacro(NumberOfThreads, int, 0, VTK_INT_MAX);
   vtkGetMacro(NumberOfThreads, int);

@@ -20,6 +20,7 @@ add_executable(dynapack_core_tests
   Core/golden_test.cc
   Core/reference_frames_test.cc
   Core/attributes_test.cc
+  Core/frame_parts_test.cc
   Core/obj_io_test.cc
   Core/synthetic_surface_test.cc
 )

@@ -7,11 +7,15 @@
 #   DYNAPACK_FUZZ=1       the codec and CLI alone with clang, under ASan and
 #                         UBSan (any finding fails), and the libFuzzer
 #                         targets of Testing/Fuzz.
+#   DYNAPACK_TSAN=1       the codec's tests alone under ThreadSanitizer, for
+#                         the tests that decode on threads.
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 build_dir=${BUILD_DIR:-$here/build}
 fuzz=${DYNAPACK_FUZZ:-0}
+tsan=${DYNAPACK_TSAN:-0}
 core_only=${DYNAPACK_CORE_ONLY:-$fuzz}
+if [ "$tsan" = 1 ]; then core_only=1; fi
 
 packages=(cmake g++ make pkg-config xz-utils libgtest-dev libcli11-dev python3)
 # clang, libFuzzer and the sanitizers' runtimes; llvm for llvm-symbolizer,
@@ -41,6 +45,9 @@ if [ "$fuzz" = 1 ]; then
   # -O2 -g: fast enough to fuzz, and the reports name the lines.
   options=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DDYNAPACK_BUILD_TESTS=ON -DDYNAPACK_BUILD_FUZZERS=ON
            -DDYNAPACK_SANITIZERS=address,undefined -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++)
+elif [ "$tsan" = 1 ]; then
+  options=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DDYNAPACK_BUILD_TESTS=ON -DDYNAPACK_BUILD_FUZZERS=OFF
+           -DDYNAPACK_SANITIZERS=thread)
 fi
 # Every option given explicitly, so a build folder reused for another
 # variant does not keep the last one's from its cache.
@@ -53,4 +60,8 @@ else
 fi
 cmake -S "$here" -B "$build_dir" "${options[@]}" > "$build_dir.configure.log" 2>&1 ||
   { cat "$build_dir.configure.log"; exit 1; }
-cmake --build "$build_dir" -j"$(nproc)"
+if [ "$tsan" = 1 ]; then
+  cmake --build "$build_dir" -j"$(nproc)" --target dynapack_core_tests
+else
+  cmake --build "$build_dir" -j"$(nproc)"
+fi

@@ -128,8 +128,8 @@ inline CLI::Option* AddPiecesOption(CLI::App* app, uint32_t* pieces) {
 // --threads N: threads coding or decoding pieces at once.
 inline CLI::Option* AddThreadsOption(CLI::App* app, uint32_t* threads) {
   return AddCountOption(app, "--threads", threads,
-                        "threads coding the pieces at once (0: one per core); a file of one piece "
-                        "uses one",
+                        "threads coding the pieces at once (0: one per core); decoding a file of one "
+                        "piece runs a frame's positions and arrays at once",
                         "N", 0, 1024);
 }
 

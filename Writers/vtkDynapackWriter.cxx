@@ -999,8 +999,12 @@ bool vtkDynapackWriter::OpenPieces(vtkPolyData* input)
   internals.HasLooseArrays = rank == firstPiece;
   if (error.empty() && isPiece)
   {
+    // One thread per process: the processes are the parallelism, as when
+    // the reader gives each process its pieces.
+    dynapack::EncoderOptions pieceOptions = options;
+    pieceOptions.threads = 1;
     auto encoder =
-      dynapack::PieceEncoder::Open(internals.FirstMesh, internals.Specs, options);
+      dynapack::PieceEncoder::Open(internals.FirstMesh, internals.Specs, pieceOptions);
     if (encoder.ok())
     {
       internals.PieceEncoder = encoder.take();

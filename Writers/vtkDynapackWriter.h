@@ -151,7 +151,9 @@ public:
   ///@}
 
   ///@{
-  /// Threads coding pieces at once (default 0: the machine's cores).
+  /// Threads coding pieces at once, or with one piece a step's arrays at
+  /// once (default 0: the machine's cores). Under MPI each process codes
+  /// its piece on one.
   vtkSetClampMacro(NumberOfThreads, int, 0, VTK_INT_MAX);
   vtkGetMacro(NumberOfThreads, int);
   ///@}

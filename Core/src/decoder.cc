@@ -20,6 +20,7 @@
 #include "quantizer.h"
 #include "release.h"
 #include "symbol_bounds.h"
+#include "thread_pool.h"
 #include "value_mapping.h"
 #include "velocity_rule.h"
 
@@ -35,6 +36,11 @@ struct DecodedAttributeState : AttributeStream {
   // it is decoded even when not enabled (it is then not given out).
   bool drives = false;
   bool Decoded() const { return enabled || drives; }
+  // 2.8: this frame's velocity rule offsets (null: none), in the buffers
+  // below, its own, since the attributes of a frame decode at once.
+  const int64_t* offsets = nullptr;
+  std::vector<double> velocity_numbers;  // the rule's source, as numbers
+  std::vector<int64_t> velocity_offsets;
 };
 
 // The rule a frame's attribute section gives a coded attribute.
@@ -76,8 +82,7 @@ struct Decoder::Impl {
   CellOrder cell_order;
   std::vector<AttributeInfo> attribute_infos;  // the file's, as ATTR lists them
   std::vector<DecodedAttributeState> coded;  // lossless positions first, then the attributes
-  std::vector<double> velocity_numbers;      // a velocity rule's source, as numbers
-  std::vector<int64_t> velocity_offsets;     // and its offsets
+  std::unique_ptr<ThreadPool> pool;  // made at the first such frame
   bool source_found = false;  // a frame named a source not decoded (Seek then starts again)
   bool lossless = false, with_attributes = false;
   bool auto_positions = false;  // quantized positions in the attribute section
@@ -646,51 +651,111 @@ struct Decoder::Impl {
     if (c.reference + 1 != g && (Fresh(g) || c.reference < restart || g - c.reference > held.window()))
       return Status(StatusCode::kCorruptData, "reference frame " + std::to_string(c.reference) + " out of reach");
     ++frames_decoded;
+    // The frame's parts (its positions, each decoded attribute) read only
+    // their own state and frames already held, so they decode at once. The
+    // checks, and the velocity rules' offsets (which read their source's
+    // reference), come first; then each part on the pool.
+    const int32_t* previous_positions = nullptr;
     if (!in_section) {
-      const int32_t* previous = keyframe ? nullptr : held.Find(c.reference);
-      if (!keyframe && !previous)
+      previous_positions = keyframe ? nullptr : held.Find(c.reference);
+      if (!keyframe && !previous_positions)
         return Status(StatusCode::kCorruptData, "reference frame " + std::to_string(c.reference) + " not held");
-      int32_t* values = held.Slot(g);
-      const uint8_t* data[kStreamsPerRangeCodedFrame];
-      size_t sizes[kStreamsPerRangeCodedFrame];
-      for (int k = 0; k < StreamsPerFrame(coding); ++k) {
-        data[k] = c.streams[k].data;
-        sizes[k] = c.streams[k].size;
-      }
-      Status s =
-          codec->Decode(data, sizes, previous ? previous : values, keyframe, Fresh(g), values, coding);
-      if (!s.ok()) return s;
-      held.Hold(g);
     }
-    if (!with_attributes) return Status::Ok();
-    Result<AttributeSection> section = ParseSection(c.attributes, g);
-    if (!section.ok()) return section.status();
-    if (section.value().coded.size() != coded.size())
-      return Status(StatusCode::kCorruptData, "frame holds the wrong number of attributes");
-    for (size_t i = 0; i < coded.size(); ++i) {
+    std::optional<AttributeSection> section;
+    if (with_attributes) {
+      Result<AttributeSection> parsed = ParseSection(c.attributes, g);
+      if (!parsed.ok()) return parsed.status();
+      section = parsed.take();
+      if (section->coded.size() != coded.size())
+        return Status(StatusCode::kCorruptData, "frame holds the wrong number of attributes");
+    }
+    std::vector<size_t> parts;  // kPositionsPart, then the attributes' indices
+    constexpr size_t kPositionsPart = ~size_t(0);
+    size_t frame_values = 0;
+    if (!in_section) {
+      parts.push_back(kPositionsPart);
+      frame_values += 3ull * header.num_vertices;
+    }
+    for (size_t i = 0; section && i < coded.size(); ++i) {
       DecodedAttributeState& a = coded[i];
       if (!a.Decoded()) continue;
-      const CodedAttribute& stored = section.value().coded[i];
+      const CodedAttribute& stored = section->coded[i];
       const int64_t* previous = keyframe ? nullptr : a.held.Find(c.reference);
       if (!keyframe && !previous)
         return Status(StatusCode::kCorruptData, "reference frame " + std::to_string(c.reference) + " not held");
-      if (Fresh(g)) a.codec->Reset();
+      if (stored.storage == AttributeStorage::kSameAsReference && !previous)
+        return Status(StatusCode::kCorruptData, "a keyframe's attribute refers to an earlier frame");
+      a.offsets = nullptr;
+      if (stored.storage != AttributeStorage::kSameAsReference &&
+          stored.predictor == uint8_t(ValuePredictor::kVelocity)) {
+        Status s = VelocityOffsetsOf(i, stored, c.reference, previous, &a.offsets);
+        if (!s.ok()) return AttributeError(i, s);
+      }
+      parts.push_back(i);
+      frame_values += a.values;
+    }
+    const bool fresh = Fresh(g);
+    auto decode_part = [&](size_t part) -> Status {
+      if (part == kPositionsPart) {
+        int32_t* values = held.Slot(g);
+        const uint8_t* data[kStreamsPerRangeCodedFrame];
+        size_t sizes[kStreamsPerRangeCodedFrame];
+        for (int k = 0; k < StreamsPerFrame(coding); ++k) {
+          data[k] = c.streams[k].data;
+          sizes[k] = c.streams[k].size;
+        }
+        return codec->Decode(data, sizes, previous_positions ? previous_positions : values, keyframe, fresh, values,
+                             coding);
+      }
+      DecodedAttributeState& a = coded[part];
+      const CodedAttribute& stored = section->coded[part];
+      const int64_t* previous = keyframe ? nullptr : a.held.Find(c.reference);
+      if (fresh) a.codec->Reset();
       int64_t* values = a.held.Slot(g);
       if (stored.storage == AttributeStorage::kSameAsReference) {
-        if (!previous) return Status(StatusCode::kCorruptData, "a keyframe's attribute refers to an earlier frame");
         std::memcpy(values, previous, 8 * a.values);
-      } else {
-        const int64_t* offsets = nullptr;
-        Status s = stored.predictor == uint8_t(ValuePredictor::kVelocity)
-                       ? VelocityOffsetsOf(i, stored, c.reference, previous, &offsets)
-                       : Status::Ok();
-        if (s.ok())
-          s = a.codec->Decode(stored.streams.data(), stored.streams.size(), previous, RuleOf(stored), values, offsets);
-        if (!s.ok()) return Status(s.code(), (in_section && i == 0 ? std::string("points") : "array '" + a.info.spec.name + "'") + ": " + s.message());
+        return Status::Ok();
       }
-      a.held.Hold(g);
+      Status s = a.codec->Decode(stored.streams.data(), stored.streams.size(), previous, RuleOf(stored), values,
+                                 a.offsets);
+      return s.ok() ? s : AttributeError(part, s);
+    };
+    std::vector<Status> status(parts.size());
+    if (parts.size() > 1 && frame_values >= kValuesWorthThreads) {
+      if (!pool) pool.reset(new ThreadPool(options.threads, coded.size() + 1));
+      // The longest first, so that the threads end together: a part's
+      // time goes with its values and its bytes (each coded bit costs
+      // some 60 instructions, a value some 25 besides).
+      auto cost = [&](size_t part) -> uint64_t {
+        uint64_t bytes = 0;
+        if (part == kPositionsPart) {
+          for (const ByteSpan& stream : c.streams) bytes += stream.size;
+          return 3ull * header.num_vertices + 20 * bytes;
+        }
+        const CodedAttribute& stored = section->coded[part];
+        if (stored.storage == AttributeStorage::kSameAsReference) return coded[part].values / 8;  // a copy
+        for (const ByteSpan& stream : stored.streams) bytes += stream.size;
+        return coded[part].values + 20 * bytes;
+      };
+      std::vector<size_t> schedule(parts.size());
+      std::iota(schedule.begin(), schedule.end(), size_t(0));
+      std::stable_sort(schedule.begin(), schedule.end(),
+                       [&](size_t x, size_t y) { return cost(parts[x]) > cost(parts[y]); });
+      pool->Run(parts.size(), [&](size_t k) { status[schedule[k]] = decode_part(parts[schedule[k]]); });
+    } else {
+      for (size_t k = 0; k < parts.size(); ++k) status[k] = decode_part(parts[k]);
+    }
+    for (size_t k = 0; k < parts.size(); ++k) {
+      if (!status[k].ok()) return status[k];  // the first part's error, as decoding in order would give
+      if (parts[k] == kPositionsPart) held.Hold(g);
+      else coded[parts[k]].held.Hold(g);
     }
     return Status::Ok();
+  }
+
+  Status AttributeError(size_t i, const Status& s) const {
+    return Status(s.code(), (in_section && i == 0 ? std::string("points") : "array '" + coded[i].info.spec.name + "'") +
+                                ": " + s.message());
   }
 
   // The velocity rule's offsets for attribute i of a frame predicted from
@@ -708,6 +773,9 @@ struct Decoder::Impl {
       return Status(StatusCode::kCorruptData, "the velocity rule's source was not decoded");
     }
     if (!driving) return Status(StatusCode::kCorruptData, "the velocity rule's source is not held");
+    DecodedAttributeState& target = coded[i];
+    std::vector<double>& velocity_numbers = target.velocity_numbers;
+    std::vector<int64_t>& velocity_offsets = target.velocity_offsets;
     velocity_numbers.resize(source.values);
     velocity_offsets.resize(source.values);
     NumbersOf(source.mapping, LosslessFloats(source.info) != FloatBits::kNone, driving, source.values,

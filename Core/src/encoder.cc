@@ -183,6 +183,7 @@ struct PiecedEncoding {
   Status OpenPieces(const Bounds& box) {
     EncoderOptions piece_options = options;
     piece_options.pieces = 1;
+    piece_options.threads = 1;  // the pieces are the threads' work
     if (!options.lossless) piece_options.bounds = box;
     const size_t n = meshes.size();
     pieces.resize(n);
@@ -284,8 +285,14 @@ struct Encoder::Impl {
   // Loose arrays by association and name: the frame that stored them last.
   std::map<std::pair<int, std::string>, std::pair<uint32_t, LooseArray>> loose_stored;
   std::vector<int64_t*> attribute_slots;  // this frame's, per coded attribute
-  std::vector<double> velocity_numbers;    // a velocity rule's source, as numbers
-  std::vector<int64_t> velocity_offsets;   // the velocity rule's offsets of this attribute
+  // Per coded attribute, its own since a frame's attributes code at once:
+  // the velocity rule's source as numbers, a candidate's offsets, the best.
+  struct VelocityBuffers {
+    std::vector<double> numbers;
+    std::vector<int64_t> candidate, best;
+  };
+  std::vector<VelocityBuffers> velocity_buffers;
+  std::unique_ptr<ThreadPool> attribute_pool;  // made at the first frame worth threads
   std::vector<double> converted_positions;
   std::vector<float> converted_floats;
   std::unique_ptr<PiecedEncoding> pieced;  // options.pieces > 1
@@ -487,7 +494,8 @@ struct Encoder::Impl {
 
   // The velocity rule's offsets for attribute i against `reference`: from
   // the source whose fitted offsets leave the smallest residuals (by their
-  // bit lengths), into velocity_offsets; null when none applies.
+  // bit lengths), into velocity_buffers[i].best; null when none applies.
+  // Reads only held reference frames, so attributes ask at once.
   const int64_t* VelocityCandidate(size_t i, uint32_t reference, const int64_t* values, const int64_t* before,
                                    ValueRule* rule) {
     if (!before || !(header_features & format::kFeatureVelocityRule) || !VelocityPoints(coded[i].info))
@@ -495,7 +503,10 @@ struct Encoder::Impl {
     const FloatBits floats = LosslessFloats(coded[i].info);
     const size_t count = coded[i].values;
     uint64_t best_cost = ~uint64_t(0);
-    std::vector<int64_t> offsets(count);
+    std::vector<double>& velocity_numbers = velocity_buffers[i].numbers;
+    std::vector<int64_t>& offsets = velocity_buffers[i].candidate;
+    std::vector<int64_t>& velocity_offsets = velocity_buffers[i].best;
+    offsets.resize(count);
     for (size_t j = 0; j < coded.size(); ++j) {
       const AttributeStream& source = coded[j];
       const int64_t* driving = source.held.Find(reference);
@@ -520,39 +531,49 @@ struct Encoder::Impl {
     return best_cost == ~uint64_t(0) ? nullptr : velocity_offsets.data();
   }
 
-  // Attribute section of a coded frame predicted from `reference`.
+  // Attribute section of a coded frame predicted from `reference`. Each
+  // attribute reads its own state and held frames alone, so a frame large
+  // enough codes them at once; the bytes are the same on any thread count.
   void CodeAttributes(bool keyframe, bool fresh, uint32_t reference,
                       std::vector<CodedAttribute>* section,
                       std::vector<std::vector<std::vector<uint8_t>>>* streams) {
-    for (size_t i = 0; i < coded.size(); ++i) {
+    section->assign(coded.size(), CodedAttribute());
+    streams->assign(coded.size(), {});
+    velocity_buffers.resize(coded.size());
+    auto code = [&](size_t i) {
       AttributeStream& a = coded[i];
       const int64_t* values = attribute_slots[i];
       const int64_t* before = keyframe ? nullptr : a.held.Find(reference);
       if (fresh) a.codec->Reset();
-      CodedAttribute c;
-      std::vector<std::vector<uint8_t>> s;
+      CodedAttribute& c = (*section)[i];
       if (before && std::equal(values, values + a.values, before)) {
         c.storage = AttributeStorage::kSameAsReference;
-      } else {
-        ValueRule velocity;
-        const int64_t* offsets = VelocityCandidate(i, reference, values, before, &velocity);
-        ValueRule rule = a.codec->Choose(values, before, offsets);
-        if (rule.predictor == ValuePredictor::kVelocity) {
-          rule.source = velocity.source;
-          rule.weight = velocity.weight;
-        } else {
-          offsets = nullptr;
-        }
-        s = EncodeAtBestRate(a.codec.get(), values, before, &rule, offsets);
-        c.predictor = uint8_t(rule.predictor);
-        c.source = rule.source;
-        c.weight = rule.weight;
-        c.weights[0] = rule.change_weight;
-        c.weights[1] = rule.space_weight;
-        c.rate_cap = rule.rate_cap;
+        return;
       }
-      section->push_back(c);
-      streams->push_back(std::move(s));
+      ValueRule velocity;
+      const int64_t* offsets = VelocityCandidate(i, reference, values, before, &velocity);
+      ValueRule rule = a.codec->Choose(values, before, offsets);
+      if (rule.predictor == ValuePredictor::kVelocity) {
+        rule.source = velocity.source;
+        rule.weight = velocity.weight;
+      } else {
+        offsets = nullptr;
+      }
+      (*streams)[i] = EncodeAtBestRate(a.codec.get(), values, before, &rule, offsets);
+      c.predictor = uint8_t(rule.predictor);
+      c.source = rule.source;
+      c.weight = rule.weight;
+      c.weights[0] = rule.change_weight;
+      c.weights[1] = rule.space_weight;
+      c.rate_cap = rule.rate_cap;
+    };
+    size_t frame_values = 0;
+    for (const AttributeStream& a : coded) frame_values += a.values;
+    if (coded.size() > 1 && frame_values >= kValuesWorthThreads) {
+      if (!attribute_pool) attribute_pool.reset(new ThreadPool(options.threads, coded.size()));
+      attribute_pool->Run(coded.size(), code);
+    } else {
+      for (size_t i = 0; i < coded.size(); ++i) code(i);
     }
   }
 

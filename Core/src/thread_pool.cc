@@ -3,6 +3,24 @@
 #include <algorithm>
 
 namespace dynapack {
+namespace {
+
+// Calls done() until it is true or kSpin has passed; true when it was.
+template <typename Done>
+bool SpinUntil(const Done& done) {
+  const auto until = std::chrono::steady_clock::now() + ThreadPool::kSpin;
+  for (unsigned i = 1;; ++i) {
+    if (done()) return true;
+#if defined(__x86_64__) || defined(__i386__)
+    __builtin_ia32_pause();
+#else
+    std::this_thread::yield();
+#endif
+    if (i % 64 == 0 && std::chrono::steady_clock::now() > until) return false;
+  }
+}
+
+}  // namespace
 
 ThreadPool::ThreadPool(unsigned threads, size_t tasks) {
   if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
@@ -14,6 +32,7 @@ ThreadPool::~ThreadPool() {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     stopping_ = true;
+    stopping_flag_.store(true, std::memory_order_release);
   }
   wake_.notify_all();
   for (std::thread& t : workers_) t.join();
@@ -22,8 +41,17 @@ ThreadPool::~ThreadPool() {
 bool ThreadPool::TakeTask(size_t* index) {
   if (!task_ || next_ >= count_) return false;
   *index = next_++;
-  ++running_;
   return true;
+}
+
+// A task is done: the last one of the batch wakes the caller if it sleeps
+// (under the lock, so that the wake cannot come between its check and its
+// wait).
+void ThreadPool::Finish() {
+  if (unfinished_.fetch_sub(1, std::memory_order_acq_rel) == 1) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    done_.notify_all();
+  }
 }
 
 void ThreadPool::Work() {
@@ -34,12 +62,21 @@ void ThreadPool::Work() {
       const std::function<void(size_t)>* task = task_;
       lock.unlock();
       (*task)(index);
+      Finish();
       lock.lock();
-      if (--running_ == 0 && next_ >= count_) done_.notify_all();
       continue;
     }
     if (stopping_) return;
+    const uint64_t seen = batch_.load(std::memory_order_relaxed);
+    lock.unlock();
+    const bool woken = SpinUntil([&] {
+      return batch_.load(std::memory_order_acquire) != seen || stopping_flag_.load(std::memory_order_acquire);
+    });
+    lock.lock();
+    if (woken || (task_ && next_ < count_) || stopping_) continue;
+    ++sleeping_;
     wake_.wait(lock);
+    --sleeping_;
   }
 }
 
@@ -52,17 +89,24 @@ void ThreadPool::Run(size_t count, const std::function<void(size_t)>& task) {
   task_ = &task;
   next_ = 0;
   count_ = count;
-  ++batch_;
-  wake_.notify_all();
+  unfinished_.store(count, std::memory_order_relaxed);
+  batch_.fetch_add(1, std::memory_order_release);
+  if (sleeping_) wake_.notify_all();
   // The caller works too.
   size_t index;
   while (TakeTask(&index)) {
     lock.unlock();
     task(index);
+    Finish();
     lock.lock();
-    --running_;
   }
-  done_.wait(lock, [this] { return running_ == 0 && next_ >= count_; });
+  lock.unlock();
+  if (!SpinUntil([&] { return unfinished_.load(std::memory_order_acquire) == 0; })) {
+    lock.lock();
+    done_.wait(lock, [this] { return unfinished_.load(std::memory_order_acquire) == 0; });
+    lock.unlock();
+  }
+  lock.lock();
   task_ = nullptr;
 }
 

@@ -81,7 +81,8 @@
         <IntRangeDomain name="range" min="0"/>
         <Documentation>
           Threads decoding a file's pieces at once when one process reads
-          the whole file (0: the machine's cores).
+          the whole file, or in a file of one piece a frame's positions
+          and arrays at once (0: the machine's cores).
         </Documentation>
       </IntVectorProperty>
       <DoubleVectorProperty name="MaxErrorInfo"

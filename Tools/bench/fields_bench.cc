@@ -16,6 +16,7 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "byte_compressors.h"
@@ -277,7 +278,11 @@ struct DynapackResult {
   double point_bound = 0;  // what the file guarantees on every coordinate
   bool exact = true;                  // every lossless value bit-exact
   bool within = true;                 // every value within its bound
+  // Decode times on one thread: each part's cost, comparable between parts.
   double encode_seconds = 0, decode_seconds = 0, positions_seconds = 0;
+  // The whole decode with the machine's cores, which a frame's parts share.
+  double threaded_encode_seconds = 0, threaded_decode_seconds = 0;
+  unsigned threads = 1;
   std::vector<double> array_seconds;  // per coded array: its decode time over the positions'
   std::vector<double> bounds;
 };
@@ -323,33 +328,48 @@ Status RunDynapack(const FieldAnimation& a, const std::vector<Stack>& stacks, do
   PolyMesh mesh;
   mesh.num_points = a.num_points;
   mesh.cells = a.cells;
-  MemorySink sink;
-  const auto start = Clock::now();
-  Result<std::unique_ptr<Encoder>> encoder = Encoder::Open(&sink, mesh, specs, options);
-  if (!encoder.ok()) return encoder.status();
-  for (size_t f = 0; f < a.num_frames(); ++f) {
-    FrameAttributes attributes;
-    for (size_t i : coded_index) attributes.values.push_back({a.arrays[f][i].values.data(), a.arrays[f][i].tuples});
-    for (const LooseArray& x : a.arrays[f])
-      if (x.association == Association::kField || x.type == ValueType::kString) attributes.loose.push_back(x);
-    Status s = points_double
-                   ? encoder.value()->PushFrame(reinterpret_cast<const double*>(a.points[f].values.data()),
-                                                a.times[f], attributes)
-                   : encoder.value()->PushFrame(reinterpret_cast<const float*>(a.points[f].values.data()),
-                                                a.times[f], attributes);
-    if (!s.ok()) return Status(s.code(), "frame " + std::to_string(f) + ": " + s.message());
-  }
-  Status s = encoder.value()->Finish();
+  // Encodes the animation into *sink on `threads` threads (0: the
+  // machine's cores); *seconds: the time it took.
+  auto encode = [&](uint32_t threads, MemorySink* sink, double* seconds) -> Status {
+    options.threads = threads;
+    const auto start = Clock::now();
+    Result<std::unique_ptr<Encoder>> encoder = Encoder::Open(sink, mesh, specs, options);
+    if (!encoder.ok()) return encoder.status();
+    for (size_t f = 0; f < a.num_frames(); ++f) {
+      FrameAttributes attributes;
+      for (size_t i : coded_index) attributes.values.push_back({a.arrays[f][i].values.data(), a.arrays[f][i].tuples});
+      for (const LooseArray& x : a.arrays[f])
+        if (x.association == Association::kField || x.type == ValueType::kString) attributes.loose.push_back(x);
+      Status s = points_double
+                     ? encoder.value()->PushFrame(reinterpret_cast<const double*>(a.points[f].values.data()),
+                                                  a.times[f], attributes)
+                     : encoder.value()->PushFrame(reinterpret_cast<const float*>(a.points[f].values.data()),
+                                                  a.times[f], attributes);
+      if (!s.ok()) return Status(s.code(), "frame " + std::to_string(f) + ": " + s.message());
+    }
+    Status s = encoder.value()->Finish();
+    *seconds = std::chrono::duration<double>(Clock::now() - start).count();
+    return s;
+  };
+  // On one thread, then on the machine's cores, which must give the same
+  // bytes.
+  MemorySink sink, threaded;
+  Status s = encode(1, &sink, &out->encode_seconds);
+  if (s.ok()) s = encode(0, &threaded, &out->threaded_encode_seconds);
   if (!s.ok()) return s;
-  out->encode_seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  if (threaded.bytes() != sink.bytes())
+    return Status(StatusCode::kCorruptData, "the encoder's threads changed the file's bytes");
   out->bytes = sink.bytes().size();
 
   // Decodes every frame: the positions, and the arrays `only` names (-1
-  // none, -2 all); on_frame(decoder, frame, points, values) after each
-  // frame, outside the time; *seconds: the frames' decoding time. Gives the
-  // decoder back.
-  auto decode_all = [&](int only, auto&& on_frame, double* seconds) -> Result<std::unique_ptr<Decoder>> {
-    Result<std::unique_ptr<Decoder>> decoder = Decoder::OpenBuffer(sink.bytes());
+  // none, -2 all) on `threads` threads (0: the machine's cores);
+  // on_frame(decoder, frame, points, values) after each frame, outside the
+  // time; *seconds: the frames' decoding time. Gives the decoder back.
+  auto decode_all = [&](int only, uint32_t threads, auto&& on_frame,
+                        double* seconds) -> Result<std::unique_ptr<Decoder>> {
+    DecoderOptions options;
+    options.threads = threads;
+    Result<std::unique_ptr<Decoder>> decoder = Decoder::OpenBuffer(sink.bytes(), options);
     if (!decoder.ok()) return decoder;
     Decoder& d = *decoder.value();
     auto selected = [&](size_t i) { return only == -2 || only == int(i); };
@@ -370,15 +390,16 @@ Status RunDynapack(const FieldAnimation& a, const std::vector<Stack>& stacks, do
     }
     return decoder;
   };
-  // Decode times, each the median of three runs: the positions alone, the
-  // positions with each array in turn (that array's time is the
-  // difference), and everything.
-  auto timed_decode = [&](int only) -> Result<double> {
+  // Decode times, each the median of three runs, on one thread: the
+  // positions alone, the positions with each array in turn (that array's
+  // time is the difference), and everything; then everything on the
+  // machine's cores.
+  auto timed_decode = [&](int only, uint32_t threads = 1) -> Result<double> {
     std::vector<double> runs;
     for (int run = 0; run < 3; ++run) {
       double seconds;
       Result<std::unique_ptr<Decoder>> decoded = decode_all(
-          only, [](const Decoder&, uint32_t, const std::vector<uint8_t>&, const std::vector<std::vector<uint8_t>>&) {},
+          only, threads, [](const Decoder&, uint32_t, const std::vector<uint8_t>&, const std::vector<std::vector<uint8_t>>&) {},
           &seconds);
       if (!decoded.ok()) return decoded.status();
       runs.push_back(seconds);
@@ -396,6 +417,9 @@ Status RunDynapack(const FieldAnimation& a, const std::vector<Stack>& stacks, do
     if (!(timed = timed_decode(int(i))).ok()) return timed.status();
     out->array_seconds.push_back(std::max(0.0, timed.value() - out->positions_seconds));
   }
+  if (!(timed = timed_decode(-2, 0)).ok()) return timed.status();
+  out->threaded_decode_seconds = timed.value();
+  out->threads = std::max(1u, std::thread::hardware_concurrency());
 
   // Then a pass that checks every value.
   out->max_error.assign(specs.size(), 0);
@@ -423,7 +447,7 @@ Status RunDynapack(const FieldAnimation& a, const std::vector<Stack>& stacks, do
     }
   };
   double seconds;
-  Result<std::unique_ptr<Decoder>> checked = decode_all(-2, check, &seconds);
+  Result<std::unique_ptr<Decoder>> checked = decode_all(-2, 0, check, &seconds);
   if (!checked.ok()) return checked.status();
   Decoder& d = *checked.value();
   out->point_bound = d.info().max_error;
@@ -657,10 +681,13 @@ int Run(int argc, char** argv) {
       // value (coordinates and array values) is exact.
       const double coordinates = 3.0 * a.num_points * a.num_frames();
       std::printf("\ndecode checked: %s; encode %.2fs; decode %.3fs (%.1f ns per array value, %.1f ns per position "
-                  "coordinate; %.1f ns per value of the whole frame)\n",
+                  "coordinate; %.1f ns per value of the whole frame); on %u threads: encode %.2fs, decode %.3fs (%.2fx "
+                  "one thread's)\n",
                   d.exact && d.within ? "exact / within every bound" : "FAILED", d.encode_seconds, d.decode_seconds,
                   values > 0 ? 1e9 * array_seconds / values : 0.0, 1e9 * d.positions_seconds / coordinates,
-                  1e9 * d.decode_seconds / (values + coordinates));
+                  1e9 * d.decode_seconds / (values + coordinates), d.threads, d.threaded_encode_seconds,
+                  d.threaded_decode_seconds,
+                  d.decode_seconds / std::max(1e-9, d.threaded_decode_seconds));
       const double to_baseline = double(d.bytes) / double(baseline_total);
       if (relative <= 0)
         verdicts.push_back({a.name + " lossless: .dpk / baseline = " + Ratio(double(d.bytes), double(baseline_total)) + " (target <= 0.90x)",

@@ -140,7 +140,9 @@ struct EncoderOptions {
   // decoder reports how many: FileInfo::shared_points). 1: one mesh.
   // 1..kMaxPieces, and at most one piece per cell.
   uint32_t pieces = 1;
-  // Threads coding pieces at once; 0: the machine's cores.
+  // Threads coding pieces at once, and in a file of one piece a frame's
+  // arrays once the frame holds 2^15 values or more; 0: the machine's
+  // cores. Any count gives the same bytes.
   uint32_t threads = 0;
 };
 
@@ -433,7 +435,9 @@ struct AttributeInfo {
 };
 
 struct DecoderOptions {
-  // Threads decoding a file's pieces at once; 0: the machine's cores.
+  // Threads decoding a file's pieces at once, and in a file of one piece a
+  // frame's parts (its positions and each array) once the frame holds 2^15
+  // values or more; 0: the machine's cores. Any count gives the same values.
   uint32_t threads = 0;
   // A finished file (it has its trailer) that is damaged fails to open,
   // naming the first damaged frame. With salvage it opens with the frames
