@@ -21,4 +21,4 @@ export UBSAN_OPTIONS=print_stacktrace=1
 BUILD_DIR=$full-tsan DYNAPACK_TSAN=1 "$here/Tools/setup.sh"
 # Any race reported fails the test (halt_on_error: at once).
 (cd "$full-tsan" && TSAN_OPTIONS=halt_on_error=1 ctest --output-on-failure -j2 \
-  -R '^(FrameParts\.AnyThreadCountGivesTheSameValues|Pieces\.ThreadsChangeNoByte|Pieces\.WholeFileDecodesAsTheOnePieceFile)$')
+  -R '^(FrameParts\.(AnyThreadCountGivesTheSameValues|ATaskThatThrowsReachesTheCaller)|Pieces\.ThreadsChangeNoByte|Pieces\.WholeFileDecodesAsTheOnePieceFile)$')

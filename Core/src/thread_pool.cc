@@ -54,6 +54,16 @@ void ThreadPool::Finish() {
   }
 }
 
+void ThreadPool::RunTask(const std::function<void(size_t)>& task, size_t index) {
+  try {
+    task(index);
+  } catch (...) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!error_) error_ = std::current_exception();
+  }
+  Finish();
+}
+
 void ThreadPool::Work() {
   std::unique_lock<std::mutex> lock(mutex_);
   for (;;) {
@@ -61,8 +71,7 @@ void ThreadPool::Work() {
     if (TakeTask(&index)) {
       const std::function<void(size_t)>* task = task_;
       lock.unlock();
-      (*task)(index);
-      Finish();
+      RunTask(*task, index);
       lock.lock();
       continue;
     }
@@ -96,8 +105,7 @@ void ThreadPool::Run(size_t count, const std::function<void(size_t)>& task) {
   size_t index;
   while (TakeTask(&index)) {
     lock.unlock();
-    task(index);
-    Finish();
+    RunTask(task, index);
     lock.lock();
   }
   lock.unlock();
@@ -108,6 +116,12 @@ void ThreadPool::Run(size_t count, const std::function<void(size_t)>& task) {
   }
   lock.lock();
   task_ = nullptr;
+  if (error_) {
+    std::exception_ptr error = error_;
+    error_ = nullptr;
+    lock.unlock();
+    std::rethrow_exception(error);
+  }
 }
 
 }  // namespace dynapack

@@ -16,6 +16,7 @@
 #include <condition_variable>
 #include <cstddef>
 #include <cstdint>
+#include <exception>
 #include <functional>
 #include <mutex>
 #include <thread>
@@ -38,8 +39,10 @@ class ThreadPool {
   ThreadPool& operator=(const ThreadPool&) = delete;
 
   // Runs task(0) .. task(count - 1), each once, and returns when all have.
-  // Tasks start in index order (put the longest first). Tasks must not
-  // throw.
+  // Tasks start in index order (put the longest first). A task that throws
+  // (an allocation that fails) does not end the program on a worker: the
+  // batch runs to its end and Run rethrows the first exception caught, as
+  // running the tasks in the caller would have thrown.
   void Run(size_t count, const std::function<void(size_t)>& task);
   unsigned threads() const { return unsigned(workers_.size()) + 1; }
 
@@ -50,6 +53,7 @@ class ThreadPool {
   void Work();
   bool TakeTask(size_t* index);
   void Finish();
+  void RunTask(const std::function<void(size_t)>& task, size_t index);
 
   std::vector<std::thread> workers_;
   std::mutex mutex_;
@@ -58,6 +62,7 @@ class ThreadPool {
   const std::function<void(size_t)>* task_ = nullptr;
   size_t next_ = 0, count_ = 0;
   size_t sleeping_ = 0;  // workers waiting on wake_
+  std::exception_ptr error_;  // the batch's first exception
   bool stopping_ = false;
   // Also read while spinning:
   std::atomic<uint64_t> batch_{0};       // bumped by each Run

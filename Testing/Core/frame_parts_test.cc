@@ -4,12 +4,15 @@
 // the same error.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cstring>
+#include <new>
 #include <string>
 #include <vector>
 
 #include "codec_helpers.h"
 #include "field_case.h"
+#include "thread_pool.h"
 
 namespace dynapack {
 namespace {
@@ -90,6 +93,25 @@ TEST(FrameParts, EncodingOnThreadsGivesTheSameBytes) {
       options.threads = threads;
       EXPECT_TRUE(EncodeField(f, FieldSpecs(), options) == one) << threads;
     }
+  }
+}
+
+// A task that throws (an allocation that fails) reaches the caller as on
+// one thread, after the batch's other tasks, and the pool goes on.
+TEST(FrameParts, ATaskThatThrowsReachesTheCaller) {
+  ThreadPool pool(2, 64);
+  ASSERT_EQ(pool.threads(), 2u);
+  for (int round = 0; round < 20; ++round) {
+    std::atomic<int> ran{0};
+    EXPECT_THROW(pool.Run(64,
+                          [&](size_t k) {
+                            if (k == 5 || k == 40) throw std::bad_alloc();
+                            ++ran;
+                          }),
+                 std::bad_alloc);
+    EXPECT_EQ(ran.load(), 62);
+    pool.Run(64, [&](size_t) { ++ran; });
+    EXPECT_EQ(ran.load(), 126);
   }
 }
 
