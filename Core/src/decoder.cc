@@ -36,10 +36,9 @@ struct DecodedAttributeState : AttributeStream {
   // it is decoded even when not enabled (it is then not given out).
   bool drives = false;
   bool Decoded() const { return enabled || drives; }
-  // 2.8: this frame's velocity rule offsets (null: none), in the buffers
-  // below, its own, since the attributes of a frame decode at once.
-  const int64_t* offsets = nullptr;
-  std::vector<double> velocity_numbers;  // the rule's source, as numbers
+  // 2.8: the velocity rule's source as numbers, and its offsets; its own,
+  // since the attributes of a frame decode at once.
+  std::vector<double> velocity_numbers;
   std::vector<int64_t> velocity_offsets;
 };
 
@@ -669,34 +668,52 @@ struct Decoder::Impl {
       if (section->coded.size() != coded.size())
         return Status(StatusCode::kCorruptData, "frame holds the wrong number of attributes");
     }
-    std::vector<size_t> parts;  // kPositionsPart, then the attributes' indices
+    // A part: the positions (kPositionsPart) or an attribute, with what its
+    // decoding reads, and its cost for the schedule (its time goes with its
+    // values and bytes: each coded bit costs some 60 instructions, a value
+    // some 25 besides).
     constexpr size_t kPositionsPart = ~size_t(0);
+    struct Part {
+      size_t attribute;
+      const int64_t* previous = nullptr;
+      const int64_t* offsets = nullptr;  // the velocity rule's
+      uint64_t cost = 0;
+    };
+    auto bytes_of = [](const std::vector<ByteSpan>& streams) {
+      uint64_t bytes = 0;
+      for (const ByteSpan& stream : streams) bytes += stream.size;
+      return bytes;
+    };
+    std::vector<Part> parts;
     size_t frame_values = 0;
     if (!in_section) {
-      parts.push_back(kPositionsPart);
+      parts.push_back({kPositionsPart, nullptr, nullptr, 3ull * header.num_vertices + 20 * bytes_of(c.streams)});
       frame_values += 3ull * header.num_vertices;
     }
     for (size_t i = 0; section && i < coded.size(); ++i) {
       DecodedAttributeState& a = coded[i];
       if (!a.Decoded()) continue;
       const CodedAttribute& stored = section->coded[i];
-      const int64_t* previous = keyframe ? nullptr : a.held.Find(c.reference);
-      if (!keyframe && !previous)
+      Part part{i, keyframe ? nullptr : a.held.Find(c.reference)};
+      if (!keyframe && !part.previous)
         return Status(StatusCode::kCorruptData, "reference frame " + std::to_string(c.reference) + " not held");
-      if (stored.storage == AttributeStorage::kSameAsReference && !previous)
-        return Status(StatusCode::kCorruptData, "a keyframe's attribute refers to an earlier frame");
-      a.offsets = nullptr;
-      if (stored.storage != AttributeStorage::kSameAsReference &&
-          stored.predictor == uint8_t(ValuePredictor::kVelocity)) {
-        Status s = VelocityOffsetsOf(i, stored, c.reference, previous, &a.offsets);
-        if (!s.ok()) return AttributeError(i, s);
+      if (stored.storage == AttributeStorage::kSameAsReference) {
+        if (!part.previous)
+          return Status(StatusCode::kCorruptData, "a keyframe's attribute refers to an earlier frame");
+        part.cost = a.values / 8;  // a copy
+      } else {
+        if (stored.predictor == uint8_t(ValuePredictor::kVelocity)) {
+          Status s = VelocityOffsetsOf(i, stored, c.reference, part.previous, &part.offsets);
+          if (!s.ok()) return AttributeError(i, s);
+        }
+        part.cost = a.values + 20 * bytes_of(stored.streams);
       }
-      parts.push_back(i);
+      parts.push_back(part);
       frame_values += a.values;
     }
     const bool fresh = Fresh(g);
-    auto decode_part = [&](size_t part) -> Status {
-      if (part == kPositionsPart) {
+    auto decode_part = [&](const Part& part) -> Status {
+      if (part.attribute == kPositionsPart) {
         int32_t* values = held.Slot(g);
         const uint8_t* data[kStreamsPerRangeCodedFrame];
         size_t sizes[kStreamsPerRangeCodedFrame];
@@ -707,48 +724,30 @@ struct Decoder::Impl {
         return codec->Decode(data, sizes, previous_positions ? previous_positions : values, keyframe, fresh, values,
                              coding);
       }
-      DecodedAttributeState& a = coded[part];
-      const CodedAttribute& stored = section->coded[part];
-      const int64_t* previous = keyframe ? nullptr : a.held.Find(c.reference);
+      DecodedAttributeState& a = coded[part.attribute];
+      const CodedAttribute& stored = section->coded[part.attribute];
       if (fresh) a.codec->Reset();
       int64_t* values = a.held.Slot(g);
       if (stored.storage == AttributeStorage::kSameAsReference) {
-        std::memcpy(values, previous, 8 * a.values);
+        std::memcpy(values, part.previous, 8 * a.values);
         return Status::Ok();
       }
-      Status s = a.codec->Decode(stored.streams.data(), stored.streams.size(), previous, RuleOf(stored), values,
-                                 a.offsets);
-      return s.ok() ? s : AttributeError(part, s);
+      Status s = a.codec->Decode(stored.streams.data(), stored.streams.size(), part.previous, RuleOf(stored), values,
+                                 part.offsets);
+      return s.ok() ? s : AttributeError(part.attribute, s);
     };
+    // The longest first, so that the threads end together.
+    std::vector<size_t> schedule(parts.size());
+    std::iota(schedule.begin(), schedule.end(), size_t(0));
+    std::stable_sort(schedule.begin(), schedule.end(),
+                     [&](size_t x, size_t y) { return parts[x].cost > parts[y].cost; });
     std::vector<Status> status(parts.size());
-    if (parts.size() > 1 && frame_values >= kValuesWorthThreads) {
-      if (!pool) pool.reset(new ThreadPool(options.threads, coded.size() + 1));
-      // The longest first, so that the threads end together: a part's
-      // time goes with its values and its bytes (each coded bit costs
-      // some 60 instructions, a value some 25 besides).
-      auto cost = [&](size_t part) -> uint64_t {
-        uint64_t bytes = 0;
-        if (part == kPositionsPart) {
-          for (const ByteSpan& stream : c.streams) bytes += stream.size;
-          return 3ull * header.num_vertices + 20 * bytes;
-        }
-        const CodedAttribute& stored = section->coded[part];
-        if (stored.storage == AttributeStorage::kSameAsReference) return coded[part].values / 8;  // a copy
-        for (const ByteSpan& stream : stored.streams) bytes += stream.size;
-        return coded[part].values + 20 * bytes;
-      };
-      std::vector<size_t> schedule(parts.size());
-      std::iota(schedule.begin(), schedule.end(), size_t(0));
-      std::stable_sort(schedule.begin(), schedule.end(),
-                       [&](size_t x, size_t y) { return cost(parts[x]) > cost(parts[y]); });
-      pool->Run(parts.size(), [&](size_t k) { status[schedule[k]] = decode_part(parts[schedule[k]]); });
-    } else {
-      for (size_t k = 0; k < parts.size(); ++k) status[k] = decode_part(parts[k]);
-    }
+    RunFrameParts(&pool, options.threads, coded.size() + 1, frame_values, parts.size(),
+                  [&](size_t k) { status[schedule[k]] = decode_part(parts[schedule[k]]); });
     for (size_t k = 0; k < parts.size(); ++k) {
       if (!status[k].ok()) return status[k];  // the first part's error, as decoding in order would give
-      if (parts[k] == kPositionsPart) held.Hold(g);
-      else coded[parts[k]].held.Hold(g);
+      if (parts[k].attribute == kPositionsPart) held.Hold(g);
+      else coded[parts[k].attribute].held.Hold(g);
     }
     return Status::Ok();
   }

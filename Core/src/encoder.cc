@@ -569,12 +569,7 @@ struct Encoder::Impl {
     };
     size_t frame_values = 0;
     for (const AttributeStream& a : coded) frame_values += a.values;
-    if (coded.size() > 1 && frame_values >= kValuesWorthThreads) {
-      if (!attribute_pool) attribute_pool.reset(new ThreadPool(options.threads, coded.size()));
-      attribute_pool->Run(coded.size(), code);
-    } else {
-      for (size_t i = 0; i < coded.size(); ++i) code(i);
-    }
+    RunFrameParts(&attribute_pool, options.threads, coded.size(), frame_values, coded.size(), code);
   }
 
   std::vector<LooseEntry> LooseEntries(uint32_t frame, const std::vector<LooseArray>& arrays) {

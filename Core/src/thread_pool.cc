@@ -124,4 +124,14 @@ void ThreadPool::Run(size_t count, const std::function<void(size_t)>& task) {
   }
 }
 
+void RunFrameParts(std::unique_ptr<ThreadPool>* pool, unsigned threads, size_t most, size_t values, size_t count,
+                   const std::function<void(size_t)>& task) {
+  if (count > 1 && values >= kValuesWorthThreads) {
+    if (!*pool) pool->reset(new ThreadPool(threads, most));
+    (*pool)->Run(count, task);
+    return;
+  }
+  for (size_t i = 0; i < count; ++i) task(i);
+}
+
 }  // namespace dynapack

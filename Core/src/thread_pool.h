@@ -18,6 +18,7 @@
 #include <cstdint>
 #include <exception>
 #include <functional>
+#include <memory>
 #include <mutex>
 #include <thread>
 #include <vector>
@@ -69,6 +70,13 @@ class ThreadPool {
   std::atomic<size_t> unfinished_{0};    // the batch's tasks not done yet
   std::atomic<bool> stopping_flag_{false};
 };
+
+// Runs task(0) .. task(count - 1), the parts of one frame that holds
+// `values` values: at once on *pool when the frame is worth it (the pool
+// made then, `threads` threads for at most `most` tasks), else in order on
+// the caller.
+void RunFrameParts(std::unique_ptr<ThreadPool>* pool, unsigned threads, size_t most, size_t values, size_t count,
+                   const std::function<void(size_t)>& task);
 
 }  // namespace dynapack
 
