@@ -114,7 +114,8 @@ class alignas(32) AdaptiveModel {
     } else
 #endif
     {
-      for (int i = 1; i <= N; ++i) {
+      // Lane N's target is itself (2^15), so it is left alone.
+      for (int i = 1; i < N; ++i) {
         const int16_t target = int16_t(uint16_t(i > s ? kTop + i : i));
         low_[i] = int16_t(low_[i] + int16_t(int16_t(target - low_[i]) >> rate));
       }
