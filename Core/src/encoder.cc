@@ -98,6 +98,9 @@ Result<double> StepFor(AttributeSpec* spec) {
     t = Tolerance{};
     return 0.0;
   }
+  // A little under 2 x tolerance: the slack absorbs the rounding of the
+  // decoded value to its type.
+  double slack = t.value / 1024;
   if (spec->range) {
     // The spacing of the type's values at the range's largest magnitude:
     // a tolerance within a few of them gains nothing over lossless.
@@ -107,10 +110,13 @@ Result<double> StepFor(AttributeSpec* spec) {
       t = Tolerance{};
       return 0.0;
     }
+    // Rounding to the type moves a value by up to half its spacing there,
+    // which can be more than the slack above: a temperature near 300 at
+    // 1e-4 of a range of 40 would otherwise leave values no code keeps
+    // within the tolerance.
+    slack = std::max(slack, epsilon * largest);
   }
-  // A little under 2 x tolerance: the slack absorbs the rounding of the
-  // decoded value to its type.
-  return 2 * t.value * (1 - 1.0 / 1024);
+  return 2 * (t.value - slack);
 }
 
 // A frame's attributes against the declared ones and the mesh's counts.

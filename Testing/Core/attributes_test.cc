@@ -194,6 +194,40 @@ TEST(Attributes, TolerancesHoldElementByElement) {
   }
 }
 
+// A float32 array whose tolerance is a few times the spacing of float32 at
+// its magnitude (temperatures near 300 K, spaced 2^-15 apart there): the
+// decoded value is rounded to float32, and that rounding must not push any
+// value out of its tolerance, nor make the encoder refuse the array. At
+// 13.9 spacings, a value midway between two codes was within the tolerance
+// of neither once they were rounded (about one value in 40).
+TEST(Attributes, TolerancesHoldNearTheTypesPrecision) {
+  Field f = MakeField(31, 19, 6);
+  std::mt19937 random(7);
+  std::uniform_real_distribution<float> kelvin(299.0f, 303.0f);
+  float lo = 1e30f, hi = -1e30f;
+  for (auto& frame : f.temperature)
+    for (float& v : frame) {
+      v = kelvin(random);
+      lo = std::min(lo, v), hi = std::max(hi, v);
+    }
+  const double tolerance = 13.9 * std::ldexp(1.0, -15);
+  std::vector<AttributeSpec> specs = FieldSpecs();
+  specs[0].tolerance = {Tolerance::Mode::kAbsolute, tolerance};
+  specs[0].range = std::array<double, 2>{lo, hi};
+  const std::vector<uint8_t> bytes = EncodeField(f, specs, EncoderOptions());
+  ASSERT_FALSE(bytes.empty());
+  auto d = Decoder::OpenBuffer(bytes);
+  ASSERT_TRUE(d.ok()) << d.status().message();
+  const double bound = d.value()->attributes()[0].max_error;
+  EXPECT_EQ(bound, tolerance);
+  std::vector<float> decoded(f.mesh.num_points);
+  for (uint32_t frame = 0; frame < f.points.size(); ++frame) {
+    ASSERT_TRUE(d.value()->DecodeAttribute(frame, 0, decoded.data()).ok());
+    for (size_t i = 0; i < decoded.size(); ++i)
+      ASSERT_LE(std::fabs(double(decoded[i]) - f.temperature[frame][i]), bound) << frame << " " << i;
+  }
+}
+
 TEST(Attributes, ConstantArraysCostNextToNothing) {
   Field f = MakeField(40, 40, 12);
   std::vector<AttributeSpec> specs = FieldSpecs();
