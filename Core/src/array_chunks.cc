@@ -109,39 +109,76 @@ Result<std::vector<AttributeInfo>> ParseAttributeTable(const uint8_t* data, size
   return out;
 }
 
+namespace {
+
+// A section's entry for a coded attribute up to its streams' bytes.
+void PutCodedHead(ByteWriter* w, const CodedAttribute& c, size_t num_streams, uint32_t required_features) {
+  w->U8(uint8_t(c.storage));
+  if (c.storage != AttributeStorage::kCoded) return;
+  w->U8(c.predictor);
+  if (c.predictor == kBlendPredictor) {
+    w->U8(c.weights[0]);
+    w->U8(c.weights[1]);
+  }
+  if ((required_features & format::kFeatureVelocityRule) && c.predictor == kVelocityPredictor) {
+    w->U32(c.source);
+    w->F64(c.weight);
+  }
+  if (required_features & format::kFeatureRateCaps) w->U8(c.rate_cap);
+  w->VarU64(num_streams);
+}
+
+void PutStreamSize(ByteWriter* w, size_t size, uint32_t required_features) {
+  if (required_features & format::kFeatureCompactFrames)
+    w->VarU64(size);
+  else
+    w->U32(uint32_t(size));
+}
+
+}  // namespace
+
+uint64_t CodedAttributeBytes(const CodedAttribute& c, uint32_t required_features) {
+  std::vector<uint8_t> head;
+  ByteWriter w(&head);
+  PutCodedHead(&w, c, c.streams.size(), required_features);
+  uint64_t bytes = 0;
+  for (const ByteSpan& s : c.streams) {
+    PutStreamSize(&w, s.size, required_features);
+    bytes += s.size;
+  }
+  return bytes + head.size();
+}
+
 void SerializeAttributeSection(const std::vector<CodedAttribute>& coded,
                                const std::vector<std::vector<std::vector<uint8_t>>>& streams,
                                const std::vector<LooseEntry>& loose, uint32_t required_features,
                                std::vector<uint8_t>* out) {
-  const bool rate_caps = required_features & format::kFeatureRateCaps;
-  const bool velocity_rule = required_features & format::kFeatureVelocityRule;
+  const bool compact = required_features & format::kFeatureCompactFrames;
   ByteWriter w(out);
   w.VarU64(coded.size());
   for (size_t i = 0; i < coded.size(); ++i) {
-    w.U8(uint8_t(coded[i].storage));
+    PutCodedHead(&w, coded[i], streams[i].size(), required_features);
     if (coded[i].storage != AttributeStorage::kCoded) continue;
-    w.U8(coded[i].predictor);
-    if (coded[i].predictor == kBlendPredictor) {
-      w.U8(coded[i].weights[0]);
-      w.U8(coded[i].weights[1]);
-    }
-    if (velocity_rule && coded[i].predictor == kVelocityPredictor) {
-      w.U32(coded[i].source);
-      w.F64(coded[i].weight);
-    }
-    if (rate_caps) w.U8(coded[i].rate_cap);
-    w.VarU64(streams[i].size());
     for (const auto& s : streams[i]) {
-      w.U32(uint32_t(s.size()));
+      PutStreamSize(&w, s.size(), required_features);
       w.Bytes(s.data(), s.size());
     }
   }
   w.VarU64(loose.size());
   for (const LooseEntry& e : loose) {
     const LooseArray& a = e.array;
+    if (compact) {
+      // 0: described and stored here; 1: entry `entry` of frame `frame`.
+      w.U8(e.stored_here ? 0 : 1);
+      if (!e.stored_here) {
+        w.VarU64(e.frame);
+        w.VarU64(e.entry);
+        continue;
+      }
+    }
     PutDescription(&w, a);
     w.VarU64(a.tuples);
-    w.U8(e.stored_here ? 0 : 1);
+    if (!compact) w.U8(e.stored_here ? 0 : 1);
     if (!e.stored_here) {
       w.VarU64(e.frame);
     } else if (a.type == ValueType::kString) {
@@ -157,6 +194,9 @@ void SerializeAttributeSection(const std::vector<CodedAttribute>& coded,
 Result<AttributeSection> ParseAttributeSection(const ByteSpan& span, uint32_t frame, uint32_t required_features) {
   const bool rate_caps = required_features & format::kFeatureRateCaps;
   const bool velocity_rule = required_features & format::kFeatureVelocityRule;
+  const bool compact = required_features & format::kFeatureCompactFrames;
+  // A stream takes its size and the 8-byte rANS state at least.
+  const size_t stream_bytes = (compact ? 1 : 4) + kRansStateBytes;
   ByteReader r(span.data, span.size);
   AttributeSection out;
   uint64_t count;
@@ -169,22 +209,23 @@ Result<AttributeSection> ParseAttributeSection(const ByteSpan& span, uint32_t fr
     c.storage = AttributeStorage(storage);
     if (c.storage != AttributeStorage::kCoded) continue;
     uint64_t streams;
-    // A stream takes 4 + 8 bytes at least.
     if (!r.U8(&c.predictor) ||
         (c.predictor == kBlendPredictor && (!r.U8(&c.weights[0]) || !r.U8(&c.weights[1]))) ||
         (velocity_rule && c.predictor == kVelocityPredictor &&
          (!r.U32(&c.source) || !r.F64(&c.weight) || !std::isfinite(c.weight) || c.source >= count)) ||
         (rate_caps &&
          (!r.U8(&c.rate_cap) || c.rate_cap < format::kBaseRateCap || c.rate_cap > format::kFinestRateCap)) ||
-        !r.VarU64(&streams) || streams > r.remaining() / 12)
+        !r.VarU64(&streams) || streams > r.remaining() / stream_bytes)
       return Corrupt("attribute section damaged");
     c.streams.resize(streams);
     for (ByteSpan& s : c.streams) {
-      uint32_t size;
+      uint64_t size;
+      uint32_t size32 = 0;
+      const bool read = compact ? r.VarU64(&size) : (r.U32(&size32) ? (size = size32, true) : false);
       // Every stream starts with the rANS state, as the bound above has it.
-      if (!r.U32(&size) || size < kRansStateBytes || !r.Span(size, &s.data))
+      if (!read || size < kRansStateBytes || size > r.remaining() || !r.Span(size_t(size), &s.data))
         return Corrupt("attribute stream truncated");
-      s.size = size;
+      s.size = size_t(size);
     }
   }
   uint64_t loose;
@@ -192,8 +233,21 @@ Result<AttributeSection> ParseAttributeSection(const ByteSpan& span, uint32_t fr
   out.loose.resize(loose);
   for (LooseEntry& e : out.loose) {
     LooseArray& a = e.array;
-    uint8_t reference;
-    if (!GetDescription(&r, &a, false) || !r.VarU64(&a.tuples) || !r.U8(&reference) || reference > 1)
+    uint8_t reference = 0;
+    if (compact) {
+      if (!r.U8(&reference) || reference > 1) return Corrupt("loose array damaged");
+      if (reference == 1) {
+        uint64_t at, entry;
+        if (!r.VarU64(&at) || !r.VarU64(&entry) || entry >> 32)
+          return Corrupt("loose array damaged");
+        if (at >= frame) return Corrupt("a loose array refers to a later frame");
+        e.stored_here = false;
+        e.frame = uint32_t(at);
+        e.entry = uint32_t(entry);
+        continue;
+      }
+    }
+    if (!GetDescription(&r, &a, false) || !r.VarU64(&a.tuples) || (!compact && (!r.U8(&reference) || reference > 1)))
       return Corrupt("loose array damaged");
     e.stored_here = reference == 0;
     if (!e.stored_here) {

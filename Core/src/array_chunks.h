@@ -43,16 +43,25 @@ struct LooseEntry {
   LooseArray array;              // the description, and the values when stored here
   bool stored_here = true;
   uint32_t frame = 0;            // where the values are, when not here
+  // When not here, in a file with compact frames (2.10): the array's index
+  // in that frame's list, which then describes it (this entry's `array` is
+  // empty once parsed).
+  uint32_t entry = 0;
 };
 
 // The section after a frame's position streams: coded attributes, then
 // loose arrays. required_features: the file's (with kFeatureRateCaps a
 // coded attribute names its rate cap; with kFeatureVelocityRule predictor
-// 7 names its source and weight).
+// 7 names its source and weight; with kFeatureCompactFrames the streams'
+// sizes are varints and a loose array stored earlier is named by its frame
+// and index there).
 void SerializeAttributeSection(const std::vector<CodedAttribute>& coded,
                                const std::vector<std::vector<std::vector<uint8_t>>>& streams,
                                const std::vector<LooseEntry>& loose, uint32_t required_features,
                                std::vector<uint8_t>* out);
+// The bytes a coded attribute takes in its frame's section (its entry and
+// its streams), as SerializeAttributeSection writes it.
+uint64_t CodedAttributeBytes(const CodedAttribute& coded, uint32_t required_features);
 struct AttributeSection {
   std::vector<CodedAttribute> coded;  // spans into the payload parsed
   std::vector<LooseEntry> loose;

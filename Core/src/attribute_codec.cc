@@ -113,6 +113,7 @@ AttributeCoding AttributeCodingOf(uint32_t required_features) {
   coding.rate_caps = required_features & format::kFeatureRateCaps;
   coding.velocity_rule = required_features & format::kFeatureVelocityRule;
   coding.still_blocks = required_features & format::kFeatureStillBlocks;
+  coding.compact_frames = required_features & format::kFeatureCompactFrames;
   return coding;
 }
 
@@ -509,6 +510,7 @@ bool AttributeCodec::Run(Coder* coders, int64_t* cur, const int64_t* prev, const
   // Without still blocks, one span of all the elements: the loops are then
   // those of files before 2.9, with no step at each block.
   const uint32_t span = blocks ? format::kStillBlockElements : std::max(n, 1u);
+
   // Local coders, not an array: the compiler then keeps the decoders' state
   // in registers (as the frame codec does).
   if constexpr (kComponents == 1) {
@@ -558,15 +560,18 @@ bool AttributeCodec::Run(Coder* coders, int64_t* cur, const int64_t* prev, const
     coders[1] = std::move(y);
     coders[2] = std::move(z);
   } else {
+    // Any other count, and (2.10) a small frame on one stream (RunFor
+    // sends it here, so that the loops above stay as they were).
+    const bool single = single_;
     for (uint32_t begin = 0; begin < n; begin += span) {
       const uint32_t end = std::min(n, begin + span);
-      if (blocks) open_block(begin, end, [&](uint32_t k) -> Coder& { return coders[k]; });
+      if (blocks) open_block(begin, end, [&](uint32_t k) -> Coder& { return coders[single ? 0 : k]; });
       for (uint32_t i = begin; i < end; ++i)
         for (uint32_t k = 0; k < C; ++k)
           if (blocks && block_still[k])
             still(i, k);
           else
-            value(coders[k], i, k);
+            value(coders[single ? 0 : k], i, k);
     }
   }
   return !corrupt;
@@ -574,8 +579,12 @@ bool AttributeCodec::Run(Coder* coders, int64_t* cur, const int64_t* prev, const
 
 template <bool kEncode, ValuePredictor kPredictor, typename Coder>
 bool AttributeCodec::RunFor(Coder* coders, int64_t* cur, const int64_t* prev, const ValueRule& rule) {
-  if constexpr (kPredictor == ValuePredictor::kReplica || kPredictor == ValuePredictor::kVelocity)  // three components only
-    return components_ == 3 && Run<kEncode, kPredictor, 3>(coders, cur, prev, rule);
+  if constexpr (kPredictor == ValuePredictor::kReplica || kPredictor == ValuePredictor::kVelocity) {  // three components only
+    if (components_ != 3) return false;
+    return single_ ? Run<kEncode, kPredictor, 0>(coders, cur, prev, rule)
+                   : Run<kEncode, kPredictor, 3>(coders, cur, prev, rule);
+  }
+  if (single_) return Run<kEncode, kPredictor, 0>(coders, cur, prev, rule);
   switch (components_) {
     case 1: return Run<kEncode, kPredictor, 1>(coders, cur, prev, rule);
     case 3: return Run<kEncode, kPredictor, 3>(coders, cur, prev, rule);
@@ -607,21 +616,24 @@ std::vector<std::vector<uint8_t>> AttributeCodec::Encode(const int64_t* cur, con
     zeros.assign(size_t(components_) * loop_.size(), 0);
     prev = zeros.data();
   }
+  single_ = SingleStream();
+  const size_t streams_used = size_t(num_streams());
   // About a step a value, shared by the streams; a few values take more.
-  const size_t steps = size_t(components_) * loop_.size() / coders_.size();
-  for (RansEncoder& e : coders_) e.Reserve(steps + steps / 8 + 16);
+  const size_t steps = size_t(components_) * loop_.size() / streams_used;
+  for (size_t s = 0; s < streams_used; ++s) coders_[s].Reserve(steps + steps / 8 + 16);
   SetRateCap(rule.rate_cap);  // the encoder names only caps its file has
   offsets_ = offsets;  // the encoder asks for the velocity rule only with its offsets
   Dispatch<true>(rule, coders_.data(), const_cast<int64_t*>(cur), prev);
   offsets_ = nullptr;
   std::vector<std::vector<uint8_t>> streams;
-  for (RansEncoder& e : coders_) streams.push_back(e.Finish());
+  for (size_t s = 0; s < streams_used; ++s) streams.push_back(coders_[s].Finish());
+  single_ = false;
   return streams;
 }
 
 Status AttributeCodec::Decode(const ByteSpan* streams, size_t num_streams, const int64_t* prev,
                               const ValueRule& rule, int64_t* cur, const int64_t* offsets) {
-  if (num_streams != coders_.size())
+  if (num_streams != size_t(this->num_streams()))
     return Status(StatusCode::kCorruptData, "wrong number of attribute streams");
   if (UnknownPredictor(rule.predictor) || rule.change_weight > 2 * kBlendOne || rule.space_weight > 2 * kBlendOne)
     return Status(StatusCode::kCorruptData, "unknown attribute predictor");
@@ -636,8 +648,10 @@ Status AttributeCodec::Decode(const ByteSpan* streams, size_t num_streams, const
   }
   std::vector<RansDecoder> decoders = Decoders(streams, num_streams);
   offsets_ = offsets;
+  single_ = num_streams == 1;
   bool ok = Dispatch<false>(rule, decoders.data(), cur, prev);
   offsets_ = nullptr;
+  single_ = false;
   for (const RansDecoder& d : decoders) ok = ok && d.Finished();
   if (!ok) return Status(StatusCode::kCorruptData, "attribute data damaged");
   return Status::Ok();
@@ -653,14 +667,18 @@ std::vector<RansDecoder> AttributeCodec::Decoders(const ByteSpan* streams, size_
 Status AttributeCodec::ShowKeyframeTail(const ByteSpan* streams, size_t num_streams, const ValueRule& rule,
                                         uint64_t unused) {
   const uint32_t n = uint32_t(loop_.size()), C = components_;
-  if (num_streams != coders_.size() || UnknownPredictor(rule.predictor) || UnknownRateCap(rule.rate_cap) ||
+  // The streams hold every element, the unused ones too.
+  const bool single = OneStream(coding_, C, n + unused);
+  if (num_streams != (single ? 1 : coders_.size()) || UnknownPredictor(rule.predictor) || UnknownRateCap(rule.rate_cap) ||
       rule.predictor == ValuePredictor::kVelocity)  // a keyframe has no reference
     return Status(StatusCode::kCorruptData, "wrong number of attribute streams");
   Reset();
   SetRateCap(rule.rate_cap);
   std::vector<int64_t> cur(size_t(C) * (n + 1)), zeros(size_t(C) * n, 0);
   std::vector<RansDecoder> decoders = Decoders(streams, num_streams);
+  single_ = single;
   bool ok = Dispatch<false>(rule, decoders.data(), cur.data(), zeros.data());
+  single_ = false;
   // Elements without neighbours read the sentinel's class (0); their own
   // last class and length a keyframe has reset.
   bool corrupt = false;
@@ -674,7 +692,8 @@ Status AttributeCodec::ShowKeyframeTail(const ByteSpan* streams, size_t num_stre
       for (const RansDecoder& d : decoders)
         if (d.overran()) return Status(StatusCode::kCorruptData, "frame 0 does not hold the vertices the header claims");
     if (coding_.still_blocks && i % format::kStillBlockElements == 0)
-      for (uint32_t k = 0; k < C; ++k) still[k] = uint8_t(decoders[C == 1 ? 0 : k].Decode(StillModel(k, still[k], 0)));
+      for (uint32_t k = 0; k < C; ++k)
+        still[k] = uint8_t(decoders[C == 1 || single ? 0 : k].Decode(StillModel(k, still[k], 0)));
     for (uint32_t k = 0; k < C; ++k) {
       if (coding_.still_blocks && still[k]) {
         class_and_sign = 0;
@@ -687,7 +706,7 @@ Status AttributeCodec::ShowKeyframeTail(const ByteSpan* streams, size_t num_stre
       uint8_t last_length = 0;
       // No neighbours: the sentinel's memories (0), and no side.
       DecodeAttributeResidual(
-          decoders[C == 1 ? i % 2 : k], low_models_[low], [&]() -> ResidualHighModel& { return high_models_[high]; },
+          decoders[single ? 0 : C == 1 ? i % 2 : k], low_models_[low], [&]() -> ResidualHighModel& { return high_models_[high]; },
           [&]() {
             return coding_.neighbour_contexts ? SignModelAt(sign_models_.data(), bucket, true, SignContext(0, 0, 0, 0))
                                               : nullptr;

@@ -75,6 +75,7 @@ struct AttributeCoding {
   bool rate_caps = false;
   bool velocity_rule = false;  // 2.8, kFeatureVelocityRule: predictor 7
   bool still_blocks = false;   // 2.9, kFeatureStillBlocks
+  bool compact_frames = false;  // 2.10, kFeatureCompactFrames: small frames on one stream
 };
 // The features of a file's HEAD.
 AttributeCoding AttributeCodingOf(uint32_t required_features);
@@ -82,6 +83,11 @@ AttributeCoding AttributeCodingOf(uint32_t required_features);
 // Streams of a frame: one per component (two for one component, elements
 // alternating, so that a scalar decodes on two chains at once).
 constexpr uint32_t AttributeStreams(uint32_t components) { return components == 1 ? 2 : components; }
+// 2.10: a frame of fewer than format::kSingleStreamValues values codes them
+// on one stream.
+inline bool OneStream(const AttributeCoding& coding, uint32_t components, uint64_t elements) {
+  return coding.compact_frames && uint64_t(components) * elements < format::kSingleStreamValues;
+}
 
 class AttributeCodec {
  public:
@@ -101,7 +107,9 @@ class AttributeCodec {
 
   uint32_t components() const { return components_; }
   size_t num_elements() const { return loop_.size(); }
-  int num_streams() const { return int(coders_.size()); }  // AttributeStreams(components)
+  // A frame's streams: AttributeStreams(components), or from 2.10 one for
+  // fewer than format::kSingleStreamValues values.
+  int num_streams() const { return SingleStream() ? 1 : int(coders_.size()); }
 
   // The predictor that leaves the smallest residuals on a sample. prev is
   // null at a keyframe; offsets, when not null, are the velocity rule's
@@ -148,6 +156,7 @@ class AttributeCodec {
            (p == ValuePredictor::kVelocity && !VelocityApplies());
   }
   bool ReplicaApplies() const { return coding_.replica_rule && components_ == 3; }
+  bool SingleStream() const { return OneStream(coding_, components_, loop_.size()); }
   // Replica's prediction of element i's three components, ELP's where the
   // rule does not apply.
   void ReplicaPredictions(const LoopElement& e, const int64_t* cur, const int64_t* prev, uint32_t i,
@@ -205,6 +214,7 @@ class AttributeCodec {
   std::vector<uint8_t> block_still_;
   int rate_cap_ = format::kBaseRateCap;      // the models' (SetRateCap)
   const int64_t* offsets_ = nullptr;         // kVelocity's, while a frame is coded
+  bool single_ = false;                      // while a frame is coded: on one stream (2.10)
   std::vector<RansEncoder> coders_;
 };
 

@@ -70,6 +70,13 @@ class ByteReader {
     failed_ = true;
     return false;
   }
+  // A varint below 2^32.
+  bool VarU32(uint32_t* v) {
+    uint64_t wide;
+    if (!VarU64(&wide) || wide >> 32) return Fail();
+    *v = uint32_t(wide);
+    return true;
+  }
   // Points at the next `size` bytes and skips them.
   bool Span(size_t size, const uint8_t** out) {
     if (failed_ || size > size_ - pos_) return Fail();

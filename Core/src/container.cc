@@ -156,24 +156,31 @@ Result<FileHeader> FileHeader::Parse(const std::vector<uint8_t>& payload) {
   return h;
 }
 
+bool ReadFrameNumber(ByteReader* r, bool compact, uint32_t* v) { return compact ? r->VarU32(v) : r->U32(v); }
+
 std::vector<uint8_t> FrameChunk::Serialize(uint32_t index, double time, uint8_t flags,
                                            uint32_t reference, const std::vector<uint8_t>& extra,
                                            const std::vector<std::vector<uint8_t>>& streams,
-                                           const std::vector<uint8_t>* attributes) {
+                                           const std::vector<uint8_t>* attributes, bool compact) {
   std::vector<uint8_t> out;
   size_t total = 32 + extra.size() + (attributes ? attributes->size() : 0);
   for (const auto& stream : streams) total += 4 + stream.size();
   out.reserve(total);
   ByteWriter w(&out);
-  w.U32(index);
+  // Compact frames (2.10): the numbers as varints.
+  auto number = [&](uint32_t v) { compact ? w.VarU64(v) : w.U32(v); };
+  number(index);
   w.F64(time);
   w.U8(flags);
-  if (flags & format::kFrameFlagReference) w.U32(reference);
-  w.U32(uint32_t(extra.size()));
+  if (flags & format::kFrameFlagReference) number(reference);
+  number(uint32_t(extra.size()));
   w.Bytes(extra.data(), extra.size());
   w.U8(uint8_t(streams.size()));
   for (const auto& stream : streams) {
-    w.U32(uint32_t(stream.size()));
+    if (compact)
+      w.VarU64(stream.size());
+    else
+      w.U32(uint32_t(stream.size()));
     w.Bytes(stream.data(), stream.size());
   }
   if (attributes) w.Bytes(attributes->data(), attributes->size());
@@ -186,27 +193,33 @@ std::vector<std::vector<uint8_t>> FrameChunk::CopyStreams(uint32_t copy_of) {
   return streams;
 }
 
-Result<FrameChunk> FrameChunk::Parse(const std::vector<uint8_t>& payload, bool with_attributes) {
+Result<FrameChunk> FrameChunk::Parse(const std::vector<uint8_t>& payload, bool with_attributes, bool compact) {
   ByteReader r(payload.data(), payload.size());
   FrameChunk f;
   uint32_t extra_size = 0;
   uint8_t count = 0;
-  r.U32(&f.index);
+  ReadFrameNumber(&r, compact, &f.index);
   r.F64(&f.time);
   r.U8(&f.flags);
   f.reference = f.index - 1;
-  if (f.flags & format::kFrameFlagReference) r.U32(&f.reference);
-  r.U32(&extra_size);
+  if (f.flags & format::kFrameFlagReference) ReadFrameNumber(&r, compact, &f.reference);
+  ReadFrameNumber(&r, compact, &extra_size);
   r.Span(extra_size, &f.extra.data);
   f.extra.size = extra_size;
   r.U8(&count);
   if (r.failed() || count > kMaxStreams) return Corrupt("frame chunk too short");
   f.streams.resize(count);
   for (ByteSpan& stream : f.streams) {
-    uint32_t size = 0;
-    r.U32(&size);
-    r.Span(size, &stream.data);
-    stream.size = size;
+    uint64_t size = 0;
+    if (compact) {
+      if (!r.VarU64(&size) || size > r.remaining()) return Corrupt("frame chunk sizes do not add up");
+    } else {
+      uint32_t size32 = 0;
+      r.U32(&size32);
+      size = size32;
+    }
+    r.Span(size_t(size), &stream.data);
+    stream.size = size_t(size);
   }
   if (with_attributes) {
     f.attributes.size = r.remaining();
@@ -317,6 +330,7 @@ Result<std::vector<IndexEntry>> ParseIndex(const std::vector<uint8_t>& payload,
 }
 
 uint16_t MinorFor(uint32_t required_features) {
+  if (required_features & format::kFeatureCompactFrames) return format::kVersionMinorCompactFrames;
   if (required_features & format::kFeatureStillBlocks) return format::kVersionMinorStillBlocks;
   if (required_features & format::kFeatureVelocityRule) return format::kVersionMinorVelocityRule;
   if (required_features & format::kFeatureRateCaps) return format::kVersionMinorRateCaps;

@@ -296,7 +296,8 @@ struct Decoder::Impl {
       const std::vector<ByteSpan>& streams = section.value().coded[first + i].streams;
       uint64_t most = 0;
       for (const ByteSpan& stream : streams) most += MaxValuesIn(stream.size, still_blocks);
-      if (streams.size() != AttributeStreams(spec.components) || elements * spec.components > most)
+      const bool one_stream = OneStream(AttributeCodingOf(header.required_features), spec.components, elements);
+      if (streams.size() != (one_stream ? 1 : AttributeStreams(spec.components)) || elements * spec.components > most)
         return Status(StatusCode::kCorruptData, "array '" + spec.name + "': more values than frame 0 can hold");
     }
     return Status::Ok();
@@ -400,7 +401,7 @@ struct Decoder::Impl {
       std::string why;
       Status s = ReadChunkPayload(*source, frames[g], &bytes);
       if (s.ok()) {
-        Result<FrameChunk> f = FrameChunk::Parse(bytes, Sectioned());
+        Result<FrameChunk> f = FrameChunk::Parse(bytes, Sectioned(), Compact());
         if (!f.ok()) why = f.status().message();
         else if (f.value().index != g || f.value().copy_of != copy_of[g] || !(f.value().time == times[g]))
           why = "it does not match the index";
@@ -472,7 +473,7 @@ struct Decoder::Impl {
         return c.value().tag == format::kTagIndex;
       }
       Status s = ReadChunkPayload(*source, c.value(), &bytes);
-      Result<FrameChunk> f = s.ok() ? FrameChunk::Parse(bytes, Sectioned()) : Result<FrameChunk>(s);
+      Result<FrameChunk> f = s.ok() ? FrameChunk::Parse(bytes, Sectioned(), Compact()) : Result<FrameChunk>(s);
       if (!f.ok()) {
         *why = f.status().message();
         return false;
@@ -492,6 +493,7 @@ struct Decoder::Impl {
   }
 
   bool Sectioned() const { return header.required_features & format::kFeatureAttributes; }
+  bool Compact() const { return header.required_features & format::kFeatureCompactFrames; }
   Result<AttributeSection> ParseSection(const ByteSpan& span, uint32_t frame) const {
     return ParseAttributeSection(span, frame, header.required_features);
   }
@@ -511,7 +513,7 @@ struct Decoder::Impl {
   Result<FrameChunk> LoadFrame(uint32_t frame) {
     Status s = ReadChunkPayload(*source, frames[frame], &payload);
     if (!s.ok()) return s;
-    Result<FrameChunk> f = FrameChunk::Parse(payload, Sectioned());
+    Result<FrameChunk> f = FrameChunk::Parse(payload, Sectioned(), Compact());
     if (!f.ok()) return f.status();
     const bool keyframe = (f.value().flags & format::kFrameFlagKeyframe) != 0;
     if (f.value().index != frame || keyframe != header.IsKeyframe(frame) ||
@@ -881,8 +883,18 @@ struct Decoder::Impl {
       if (!earlier.ok()) return earlier.status();
       Result<AttributeSection> there = ParseSection(earlier.value().attributes, e.frame);
       if (!there.ok()) return there.status();
+      std::vector<LooseEntry>& stored = there.value().loose;
+      if (Compact()) {
+        // 2.10: by its index there, where it is described and stored.
+        if (e.entry >= stored.size() || !stored[e.entry].stored_here)
+          return Status(StatusCode::kCorruptData, "frame " + std::to_string(frame) + ": a loose array refers to entry " +
+                                                      std::to_string(e.entry) + " of frame " + std::to_string(e.frame) +
+                                                      ", which does not store one");
+        out.push_back(std::move(stored[e.entry].array));
+        continue;
+      }
       bool found = false;
-      for (LooseEntry& t : there.value().loose) {
+      for (LooseEntry& t : stored) {
         if (t.stored_here && t.array.name == e.array.name && t.array.association == e.array.association) {
           out.push_back(std::move(t.array));
           found = true;
@@ -1086,8 +1098,7 @@ Result<std::vector<uint64_t>> Decoder::MeasureAttributeBytes() {
     if (!section.ok()) return damaged(f, section.status());
     uint64_t coded_bytes = 0;
     for (size_t i = 0; i < section.value().coded.size(); ++i) {
-      uint64_t n = 2;
-      for (const ByteSpan& span : section.value().coded[i].streams) n += 4 + span.size;
+      const uint64_t n = CodedAttributeBytes(section.value().coded[i], d.header.required_features);
       coded_bytes += n;
       if (i >= d.FirstAttribute() && i - d.FirstAttribute() < d.attribute_infos.size())
         bytes[i - d.FirstAttribute()] += n;

@@ -289,7 +289,13 @@ struct Encoder::Impl {
   std::vector<AttributeSpec> specs;  // as coded
   std::vector<AttributeStream> coded;  // positions first when lossless, then specs
   // Loose arrays by association and name: the frame that stored them last.
-  std::map<std::pair<int, std::string>, std::pair<uint32_t, LooseArray>> loose_stored;
+  // Per loose array (association, name): the frame that stored it last, its
+  // index in that frame's list, and what it stored.
+  struct LooseStored {
+    uint32_t frame = 0, entry = 0;
+    LooseArray array;
+  };
+  std::map<std::pair<int, std::string>, LooseStored> loose_stored;
   std::vector<int64_t*> attribute_slots;  // this frame's, per coded attribute
   // Per coded attribute, its own since a frame's attributes code at once:
   // the velocity rule's source as numbers, a candidate's offsets, the best.
@@ -312,7 +318,7 @@ struct Encoder::Impl {
                 const std::vector<VertexRecord>* records) {
     // Every coding feature; the header names those the attributes can use.
     coded.emplace_back(info, order, records, options.reference_window,
-                       AttributeCoding{true, true, true, true, true, true});
+                       AttributeCoding{true, true, true, true, true, true, true});
   }
 
   Status Emit(const std::vector<uint8_t>& bytes) {
@@ -343,7 +349,8 @@ struct Encoder::Impl {
     if (connectivity.cursor_numbers) h.required_features |= format::kFeatureNumberRuns;
     if (connectivity.order_contexts) h.required_features |= format::kFeatureOrderContexts;
     if (with_attributes) h.required_features |= format::kFeatureCells;
-    if (with_attributes || PositionsInSection()) h.required_features |= format::kFeatureAttributes;
+    if (with_attributes || PositionsInSection())
+      h.required_features |= format::kFeatureAttributes | format::kFeatureCompactFrames;
     // Only a file with coded values uses the neighbour contexts and the rate caps.
     if (!coded.empty())
       h.required_features |=
@@ -584,14 +591,16 @@ struct Encoder::Impl {
       LooseEntry e;
       e.array = a;
       e.frame = frame;
-      auto& stored = loose_stored[{int(a.association), a.name}];
-      if (frame > 0 && stored.second == a && stored.first < frame) {
+      e.entry = uint32_t(entries.size());
+      LooseStored& stored = loose_stored[{int(a.association), a.name}];
+      if (frame > 0 && stored.array == a && stored.frame < frame) {
         e.stored_here = false;
-        e.frame = stored.first;
+        e.frame = stored.frame;
+        e.entry = stored.entry;
         e.array.values.clear();
         e.array.strings.clear();
       } else {
-        stored = {frame, a};
+        stored = {frame, e.entry, a};
       }
       entries.push_back(std::move(e));
     }
@@ -702,7 +711,8 @@ struct Encoder::Impl {
     std::vector<uint8_t> chunk;
     AppendChunk(format::kTagFrame,
                 FrameChunk::Serialize(frame, time, flags, reference, extra, streams,
-                                      has_section ? &attribute_bytes : nullptr),
+                                      has_section ? &attribute_bytes : nullptr,
+                                      header_features & format::kFeatureCompactFrames),
                 &chunk);
     const uint64_t offset = bytes_written;
     if (!(s = Emit(chunk)).ok() || !(s = sink->Flush()).ok()) return failure = s;

@@ -13,7 +13,7 @@ namespace dynapack::format {
 // mangling of the file.
 constexpr uint8_t kMagic[8] = {0x89, 'D', 'P', 'K', '\r', '\n', 0x1a, '\n'};
 constexpr uint16_t kVersionMajor = 2;  // what this writer writes
-constexpr uint16_t kVersionMinor = 9;  // readers accept any minor
+constexpr uint16_t kVersionMinor = 10;  // readers accept any minor
 // A file says the oldest minor that has what it uses: 2.1, 2.2 with
 // pieces (kFeaturePieces), 2.3 with number runs (kFeatureNumberRuns), 2.4
 // with order contexts (kFeatureOrderContexts), 2.5 with the neighbour
@@ -21,7 +21,7 @@ constexpr uint16_t kVersionMinor = 9;  // readers accept any minor
 // attributes' Replica rule (kFeatureReplicaRule), 2.7 with the attributes'
 // rate caps and component contexts (kFeatureRateCaps), 2.8 with the
 // velocity rule (kFeatureVelocityRule), 2.9 with still blocks
-// (kFeatureStillBlocks).
+// (kFeatureStillBlocks), 2.10 with compact frames (kFeatureCompactFrames).
 constexpr uint16_t kVersionMinorBase = 1;
 constexpr uint16_t kVersionMinorPieces = 2;
 constexpr uint16_t kVersionMinorNumberRuns = 3;
@@ -31,6 +31,7 @@ constexpr uint16_t kVersionMinorReplicaRule = 6;
 constexpr uint16_t kVersionMinorRateCaps = 7;
 constexpr uint16_t kVersionMinorVelocityRule = 8;
 constexpr uint16_t kVersionMinorStillBlocks = 9;
+constexpr uint16_t kVersionMinorCompactFrames = 10;
 // Files of major 1 are read too: their frames are on the 1.0 range coder
 // (Core/src/frame_codec_v1.cc).
 constexpr uint16_t kVersionMajorRangeCodedFrames = 1;
@@ -124,9 +125,20 @@ constexpr uint32_t kFeatureVelocityRule = 16384;
 // decoding time.
 constexpr uint32_t kFeatureStillBlocks = 32768;
 constexpr uint32_t kStillBlockElements = 16;
+// 2.10: a frame's stream sizes are varints, and a loose array the same as
+// in an earlier frame names that frame's entry instead of describing
+// itself again. A frame of a small mesh then carries a few bytes of
+// framing where it carried tens (the solver results of a few hundred
+// points, a handful of arrays and field data, the issue measured).
+constexpr uint32_t kFeatureCompactFrames = 65536;
+// 2.10: an attribute frame of fewer values (components x elements) is coded
+// on one stream. A stream costs its 8-byte state, a few percent of so small
+// a frame, where decoding on parallel chains gains nothing worth it.
+constexpr uint64_t kSingleStreamValues = 4096;
 // The attribute coding features, which need attributes.
 constexpr uint32_t kAttributeCodingFeatures = kFeatureNeighbourContexts | kFeatureRatioRule | kFeatureReplicaRule |
-                                              kFeatureRateCaps | kFeatureVelocityRule | kFeatureStillBlocks;
+                                              kFeatureRateCaps | kFeatureVelocityRule | kFeatureStillBlocks |
+                                              kFeatureCompactFrames;
 // The features of CONN's input-order layouts.
 constexpr uint32_t kConnectivityCodingFeatures = kFeatureNumberRuns | kFeatureOrderContexts;
 // The coding features a file of pieces shows in its HEAD when any piece

@@ -105,7 +105,8 @@ Status PiecedDecoder::Scan(uint64_t first_frame_offset, std::string* why) {
       if (!c.ok() || c.value().tag != format::kTagFrame) return Status::Ok();
       chunk.resize(size_t(c.value().end() - offset));
       if (!file_->Read(offset, chunk.size(), chunk.data())) return Status::Ok();
-      Result<FrameHead> head = ReadFrameHead(chunk.data(), chunk.size());
+      Result<FrameHead> head =
+          ReadFrameHead(chunk.data(), chunk.size(), header_.required_features & format::kFeatureCompactFrames);
       if (!ChunkCrcMatches(chunk.data(), chunk.size()) || !head.ok() || head.value().index != frame ||
           (k > 0 && head.value().time != whole.time)) {
         *why = "frame " + std::to_string(frame) + " of piece " + std::to_string(k) + " is damaged";

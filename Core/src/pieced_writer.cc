@@ -36,6 +36,7 @@ struct PiecedFileWriter::Impl {
   std::vector<uint64_t> piece_points;
   uint32_t num_points = 0;
   std::vector<std::pair<uint32_t, std::vector<uint8_t>>> extra_chunks;
+  bool compact_frames = false;  // HEAD has format::kFeatureCompactFrames (the pieces' frames are compact)
   PieceIndex index;
   uint64_t bytes_written = 0;
   bool finished = false;
@@ -107,6 +108,7 @@ struct PiecedFileWriter::Impl {
     // A piece's coding features show in the file's HEAD too: a reader
     // without them refuses the file at once.
     for (const FileHeader& h : headers) head.required_features |= h.required_features & format::kPieceCodingFeatures;
+    compact_frames = head.required_features & format::kFeatureCompactFrames;
     *out = Preamble(MinorFor(head.required_features));
     AppendChunk(format::kTagHeader, head.Serialize(), out);
     AppendChunk(format::kTagPieces, table_payload, out);
@@ -138,7 +140,7 @@ struct PiecedFileWriter::Impl {
     const size_t first_offsets = index.offsets.size();
     for (uint32_t k = 0; k < pieces; ++k) {
       const std::vector<uint8_t>& bytes = piece_bytes[k];
-      Result<FrameHead> head = ReadFrameHead(bytes.data() + frame_at[k], bytes.size() - frame_at[k]);
+      Result<FrameHead> head = ReadFrameHead(bytes.data() + frame_at[k], bytes.size() - frame_at[k], compact_frames);
       if (!head.ok() || head.value().index != frame || head.value().time != time) {
         index.offsets.resize(first_offsets), index.lengths.resize(first_offsets), index.copy_of.resize(first_offsets);
         if (!head.ok()) return Invalid(at + "piece " + std::to_string(k) + ": " + head.status().message());

@@ -36,7 +36,7 @@ TEST(Attributes, LosslessRoundTripIsBitExact) {
   Decoder& decoder = *d.value();
   // Coded fields: the rate caps; the default "auto" positions and the
   // velocity array: the velocity rule.
-  EXPECT_EQ(decoder.info().version_minor, 9);
+  EXPECT_EQ(decoder.info().version_minor, format::kVersionMinor);
   EXPECT_EQ(decoder.info().predictor, Predictor::kAuto);
   ASSERT_EQ(decoder.attributes().size(), 4u);
   EXPECT_EQ(decoder.attributes()[1].spec.components, 3u);

@@ -10,6 +10,7 @@
 #include <iterator>
 
 #include "codec_helpers.h"
+#include "format.h"
 #include "test_meshes.h"
 
 namespace dynapack {
@@ -174,7 +175,7 @@ TEST(Golden, PiecesBytesAreUnchanged) {
   auto whole = Decoder::OpenBuffer(ReadFile(GoldenPath("golden-fields.dpk")));
   ASSERT_TRUE(pieces.ok() && whole.ok()) << pieces.status().message();
   EXPECT_EQ(pieces.value()->info().num_pieces, 3u);
-  EXPECT_EQ(pieces.value()->info().version_minor, 9);  // coded attributes: the still blocks
+  EXPECT_EQ(pieces.value()->info().version_minor, format::kVersionMinor);  // coded attributes: compact frames
   for (uint32_t f : {0u, 5u, 2u}) {
     std::vector<float> a(3 * 63), b(3 * 63);
     ASSERT_TRUE(pieces.value()->DecodeFrame(f, a.data()).ok());
@@ -305,6 +306,13 @@ TEST(Version27, FieldsAndPiecesStillDecode) { ExpectOldFieldsDecode(7); }
 // files that code no attribute are today's.
 TEST(Version28, FieldsPiecesAndVelocityStillDecode) {
   ExpectOldFieldsDecode(8, {"golden-fields.dpk", "golden-fields-lossless.dpk", "golden-fields-pieces.dpk",
+                            "golden-fields-velocity.dpk", "golden-fields-velocity-lossless.dpk"});
+}
+
+// Files of fields that version 2.9 wrote (before compact frames); its
+// files that code no attribute are today's.
+TEST(Version29, FieldsPiecesAndVelocityStillDecode) {
+  ExpectOldFieldsDecode(9, {"golden-fields.dpk", "golden-fields-lossless.dpk", "golden-fields-pieces.dpk",
                             "golden-fields-velocity.dpk", "golden-fields-velocity-lossless.dpk"});
 }
 

@@ -78,8 +78,8 @@ TEST(Pieces, WholeFileDecodesAsTheOnePieceFile) {
       // Pieces with coded fields: the rate caps; and the velocity rule, as
       // the positions (lossless, or by default "auto") and the vector array
       // may drive each other.
-      EXPECT_EQ(info.version_minor, 9);
-      EXPECT_EQ(a.value()->info().version_minor, 9);
+      EXPECT_EQ(info.version_minor, format::kVersionMinor);
+      EXPECT_EQ(a.value()->info().version_minor, format::kVersionMinor);
       EXPECT_EQ(info.num_pieces, pieces);
       EXPECT_GT(info.shared_points, 0u);
       EXPECT_EQ(info.num_vertices, f.mesh.num_points);

@@ -16,6 +16,7 @@
 #include <limits>
 
 #include "codec_helpers.h"
+#include "format.h"
 #include "velocity_rule.h"
 
 namespace dynapack {
@@ -159,7 +160,7 @@ TEST(VelocityRule, AVelocityShrinksAutoPositions) {
   const std::vector<uint8_t> real = EncodeSheet(s, false), shuffled = EncodeSheet(s, true);
   auto d = Decoder::OpenBuffer(real);
   ASSERT_TRUE(d.ok()) << d.status().message();
-  EXPECT_EQ(d.value()->info().version_minor, 9);
+  EXPECT_EQ(d.value()->info().version_minor, format::kVersionMinor);
   const double bound = d.value()->info().max_error;
   for (uint32_t f = 0; f < s.xyz.size(); ++f) {
     std::vector<float> xyz(s.xyz[f].size()), v(s.velocity[f].size());
@@ -202,7 +203,7 @@ TEST(VelocityRule, AVelocityShrinksLosslessPositions) {
   const std::vector<uint8_t> real = EncodeSheet(s, false, true), shuffled = EncodeSheet(s, true, true);
   auto d = Decoder::OpenBuffer(real);
   ASSERT_TRUE(d.ok()) << d.status().message();
-  EXPECT_EQ(d.value()->info().version_minor, 9);
+  EXPECT_EQ(d.value()->info().version_minor, format::kVersionMinor);
   for (uint32_t f = 0; f < s.xyz.size(); ++f) {
     std::vector<float> xyz(s.xyz[f].size());
     ASSERT_TRUE(d.value()->DecodeFrame(f, xyz.data()).ok());

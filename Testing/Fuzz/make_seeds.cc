@@ -83,12 +83,19 @@ void GoldenSeeds(const fs::path& path, const fs::path& out) {
     std::vector<uint8_t> seed = {0};
     seed.insert(seed.end(), attr->payload.begin(), attr->payload.end());
     WriteSeed(out / "array_chunks", name + "-table", seed);
+    const Chunk* head = FindChunk(*file, format::kTagHeader);
+    Result<FileHeader> header = head ? FileHeader::Parse(head->payload) : Result<FileHeader>(Status(StatusCode::kCorruptData, "no HEAD"));
+    const bool compact = header.ok() && (header.value().required_features & format::kFeatureCompactFrames);
     int frame = 0;
     for (const Chunk& c : file->chunks) {
       if (c.tag != format::kTagFrame) continue;
-      Result<FrameChunk> f = FrameChunk::Parse(c.payload, true);
+      Result<FrameChunk> f = FrameChunk::Parse(c.payload, true, compact);
       if (!f.ok()) continue;
-      std::vector<uint8_t> section = {1, uint8_t(f.value().index)};
+      // The fuzzer takes the file's features from the frame byte's low bits.
+      const uint32_t features = header.ok() ? header.value().required_features : 0;
+      const uint8_t frame_byte = uint8_t((f.value().index & ~7u) | (features & format::kFeatureRateCaps ? 1 : 0) |
+                                         (features & format::kFeatureVelocityRule ? 2 : 0) | (compact ? 4 : 0));
+      std::vector<uint8_t> section = {1, frame_byte};
       section.insert(section.end(), f.value().attributes.data, f.value().attributes.data + f.value().attributes.size);
       WriteSeed(out / "array_chunks", name + "-section-" + std::to_string(frame++), section);
     }

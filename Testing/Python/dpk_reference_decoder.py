@@ -605,14 +605,14 @@ def parse_head(payload):
     h["components"] = r.u32()
     h["window"] = r.u32() if h["features"] & 1 else 1
     f = h["features"]
-    check(not f & ~0xFFFF, "unknown required feature")
+    check(not f & ~0x1FFFF, "unknown required feature")
     check(1 <= h["window"] <= 255, "reference window out of range")
     p = h["predictor"]
     check(p <= 4, "unknown predictor")
     check(p != 4 or f & (64 | 8), "predictor 4 without auto or lossless positions")
     check(not f & 64 or (p == 4 and f & 4 and not f & 8), "auto positions malformed")
     check(not f & 8 or f & 4, "lossless positions need attributes")
-    check(not f & (1024 | 2048 | 4096 | 8192 | 16384 | 32768) or f & (4 | 128),
+    check(not f & (1024 | 2048 | 4096 | 8192 | 16384 | 32768 | 65536) or f & (4 | 128),
           "attribute coding features without attributes")
     check(h["point_type"] <= 1, "unknown point type")
     check(h["bits"] <= 30, "bits out of range")
@@ -653,17 +653,21 @@ def parse_index(payload, first_frame):
     return times, offsets, copies, at
 
 
-def parse_frame(payload, sectioned):
+def parse_frame(payload, sectioned, compact=False):
+    """compact (2.10, feature bit 16): the head's numbers and the streams' sizes are varints."""
     r = Bytes(payload)
-    f = {"index": r.u32(), "time": r.f64(), "flags": r.u8()}
+    number = r.varint if compact else r.u32  # 2.10: index, reference and E as varints
+    f = {"index": number()}
+    f["time"] = r.f64()
+    f["flags"] = r.u8()
     f["reference"] = f["index"] - 1
     if f["flags"] & 4:
-        f["reference"] = r.u32()
-    e = r.u32()
+        f["reference"] = number()
+    e = number()
     f["extra"] = r.take(e)
     streams = []
     for _ in range(r.u8()):
-        streams.append(r.take(r.u32()))
+        streams.append(r.take(r.varint() if compact else r.u32()))
     f["streams"] = streams
     f["section"] = r.take(r.remaining()) if sectioned else b""
     check(r.remaining() == 0, "frame chunk sizes do not add up")
@@ -1244,6 +1248,7 @@ def parse_attr(payload):
 def parse_section(section, frame, features):
     rate_caps = bool(features & 8192)
     velocity_rule = bool(features & 16384)
+    compact = bool(features & 65536)  # 2.10: varint stream sizes; loose arrays named by frame and entry
     r = Bytes(section)
     coded = []
     count = r.varint()
@@ -1262,17 +1267,26 @@ def parse_section(section, frame, features):
             check(5 <= entry["rate_cap"] <= 7, "rate cap out of range")
             streams = []
             for _ in range(r.varint()):
-                size = r.u32()
+                size = r.varint() if compact else r.u32()
                 check(size >= 8, "attribute stream too short")
                 streams.append(r.take(size))
             entry["streams"] = streams
         coded.append(entry)
     loose = []
     for _ in range(r.varint()):
+        if compact:
+            stored = r.u8()
+            check(stored <= 1, "loose storage out of range")
+            if stored == 1:
+                a = {"frame": r.varint(), "entry": r.varint()}
+                check(a["frame"] < frame, "loose array refers to a later frame")
+                loose.append(a)
+                continue
         a = read_description(r, False)
         a["tuples"] = r.varint()
-        stored = r.u8()
-        check(stored <= 1, "loose storage out of range")
+        if not compact:
+            stored = r.u8()
+            check(stored <= 1, "loose storage out of range")
         if stored == 1:
             a["frame"] = r.varint()
             check(a["frame"] < frame, "loose array refers to a later frame")
@@ -1431,6 +1445,7 @@ class AttributeCoder:
         # predictor 7 (2.8): three components
         self.velocity = bool(features & 16384) and components == 3
         self.still_blocks = bool(features & 32768)
+        self.compact = bool(features & 65536)
         self.reset()
 
     def reset(self):
@@ -1516,7 +1531,9 @@ class AttributeCoder:
         C = self.C
         n = len(self.records)
         nstreams = 2 if C == 1 else C
-        check(len(entry["streams"]) == nstreams, "wrong number of attribute streams")
+        # 2.10 (compact frames): fewer than 4096 values are coded on one stream.
+        single = self.compact and C * n < 4096
+        check(len(entry["streams"]) == (1 if single else nstreams), "wrong number of attribute streams")
         predictor, weights = entry["predictor"], entry["weights"]
         ATTRIBUTE_PREDICTORS_SEEN.add(predictor)
         check((predictor <= 4 or (predictor == 5 and self.float_bits) or (predictor == 6 and self.replica) or
@@ -1537,7 +1554,7 @@ class AttributeCoder:
                 for k in range(C):
                     j = (i // 16) * C + k
                     model = self.still[4 * min(k, 3) + 2 * still[k] + self.still_memory[j]]
-                    still[k] = (coders[0] if C == 1 else coders[k]).decode(model)
+                    still[k] = (coders[0] if C == 1 or single else coders[k]).decode(model)
                     self.still_memory[j] = still[k]
                     STILL_BLOCKS_SEEN[still[k]] += 1
             ma, mb = memory_neighbours(rec, sentinel)
@@ -1562,7 +1579,7 @@ class AttributeCoder:
                     continue
                 low, high = self.contexts(level, bucket, mem[at], mem[ma * C + k], mem[mb * C + k],
                                           mem[at - 1] if k else 0)
-                st = coders[i % 2] if C == 1 else coders[k]
+                st = coders[0] if single else coders[i % 2] if C == 1 else coders[k]
                 def large():
                     ll = self.last_length
                     lctx = length_context(self.neighbour_contexts, ll[at], ll[ma * C + k], ll[mb * C + k])
@@ -1714,13 +1731,13 @@ def decode(data):
         for at in offsets:
             tag, payload, _ = read_chunk(data, at)
             check(tag == "FRAM", "index names a chunk that is not a frame")
-            frames.append(parse_frame(payload, bool(features & 4)))
+            frames.append(parse_frame(payload, bool(features & 4), bool(features & 65536)))
     else:
         at = first_frame
         while at < len(data) and data[at:at + 4] == b"FRAM":
             try:
                 tag, payload, nxt = read_chunk(data, at)
-                frames.append(parse_frame(payload, bool(features & 4)))
+                frames.append(parse_frame(payload, bool(features & 4), bool(features & 65536)))
             except FormatError:
                 break
             at = nxt
@@ -1854,8 +1871,11 @@ def decode(data):
             for e in loose:
                 if "frame" in e:
                     _, there = parse_section(frames[e["frame"]]["section"], e["frame"], features)
-                    match = [t for t in there if "frame" not in t and t["name"] == e["name"]
-                             and t["association"] == e["association"]]
+                    if "entry" in e:  # 2.10: the entry of that frame's list, stored there
+                        match = [t for j, t in enumerate(there) if j == e["entry"] and "frame" not in t]
+                    else:
+                        match = [t for t in there if "frame" not in t and t["name"] == e["name"]
+                                 and t["association"] == e["association"]]
                     check(match, "loose array refers to a frame that lacks it")
                     e = match[0]
                 arrays.append(e)
@@ -1921,7 +1941,7 @@ def fan(cells):
     return out
 
 
-def read_piece_index(data, P, first_frame):
+def read_piece_index(data, P, first_frame, compact):
     """PIDX through the trailer; for a writer that stopped early, the frames
     whose P chunks are whole, in order. Gives times, per frame the P
     (offset, length), and the copies by (frame, piece)."""
@@ -1957,7 +1977,7 @@ def read_piece_index(data, P, first_frame):
             for k in range(P):
                 tag, payload, nxt = read_chunk(data, at)
                 check(tag == "FRAM", "not a frame")
-                f = parse_frame(payload, True)
+                f = parse_frame(payload, True, compact)
                 check(f["index"] == len(times) and (k == 0 or f["time"] == time_of), "frame out of place")
                 time_of = f["time"]
                 if f["copy_of"] is not None:
@@ -2008,7 +2028,7 @@ def decode_pieces(data, head, piece_table, piece_headers, first_frame):
     layouts = [(read_runs(r, N), read_runs(r, sum(counts))) for _ in range(P)]
     check(r.remaining() == 0, "piece table size mismatch")
     check(len(piece_headers) == P, "piece headers missing")
-    times, chunks, copies = read_piece_index(data, P, first_frame)
+    times, chunks, copies = read_piece_index(data, P, first_frame, bool(head["features"] & 65536))
     results = [decode(piece_file(data, piece_headers[k], times, chunks, copies, k)) for k in range(P)]
     # The whole: each point from the first piece that holds it, each cell
     # from its piece.

@@ -48,6 +48,8 @@ GOLDEN = [
     "v2.7/golden-fields.dpk", "v2.7/golden-fields-lossless.dpk", "v2.7/golden-fields-pieces.dpk",
     "v2.8/golden-fields.dpk", "v2.8/golden-fields-lossless.dpk", "v2.8/golden-fields-pieces.dpk",
     "v2.8/golden-fields-velocity.dpk", "v2.8/golden-fields-velocity-lossless.dpk",
+    "v2.9/golden-fields.dpk", "v2.9/golden-fields-lossless.dpk", "v2.9/golden-fields-pieces.dpk",
+    "v2.9/golden-fields-velocity.dpk", "v2.9/golden-fields-velocity-lossless.dpk",
     "v1.0/golden-space.dpk", "v1.0/golden-time.dpk", "v1.0/golden-elp.dpk", "v1.0/golden-replica-k4.dpk",
     "v2.0/golden-space.dpk", "v2.0/golden-time.dpk", "v2.0/golden-elp.dpk", "v2.0/golden-elp-w4.dpk",
     "v2.0/golden-replica-k4.dpk",
