@@ -137,6 +137,12 @@ add_test(NAME bench_fields_small
   COMMAND dynapack-fields-bench --small --modes lossless,rel:1e-3
           --scratch ${CMAKE_CURRENT_BINARY_DIR}/fields_scratch)
 set_tests_properties(bench_fields_small PROPERTIES TIMEOUT 600)
+# Meshes of a few hundred points in every mode: a tolerance near the type's
+# precision (the sphere's temperature at rel 1e-4) must be kept, not refused.
+add_test(NAME bench_fields_tiny
+  COMMAND dynapack-fields-bench --tiny
+          --scratch ${CMAKE_CURRENT_BINARY_DIR}/fields_tiny_scratch)
+set_tests_properties(bench_fields_tiny PROPERTIES TIMEOUT 600)
 if(DYNAPACK_VTK_IO_SOURCES)
   add_test(NAME cli_fields
     COMMAND ${CMAKE_COMMAND} -DDYNAPACK=$<TARGET_FILE:dynapack>

@@ -40,6 +40,8 @@ const char kUsage[] =
     "usage: dynapack-fields-bench [options] [INPUT.pvd...]\n"
     "  --cases LIST    generated cases: heat, cloth (default both; 'none' for only INPUTs)\n"
     "  --small         small generated cases (CI): a level-5 sphere, a 40 x 40 cloth\n"
+    "  --tiny          cases the size of the issue's solver results (231 to 6,000 points):\n"
+    "                  a level-3 sphere (642 points), a 16 x 16 cloth\n"
     "  --modes LIST    lossless and/or rel:R tolerances (default lossless,rel:1e-3,rel:1e-4)\n"
     "  --scratch DIR   for the .vtp series (default: a fresh temp folder, removed)\n"
     "  --targets       check the targets of issue 10; exit status 3 when one fails\n"
@@ -531,7 +533,7 @@ struct Verdict {
 int Run(int argc, char** argv) {
   std::vector<std::string> cases = {"heat", "cloth"}, inputs, modes = {"lossless", "rel:1e-3", "rel:1e-4"};
   std::vector<uint32_t> piece_counts;
-  bool small = false, targets = false;
+  bool small = false, tiny = false, targets = false;
   Predictor predictor = Predictor::kDefault;
   std::string scratch, write_pvd;
   for (int i = 1; i < argc; ++i) {
@@ -547,6 +549,7 @@ int Run(int argc, char** argv) {
     if (a == "--cases") cases = list(value());
     else if (a == "--modes") modes = list(value());
     else if (a == "--small") small = true;
+    else if (a == "--tiny") tiny = true;
     else if (a == "--targets") targets = true;
     else if (a == "--scratch") scratch = value();
     else if (a == "--write-pvd") write_pvd = value();
@@ -572,8 +575,8 @@ int Run(int argc, char** argv) {
 
   std::vector<FieldAnimation> animations;
   for (const std::string& c : cases) {
-    if (c == "heat") animations.push_back(small ? HeatOnSphere(5, 12, 10) : HeatOnSphere(7, 24, 10));
-    else if (c == "cloth") animations.push_back(small ? ClothOnSphere(40, 30, 8) : ClothOnSphere(100, 120, 8));
+    if (c == "heat") animations.push_back(tiny ? HeatOnSphere(3, 12, 10) : small ? HeatOnSphere(5, 12, 10) : HeatOnSphere(7, 24, 10));
+    else if (c == "cloth") animations.push_back(tiny ? ClothOnSphere(16, 40, 8) : small ? ClothOnSphere(40, 30, 8) : ClothOnSphere(100, 120, 8));
     else if (c != "none") { std::fprintf(stderr, "unknown case %s\n", c.c_str()); return 1; }
   }
 #ifdef DYNAPACK_HAVE_VTK_IO
