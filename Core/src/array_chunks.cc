@@ -128,13 +128,6 @@ void PutCodedHead(ByteWriter* w, const CodedAttribute& c, size_t num_streams, ui
   w->VarU64(num_streams);
 }
 
-void PutStreamSize(ByteWriter* w, size_t size, uint32_t required_features) {
-  if (required_features & format::kFeatureCompactFrames)
-    w->VarU64(size);
-  else
-    w->U32(uint32_t(size));
-}
-
 }  // namespace
 
 uint64_t CodedAttributeBytes(const CodedAttribute& c, uint32_t required_features) {
@@ -143,7 +136,7 @@ uint64_t CodedAttributeBytes(const CodedAttribute& c, uint32_t required_features
   PutCodedHead(&w, c, c.streams.size(), required_features);
   uint64_t bytes = 0;
   for (const ByteSpan& s : c.streams) {
-    PutStreamSize(&w, s.size, required_features);
+    w.U32OrVarint(required_features & format::kFeatureCompactFrames, uint32_t(s.size));
     bytes += s.size;
   }
   return bytes + head.size();
@@ -160,7 +153,7 @@ void SerializeAttributeSection(const std::vector<CodedAttribute>& coded,
     PutCodedHead(&w, coded[i], streams[i].size(), required_features);
     if (coded[i].storage != AttributeStorage::kCoded) continue;
     for (const auto& s : streams[i]) {
-      PutStreamSize(&w, s.size(), required_features);
+      w.U32OrVarint(compact, uint32_t(s.size()));
       w.Bytes(s.data(), s.size());
     }
   }
@@ -219,13 +212,11 @@ Result<AttributeSection> ParseAttributeSection(const ByteSpan& span, uint32_t fr
       return Corrupt("attribute section damaged");
     c.streams.resize(streams);
     for (ByteSpan& s : c.streams) {
-      uint64_t size;
-      uint32_t size32 = 0;
-      const bool read = compact ? r.VarU64(&size) : (r.U32(&size32) ? (size = size32, true) : false);
+      uint32_t size;
       // Every stream starts with the rANS state, as the bound above has it.
-      if (!read || size < kRansStateBytes || size > r.remaining() || !r.Span(size_t(size), &s.data))
+      if (!r.U32OrVarint(compact, &size) || size < kRansStateBytes || !r.Span(size, &s.data))
         return Corrupt("attribute stream truncated");
-      s.size = size_t(size);
+      s.size = size;
     }
   }
   uint64_t loose;
@@ -237,13 +228,11 @@ Result<AttributeSection> ParseAttributeSection(const ByteSpan& span, uint32_t fr
     if (compact) {
       if (!r.U8(&reference) || reference > 1) return Corrupt("loose array damaged");
       if (reference == 1) {
-        uint64_t at, entry;
-        if (!r.VarU64(&at) || !r.VarU64(&entry) || entry >> 32)
-          return Corrupt("loose array damaged");
+        uint64_t at;
+        if (!r.VarU64(&at) || !r.VarU32(&e.entry)) return Corrupt("loose array damaged");
         if (at >= frame) return Corrupt("a loose array refers to a later frame");
         e.stored_here = false;
         e.frame = uint32_t(at);
-        e.entry = uint32_t(entry);
         continue;
       }
     }

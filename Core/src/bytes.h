@@ -32,6 +32,8 @@ class ByteWriter {
     }
     U8(uint8_t(v));
   }
+  // A u32, or as a varint (format 2.10's compact frames).
+  void U32OrVarint(bool varint, uint32_t v) { varint ? VarU64(v) : U32(v); }
   size_t size() const { return out_->size(); }
 
  private:
@@ -77,6 +79,8 @@ class ByteReader {
     *v = uint32_t(wide);
     return true;
   }
+  // What ByteWriter::U32OrVarint wrote.
+  bool U32OrVarint(bool varint, uint32_t* v) { return varint ? VarU32(v) : U32(v); }
   // Points at the next `size` bytes and skips them.
   bool Span(size_t size, const uint8_t** out) {
     if (failed_ || size > size_ - pos_) return Fail();

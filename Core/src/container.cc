@@ -156,8 +156,6 @@ Result<FileHeader> FileHeader::Parse(const std::vector<uint8_t>& payload) {
   return h;
 }
 
-bool ReadFrameNumber(ByteReader* r, bool compact, uint32_t* v) { return compact ? r->VarU32(v) : r->U32(v); }
-
 std::vector<uint8_t> FrameChunk::Serialize(uint32_t index, double time, uint8_t flags,
                                            uint32_t reference, const std::vector<uint8_t>& extra,
                                            const std::vector<std::vector<uint8_t>>& streams,
@@ -167,20 +165,16 @@ std::vector<uint8_t> FrameChunk::Serialize(uint32_t index, double time, uint8_t 
   for (const auto& stream : streams) total += 4 + stream.size();
   out.reserve(total);
   ByteWriter w(&out);
-  // Compact frames (2.10): the numbers as varints.
-  auto number = [&](uint32_t v) { compact ? w.VarU64(v) : w.U32(v); };
-  number(index);
+  // Compact frames (2.10): the numbers and sizes as varints.
+  w.U32OrVarint(compact, index);
   w.F64(time);
   w.U8(flags);
-  if (flags & format::kFrameFlagReference) number(reference);
-  number(uint32_t(extra.size()));
+  if (flags & format::kFrameFlagReference) w.U32OrVarint(compact, reference);
+  w.U32OrVarint(compact, uint32_t(extra.size()));
   w.Bytes(extra.data(), extra.size());
   w.U8(uint8_t(streams.size()));
   for (const auto& stream : streams) {
-    if (compact)
-      w.VarU64(stream.size());
-    else
-      w.U32(uint32_t(stream.size()));
+    w.U32OrVarint(compact, uint32_t(stream.size()));
     w.Bytes(stream.data(), stream.size());
   }
   if (attributes) w.Bytes(attributes->data(), attributes->size());
@@ -198,28 +192,22 @@ Result<FrameChunk> FrameChunk::Parse(const std::vector<uint8_t>& payload, bool w
   FrameChunk f;
   uint32_t extra_size = 0;
   uint8_t count = 0;
-  ReadFrameNumber(&r, compact, &f.index);
+  r.U32OrVarint(compact, &f.index);
   r.F64(&f.time);
   r.U8(&f.flags);
   f.reference = f.index - 1;
-  if (f.flags & format::kFrameFlagReference) ReadFrameNumber(&r, compact, &f.reference);
-  ReadFrameNumber(&r, compact, &extra_size);
+  if (f.flags & format::kFrameFlagReference) r.U32OrVarint(compact, &f.reference);
+  r.U32OrVarint(compact, &extra_size);
   r.Span(extra_size, &f.extra.data);
   f.extra.size = extra_size;
   r.U8(&count);
   if (r.failed() || count > kMaxStreams) return Corrupt("frame chunk too short");
   f.streams.resize(count);
   for (ByteSpan& stream : f.streams) {
-    uint64_t size = 0;
-    if (compact) {
-      if (!r.VarU64(&size) || size > r.remaining()) return Corrupt("frame chunk sizes do not add up");
-    } else {
-      uint32_t size32 = 0;
-      r.U32(&size32);
-      size = size32;
-    }
-    r.Span(size_t(size), &stream.data);
-    stream.size = size_t(size);
+    uint32_t size = 0;
+    r.U32OrVarint(compact, &size);
+    r.Span(size, &stream.data);
+    stream.size = size;
   }
   if (with_attributes) {
     f.attributes.size = r.remaining();

@@ -69,14 +69,11 @@ struct FrameChunk {
                                         const std::vector<std::vector<uint8_t>>& streams,
                                         const std::vector<uint8_t>* attributes = nullptr, bool compact = false);
   // with_attributes: the file has format::kFeatureAttributes; compact:
-  // format::kFeatureCompactFrames (the streams' sizes are varints).
+  // format::kFeatureCompactFrames (the head's numbers and the streams'
+  // sizes are varints).
   static Result<FrameChunk> Parse(const std::vector<uint8_t>& payload, bool with_attributes = false,
                                   bool compact = false);
 };
-
-// A number of a FRAM head (index, reference, application bytes): u32, or
-// with compact frames (2.10) a varint below 2^32.
-bool ReadFrameNumber(ByteReader* r, bool compact, uint32_t* v);
 
 struct IndexEntry {
   double time;

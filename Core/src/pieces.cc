@@ -260,8 +260,7 @@ std::unique_ptr<ByteSource> MakePieceSource(std::shared_ptr<ByteSource> file, co
 
 Result<FrameHead> ReadFrameHead(const uint8_t* chunk, size_t size, bool compact) {
   ByteReader r(chunk, size);
-  uint32_t tag = 0, length = 0, extra = 0, reference = 0;
-  uint64_t first_stream = 0;
+  uint32_t tag = 0, length = 0, extra = 0, first_stream = 0, reference = 0;
   uint8_t flags = 0, streams = 0;
   FrameHead head;
   r.U32(&tag);
@@ -269,22 +268,16 @@ Result<FrameHead> ReadFrameHead(const uint8_t* chunk, size_t size, bool compact)
   if (r.failed() || tag != format::kTagFrame || size != format::kChunkOverheadBytes + uint64_t(length))
     return Corrupt("a piece's frame is not one FRAM chunk");
   // FrameChunk's head: index, time, flags, [reference], extra, streams.
-  ReadFrameNumber(&r, compact, &head.index);
+  r.U32OrVarint(compact, &head.index);
   r.F64(&head.time);
   r.U8(&flags);
-  if (flags & format::kFrameFlagReference) ReadFrameNumber(&r, compact, &reference);
+  if (flags & format::kFrameFlagReference) r.U32OrVarint(compact, &reference);
   const uint8_t* skipped = nullptr;
-  ReadFrameNumber(&r, compact, &extra);
+  r.U32OrVarint(compact, &extra);
   r.Span(extra, &skipped);
   r.U8(&streams);
   if (flags & format::kFrameFlagCopy) {
-    if (compact) {
-      r.VarU64(&first_stream);
-    } else {
-      uint32_t size32 = 0;
-      r.U32(&size32);
-      first_stream = size32;
-    }
+    r.U32OrVarint(compact, &first_stream);
     r.U32(&head.copy_of);
     if (streams != 1 || first_stream != 4) return Corrupt("a piece's copy frame is malformed");
   }

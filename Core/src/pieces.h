@@ -95,7 +95,8 @@ struct FrameHead {
   double time = 0;
   uint32_t copy_of = format::kNotACopy;
 };
-// compact: the file has format::kFeatureCompactFrames (varint stream sizes).
+// compact: the file has format::kFeatureCompactFrames (varint numbers and
+// stream sizes).
 Result<FrameHead> ReadFrameHead(const uint8_t* chunk, size_t size, bool compact);
 
 }  // namespace dynapack
