@@ -112,6 +112,22 @@ Result<std::vector<AttributeInfo>> ParseAttributeTable(const uint8_t* data, size
 namespace {
 
 // A section's entry for a coded attribute up to its streams' bytes.
+// Predictor 7's source and weight: a varint and a float32 from 2.11
+// (kFeatureTrendRule), a u32 and a float64 in 2.8 to 2.10; nothing in a file
+// without either feature (the codec refuses the predictor there).
+bool ReadVelocityRule(ByteReader* r, uint32_t required_features, uint64_t count, CodedAttribute* c) {
+  if (required_features & format::kFeatureTrendRule) {
+    float weight;
+    if (!r->VarU32(&c->source) || !r->F32(&weight)) return false;
+    c->weight = weight;
+  } else if (required_features & format::kFeatureVelocityRule) {
+    if (!r->U32(&c->source) || !r->F64(&c->weight)) return false;
+  } else {
+    return true;
+  }
+  return std::isfinite(c->weight) && c->source < count;
+}
+
 void PutCodedHead(ByteWriter* w, const CodedAttribute& c, size_t num_streams, uint32_t required_features) {
   w->U8(uint8_t(c.storage));
   if (c.storage != AttributeStorage::kCoded) return;
@@ -120,9 +136,14 @@ void PutCodedHead(ByteWriter* w, const CodedAttribute& c, size_t num_streams, ui
     w->U8(c.weights[0]);
     w->U8(c.weights[1]);
   }
-  if ((required_features & format::kFeatureVelocityRule) && c.predictor == kVelocityPredictor) {
-    w->U32(c.source);
-    w->F64(c.weight);
+  if (c.predictor == kVelocityPredictor) {
+    if (required_features & format::kFeatureTrendRule) {  // 2.11: the encoder's weights are floats
+      w->VarU64(c.source);
+      w->F32(float(c.weight));
+    } else if (required_features & format::kFeatureVelocityRule) {
+      w->U32(c.source);
+      w->F64(c.weight);
+    }
   }
   if (required_features & format::kFeatureRateCaps) w->U8(c.rate_cap);
   w->VarU64(num_streams);
@@ -186,7 +207,6 @@ void SerializeAttributeSection(const std::vector<CodedAttribute>& coded,
 
 Result<AttributeSection> ParseAttributeSection(const ByteSpan& span, uint32_t frame, uint32_t required_features) {
   const bool rate_caps = required_features & format::kFeatureRateCaps;
-  const bool velocity_rule = required_features & format::kFeatureVelocityRule;
   const bool compact = required_features & format::kFeatureCompactFrames;
   // A stream takes its size and the 8-byte rANS state at least.
   const size_t stream_bytes = (compact ? 1 : 4) + kRansStateBytes;
@@ -204,8 +224,7 @@ Result<AttributeSection> ParseAttributeSection(const ByteSpan& span, uint32_t fr
     uint64_t streams;
     if (!r.U8(&c.predictor) ||
         (c.predictor == kBlendPredictor && (!r.U8(&c.weights[0]) || !r.U8(&c.weights[1]))) ||
-        (velocity_rule && c.predictor == kVelocityPredictor &&
-         (!r.U32(&c.source) || !r.F64(&c.weight) || !std::isfinite(c.weight) || c.source >= count)) ||
+        (c.predictor == kVelocityPredictor && !ReadVelocityRule(&r, required_features, count, &c)) ||
         (rate_caps &&
          (!r.U8(&c.rate_cap) || c.rate_cap < format::kBaseRateCap || c.rate_cap > format::kFinestRateCap)) ||
         !r.VarU64(&streams) || streams > r.remaining() / stream_bytes)

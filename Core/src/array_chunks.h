@@ -32,7 +32,9 @@ struct CodedAttribute {
   uint8_t weights[2] = {0, 0};  // with predictor 4 (blend): its A and B
   uint8_t rate_cap = format::kBaseRateCap;  // 2.7 (kFeatureRateCaps): the models' finest rate, 5..7
   // With predictor 7 (2.8, kFeatureVelocityRule): the attribute whose
-  // reference-frame values drive the prediction, and their weight.
+  // reference-frame values drive the prediction, and their weight; from
+  // 2.11 (kFeatureTrendRule) the attribute itself names the trend rule,
+  // and the weight is a float32.
   uint32_t source = 0;
   double weight = 0;
   std::vector<ByteSpan> streams;
@@ -51,8 +53,8 @@ struct LooseEntry {
 
 // The section after a frame's position streams: coded attributes, then
 // loose arrays. required_features: the file's (with kFeatureRateCaps a
-// coded attribute names its rate cap; with kFeatureVelocityRule predictor
-// 7 names its source and weight; with kFeatureCompactFrames the streams'
+// coded attribute names its rate cap; with kFeatureVelocityRule or
+// kFeatureTrendRule predictor 7 names its source and weight; with kFeatureCompactFrames the streams'
 // sizes are varints and a loose array stored earlier is named by its frame
 // and index there).
 void SerializeAttributeSection(const std::vector<CodedAttribute>& coded,

@@ -99,7 +99,8 @@ AttributeStream::AttributeStream(const AttributeInfo& attribute, const std::vect
       order(coding_order),
       codec(new AttributeCodec(records, attribute.spec.components, coding, LosslessFloats(attribute))),
       values(size_t(attribute.spec.components) * coding_order->size()),
-      held(window, values) {
+      // The trend rule reads the frame before the reference too.
+      held(window + (coding.trend_rule ? 1 : 0), values) {
   mapping.type = attribute.spec.type;
   mapping.step = attribute.step;
   mapping.tolerance = attribute.max_error;
@@ -114,6 +115,7 @@ AttributeCoding AttributeCodingOf(uint32_t required_features) {
   coding.velocity_rule = required_features & format::kFeatureVelocityRule;
   coding.still_blocks = required_features & format::kFeatureStillBlocks;
   coding.compact_frames = required_features & format::kFeatureCompactFrames;
+  coding.trend_rule = required_features & format::kFeatureTrendRule;
   return coding;
 }
 
@@ -579,11 +581,13 @@ bool AttributeCodec::Run(Coder* coders, int64_t* cur, const int64_t* prev, const
 
 template <bool kEncode, ValuePredictor kPredictor, typename Coder>
 bool AttributeCodec::RunFor(Coder* coders, int64_t* cur, const int64_t* prev, const ValueRule& rule) {
-  if constexpr (kPredictor == ValuePredictor::kReplica || kPredictor == ValuePredictor::kVelocity) {  // three components only
+  if constexpr (kPredictor == ValuePredictor::kReplica) {  // three components only
     if (components_ != 3) return false;
     return single_ ? Run<kEncode, kPredictor, 0>(coders, cur, prev, rule)
                    : Run<kEncode, kPredictor, 3>(coders, cur, prev, rule);
   }
+  // Three components, or any with the trend rule.
+  if (kPredictor == ValuePredictor::kVelocity && !VelocityApplies()) return false;
   if (single_) return Run<kEncode, kPredictor, 0>(coders, cur, prev, rule);
   switch (components_) {
     case 1: return Run<kEncode, kPredictor, 1>(coders, cur, prev, rule);

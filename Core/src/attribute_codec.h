@@ -47,7 +47,9 @@ enum class ValuePredictor : uint8_t {
   kReplica = 6,
   // Three components (format 2.8, kFeatureVelocityRule): v'(i) + d(i), d a
   // per-frame offset field the caller gives (velocity_rule.h: a weight times
-  // another attribute's values in the reference frame, a velocity).
+  // another attribute's values in the reference frame, a velocity); from
+  // 2.11 (kFeatureTrendRule) any attribute, d a weight times its own change
+  // into the reference frame (the trend rule).
   kVelocity = 7,
 };
 constexpr int kNumValuePredictors = 8;
@@ -76,6 +78,7 @@ struct AttributeCoding {
   bool velocity_rule = false;  // 2.8, kFeatureVelocityRule: predictor 7
   bool still_blocks = false;   // 2.9, kFeatureStillBlocks
   bool compact_frames = false;  // 2.10, kFeatureCompactFrames: small frames on one stream
+  bool trend_rule = false;      // 2.11, kFeatureTrendRule: predictor 7 on any attribute
 };
 // The features of a file's HEAD.
 AttributeCoding AttributeCodingOf(uint32_t required_features);
@@ -123,7 +126,8 @@ class AttributeCodec {
   Status Decode(const ByteSpan* streams, size_t num_streams, const int64_t* prev, const ValueRule& rule,
                 int64_t* cur, const int64_t* offsets = nullptr);
   // Whether the file's features let this codec use the velocity rule.
-  bool VelocityApplies() const { return coding_.velocity_rule && components_ == 3; }
+  // (2.11: the trend rule, which is predictor 7 too, applies to any.)
+  bool VelocityApplies() const { return (coding_.velocity_rule && components_ == 3) || coding_.trend_rule; }
   // A keyframe whose elements go on past the records with `unused` ones no
   // face uses: decodes the records' elements, then reads the others'
   // residuals without keeping them (in a keyframe their contexts are all

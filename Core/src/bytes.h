@@ -15,6 +15,11 @@ class ByteWriter {
   void U16(uint16_t v) { Le(v, 2); }
   void U32(uint32_t v) { Le(v, 4); }
   void U64(uint64_t v) { Le(v, 8); }
+  void F32(float v) {
+    uint32_t bits;
+    std::memcpy(&bits, &v, 4);
+    U32(bits);
+  }
   void F64(double v) {
     uint64_t bits;
     std::memcpy(&bits, &v, 8);
@@ -52,6 +57,12 @@ class ByteReader {
   bool U16(uint16_t* v) { return Le(v, 2); }
   bool U32(uint32_t* v) { return Le(v, 4); }
   bool U64(uint64_t* v) { return Le(v, 8); }
+  bool F32(float* v) {
+    uint32_t bits;
+    if (!U32(&bits)) return false;
+    std::memcpy(v, &bits, 4);
+    return true;
+  }
   bool F64(double* v) {
     uint64_t bits;
     if (!U64(&bits)) return false;

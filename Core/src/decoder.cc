@@ -705,7 +705,7 @@ struct Decoder::Impl {
         part.cost = a.values / 8;  // a copy
       } else {
         if (stored.predictor == uint8_t(ValuePredictor::kVelocity)) {
-          Status s = VelocityOffsetsOf(i, stored, c.reference, part.previous, &part.offsets);
+          Status s = VelocityOffsetsOf(i, stored, c.reference, restart, part.previous, &part.offsets);
           if (!s.ok()) return AttributeError(i, s);
         }
         part.cost = a.values + 20 * bytes_of(stored.streams);
@@ -760,28 +760,41 @@ struct Decoder::Impl {
   }
 
   // The velocity rule's offsets for attribute i of a frame predicted from
-  // `reference` (2.8): its source's values there, times the frame's weight.
-  Status VelocityOffsetsOf(size_t i, const CodedAttribute& stored, uint32_t reference, const int64_t* previous,
-                           const int64_t** offsets) {
-    if (!(header.required_features & format::kFeatureVelocityRule) || !previous) return Status::Ok();  // the codec refuses it
-    const DecodedAttributeState& source = coded[stored.source];  // the section parser checked the index
-    const int64_t* driving = source.held.Find(reference);
-    if (stored.source == i || !VelocityPoints(coded[i].info) || !VelocityPoints(source.info) ||
-        source.values != coded[i].values)
-      return Status(StatusCode::kCorruptData, "the velocity rule names a source it cannot read");
-    if (!source.Decoded()) {
-      coded[stored.source].drives = source_found = true;  // Seek decodes the run again
-      return Status(StatusCode::kCorruptData, "the velocity rule's source was not decoded");
-    }
-    if (!driving) return Status(StatusCode::kCorruptData, "the velocity rule's source is not held");
+  // `reference` (2.8): its source's values there, times the frame's weight;
+  // or, when the source is the attribute itself (2.11, the trend rule), its
+  // change from the frame before the reference, which must be of the run
+  // that starts at `restart`.
+  Status VelocityOffsetsOf(size_t i, const CodedAttribute& stored, uint32_t reference, uint32_t restart,
+                           const int64_t* previous, const int64_t** offsets) {
+    if (!previous) return Status::Ok();  // the codec refuses it
     DecodedAttributeState& target = coded[i];
     std::vector<double>& velocity_numbers = target.velocity_numbers;
     std::vector<int64_t>& velocity_offsets = target.velocity_offsets;
-    velocity_numbers.resize(source.values);
-    velocity_offsets.resize(source.values);
-    NumbersOf(source.mapping, LosslessFloats(source.info) != FloatBits::kNone, driving, source.values,
-              velocity_numbers.data());
-    VelocityOffsets(LosslessFloats(coded[i].info), previous, velocity_numbers.data(), stored.weight, source.values,
+    const FloatBits floats = LosslessFloats(target.info);
+    if (stored.source == i) {
+      if (!(header.required_features & format::kFeatureTrendRule) || reference < restart + 1)
+        return Status(StatusCode::kCorruptData, "the trend rule reaches before the run's fresh start");
+      const int64_t* earlier = target.held.Find(reference - 1);
+      if (!earlier) return Status(StatusCode::kCorruptData, "the trend rule's earlier frame is not held");
+      velocity_numbers.resize(target.values);
+      TrendNumbers(floats, previous, earlier, target.values, velocity_numbers.data());
+    } else {
+      if (!(header.required_features & format::kFeatureVelocityRule)) return Status::Ok();  // the codec refuses it
+      const DecodedAttributeState& source = coded[stored.source];  // the section parser checked the index
+      if (!VelocityPoints(target.info) || !VelocityPoints(source.info) || source.values != target.values)
+        return Status(StatusCode::kCorruptData, "the velocity rule names a source it cannot read");
+      if (!source.Decoded()) {
+        coded[stored.source].drives = source_found = true;  // Seek decodes the run again
+        return Status(StatusCode::kCorruptData, "the velocity rule's source was not decoded");
+      }
+      const int64_t* driving = source.held.Find(reference);
+      if (!driving) return Status(StatusCode::kCorruptData, "the velocity rule's source is not held");
+      velocity_numbers.resize(source.values);
+      NumbersOf(source.mapping, LosslessFloats(source.info) != FloatBits::kNone, driving, source.values,
+                velocity_numbers.data());
+    }
+    velocity_offsets.resize(target.values);
+    VelocityOffsets(floats, previous, velocity_numbers.data(), stored.weight, target.values,
                     velocity_offsets.data());
     *offsets = velocity_offsets.data();
     return Status::Ok();

@@ -318,7 +318,7 @@ struct Encoder::Impl {
                 const std::vector<VertexRecord>* records) {
     // Every coding feature; the header names those the attributes can use.
     coded.emplace_back(info, order, records, options.reference_window,
-                       AttributeCoding{true, true, true, true, true, true, true});
+                       AttributeCoding{true, true, true, true, true, true, true, true});
   }
 
   Status Emit(const std::vector<uint8_t>& bytes) {
@@ -353,8 +353,8 @@ struct Encoder::Impl {
       h.required_features |= format::kFeatureAttributes | format::kFeatureCompactFrames;
     // Only a file with coded values uses the neighbour contexts and the rate caps.
     if (!coded.empty())
-      h.required_features |=
-          format::kFeatureNeighbourContexts | format::kFeatureRateCaps | format::kFeatureStillBlocks;
+      h.required_features |= format::kFeatureNeighbourContexts | format::kFeatureRateCaps |
+                             format::kFeatureStillBlocks | format::kFeatureTrendRule;
     // The ratio rule may code lossless floats.
     for (const AttributeStream& a : coded)
       if (LosslessFloats(a.info) != FloatBits::kNone) h.required_features |= format::kFeatureRatioRule;
@@ -505,31 +505,41 @@ struct Encoder::Impl {
     return false;
   }
 
+  // The frame before `reference` of attribute i, which the trend rule
+  // (2.11) reads: held, and within the run a frame of it (not fresh)
+  // decodes in; null otherwise.
+  const int64_t* TrendReach(size_t i, bool fresh, uint32_t reference) const {
+    if (fresh || !(header_features & format::kFeatureTrendRule) || reference < restart + 1) return nullptr;
+    return coded[i].held.Find(reference - 1);
+  }
+
   // The velocity rule's offsets for attribute i against `reference`: from
   // the source whose fitted offsets leave the smallest residuals (by their
   // bit lengths), into velocity_buffers[i].best; null when none applies.
-  // Reads only held reference frames, so attributes ask at once.
-  const int64_t* VelocityCandidate(size_t i, uint32_t reference, const int64_t* values, const int64_t* before,
-                                   ValueRule* rule) {
-    if (!before || !(header_features & format::kFeatureVelocityRule) || !VelocityPoints(coded[i].info))
-      return nullptr;
+  // The sources: another three-component point attribute's values in the
+  // reference (2.8), and the attribute's own change into the reference
+  // (2.11, the trend rule: the source is the attribute itself). Reads only
+  // held reference frames, so attributes ask at once.
+  const int64_t* VelocityCandidate(size_t i, bool fresh, uint32_t reference, const int64_t* values,
+                                   const int64_t* before, ValueRule* rule) {
+    if (!before) return nullptr;
+    const bool velocity = (header_features & format::kFeatureVelocityRule) && VelocityPoints(coded[i].info);
+    const int64_t* before_reference = TrendReach(i, fresh, reference);
+    if (!velocity && !before_reference) return nullptr;
     const FloatBits floats = LosslessFloats(coded[i].info);
     const size_t count = coded[i].values;
     uint64_t best_cost = ~uint64_t(0);
-    std::vector<double>& velocity_numbers = velocity_buffers[i].numbers;
-    std::vector<int64_t>& offsets = velocity_buffers[i].candidate;
-    std::vector<int64_t>& velocity_offsets = velocity_buffers[i].best;
+    VelocityBuffers& buffers = velocity_buffers[i];
+    std::vector<double>& numbers = buffers.numbers;
+    std::vector<int64_t>& offsets = buffers.candidate;
     offsets.resize(count);
-    for (size_t j = 0; j < coded.size(); ++j) {
-      const AttributeStream& source = coded[j];
-      const int64_t* driving = source.held.Find(reference);
-      if (j == i || !VelocityPoints(source.info) || !driving || source.values != count) continue;
-      velocity_numbers.resize(count);
-      NumbersOf(source.mapping, LosslessFloats(source.info) != FloatBits::kNone, driving, count,
-                velocity_numbers.data());
-      const double weight = FitVelocityWeight(floats, values, before, velocity_numbers.data(), count);
-      if (weight == 0) continue;
-      VelocityOffsets(floats, before, velocity_numbers.data(), weight, count, offsets.data());
+    numbers.resize(count);
+    auto try_source = [&](size_t j) {
+      double weight = FitVelocityWeight(floats, values, before, numbers.data(), count);
+      // 2.11 stores the weight as a float32: the offsets are made with it.
+      if (header_features & format::kFeatureTrendRule) weight = double(float(weight));
+      if (weight == 0 || !std::isfinite(weight)) return;
+      VelocityOffsets(floats, before, numbers.data(), weight, count, offsets.data());
       uint64_t cost = 0;
       for (size_t v = 0; v < count; ++v)
         cost += MagnitudeBits(int64_t(uint64_t(values[v]) - uint64_t(before[v]) - uint64_t(offsets[v])));
@@ -537,11 +547,22 @@ struct Encoder::Impl {
         best_cost = cost;
         rule->source = uint32_t(j);
         rule->weight = weight;
-        velocity_offsets.swap(offsets);
+        buffers.best.swap(offsets);
         offsets.resize(count);
       }
+    };
+    for (size_t j = 0; velocity && j < coded.size(); ++j) {
+      const AttributeStream& source = coded[j];
+      const int64_t* driving = source.held.Find(reference);
+      if (j == i || !VelocityPoints(source.info) || !driving || source.values != count) continue;
+      NumbersOf(source.mapping, LosslessFloats(source.info) != FloatBits::kNone, driving, count, numbers.data());
+      try_source(j);
     }
-    return best_cost == ~uint64_t(0) ? nullptr : velocity_offsets.data();
+    if (before_reference) {
+      TrendNumbers(floats, before, before_reference, count, numbers.data());
+      try_source(i);
+    }
+    return best_cost == ~uint64_t(0) ? nullptr : buffers.best.data();
   }
 
   // Attribute section of a coded frame predicted from `reference`. Each
@@ -564,7 +585,7 @@ struct Encoder::Impl {
         return;
       }
       ValueRule velocity;
-      const int64_t* offsets = VelocityCandidate(i, reference, values, before, &velocity);
+      const int64_t* offsets = VelocityCandidate(i, fresh, reference, values, before, &velocity);
       ValueRule rule = a.codec->Choose(values, before, offsets);
       if (rule.predictor == ValuePredictor::kVelocity) {
         rule.source = velocity.source;

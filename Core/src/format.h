@@ -13,7 +13,7 @@ namespace dynapack::format {
 // mangling of the file.
 constexpr uint8_t kMagic[8] = {0x89, 'D', 'P', 'K', '\r', '\n', 0x1a, '\n'};
 constexpr uint16_t kVersionMajor = 2;  // what this writer writes
-constexpr uint16_t kVersionMinor = 10;  // readers accept any minor
+constexpr uint16_t kVersionMinor = 11;  // readers accept any minor
 // A file says the oldest minor that has what it uses: 2.1, 2.2 with
 // pieces (kFeaturePieces), 2.3 with number runs (kFeatureNumberRuns), 2.4
 // with order contexts (kFeatureOrderContexts), 2.5 with the neighbour
@@ -21,7 +21,8 @@ constexpr uint16_t kVersionMinor = 10;  // readers accept any minor
 // attributes' Replica rule (kFeatureReplicaRule), 2.7 with the attributes'
 // rate caps and component contexts (kFeatureRateCaps), 2.8 with the
 // velocity rule (kFeatureVelocityRule), 2.9 with still blocks
-// (kFeatureStillBlocks), 2.10 with compact frames (kFeatureCompactFrames).
+// (kFeatureStillBlocks), 2.10 with compact frames (kFeatureCompactFrames),
+// 2.11 with the trend rule (kFeatureTrendRule).
 constexpr uint16_t kVersionMinorBase = 1;
 constexpr uint16_t kVersionMinorPieces = 2;
 constexpr uint16_t kVersionMinorNumberRuns = 3;
@@ -32,6 +33,7 @@ constexpr uint16_t kVersionMinorRateCaps = 7;
 constexpr uint16_t kVersionMinorVelocityRule = 8;
 constexpr uint16_t kVersionMinorStillBlocks = 9;
 constexpr uint16_t kVersionMinorCompactFrames = 10;
+constexpr uint16_t kVersionMinorTrendRule = 11;
 // Files of major 1 are read too: their frames are on the 1.0 range coder
 // (Core/src/frame_codec_v1.cc).
 constexpr uint16_t kVersionMajorRangeCodedFrames = 1;
@@ -135,10 +137,17 @@ constexpr uint32_t kFeatureCompactFrames = 65536;
 // on one stream. A stream costs its 8-byte state, a few percent of so small
 // a frame, where decoding on parallel chains gains nothing worth it.
 constexpr uint64_t kSingleStreamValues = 4096;
+// 2.11: any coded attribute may be predicted by the trend rule (attribute
+// predictor 7 naming the attribute itself as its source): its value in the
+// reference frame plus a weight times its change from the frame before
+// that one to the reference, v' + W (v' - v''). What a solver integrates
+// in small time steps goes on the way it went (a temperature relaxing, a
+// surface swinging), which neither its neighbours nor v' alone tell.
+constexpr uint32_t kFeatureTrendRule = 131072;
 // The attribute coding features, which need attributes.
 constexpr uint32_t kAttributeCodingFeatures = kFeatureNeighbourContexts | kFeatureRatioRule | kFeatureReplicaRule |
                                               kFeatureRateCaps | kFeatureVelocityRule | kFeatureStillBlocks |
-                                              kFeatureCompactFrames;
+                                              kFeatureCompactFrames | kFeatureTrendRule;
 // The features of CONN's input-order layouts.
 constexpr uint32_t kConnectivityCodingFeatures = kFeatureNumberRuns | kFeatureOrderContexts;
 // The coding features a file of pieces shows in its HEAD when any piece

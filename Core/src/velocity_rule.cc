@@ -31,6 +31,17 @@ bool CodeOf(FloatBits type, double x, int64_t* code) {
   return true;
 }
 
+// Zero or normal, from the bits: a float32 denormal is a normal double,
+// which a denormals-are-zero mode would still read as 0.
+bool PlainCode(FloatBits type, int64_t code) {
+  if (type == FloatBits::k32) {
+    const uint32_t bits = Float32BitsFromOrdered(code), exponent = (bits >> 23) & 0xff;
+    return exponent == 0 ? (bits & 0x7fffff) == 0 : exponent != 0xff;
+  }
+  const uint64_t bits = Float64BitsFromOrdered(code), exponent = (bits >> 52) & 0x7ff;
+  return exponent == 0 ? (bits & ((uint64_t(1) << 52) - 1)) == 0 : exponent != 0x7ff;
+}
+
 }  // namespace
 
 void NumbersOf(const ValueMapping& mapping, bool lossless_floats, const int64_t* codes, size_t count,
@@ -46,6 +57,21 @@ void NumbersOf(const ValueMapping& mapping, bool lossless_floats, const int64_t*
   }
   const bool unsigned64 = mapping.type == ValueType::kUInt64;
   for (size_t i = 0; i < count; ++i) numbers[i] = unsigned64 ? double(uint64_t(codes[i])) : double(codes[i]);
+}
+
+void TrendNumbers(FloatBits floats, const int64_t* before, const int64_t* earlier, size_t count, double* numbers) {
+  if (floats == FloatBits::kNone) {
+    for (size_t i = 0; i < count; ++i) numbers[i] = double(int64_t(uint64_t(before[i]) - uint64_t(earlier[i])));
+    return;
+  }
+  // Zero where an input or the difference is neither zero nor normal, so
+  // that no flush-to-zero mode can change it.
+  for (size_t i = 0; i < count; ++i) {
+    numbers[i] = 0;
+    if (!PlainCode(floats, before[i]) || !PlainCode(floats, earlier[i])) continue;
+    const double d = FloatValueOf(floats, before[i]) - FloatValueOf(floats, earlier[i]);
+    if (Plain(d)) numbers[i] = d;
+  }
 }
 
 double FitVelocityWeight(FloatBits target, const int64_t* cur, const int64_t* prev, const double* source,

@@ -10,6 +10,8 @@
 // a point goes next far better than its neighbours' motion does; W takes in
 // the frame interval and the quantization steps, so the encoder fits it to
 // each frame (least squares) and the frame names it with its source.
+// The trend rule (format 2.11) is the same rule on any attribute with its
+// own change into the reference, u' = v' - v'' (TrendNumbers), as source.
 #ifndef DYNAPACK_VELOCITY_RULE_H_
 #define DYNAPACK_VELOCITY_RULE_H_
 
@@ -26,6 +28,13 @@ namespace dynapack {
 // integers (count values).
 void NumbersOf(const ValueMapping& mapping, bool lossless_floats, const int64_t* codes, size_t count,
                double* numbers);
+
+// The trend rule's source (2.11): an attribute's change from the frame
+// before its reference (`earlier`) to the reference (`before`), in what
+// the weight multiplies: steps for integers and quantized values (the
+// codes' difference, exact), the floats' difference for lossless floats
+// (0 where either float or the difference is neither zero nor normal).
+void TrendNumbers(FloatBits floats, const int64_t* before, const int64_t* earlier, size_t count, double* numbers);
 
 // The least-squares W of v - v' ~ W u' over count values, v and v' the
 // target's steps (target kNone) or floats; 0 when u' is all zero or not

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "crc32.h"
+#include "value_mapping.h"
 
 namespace dynapack::testing {
 
@@ -25,6 +26,19 @@ inline AttributeSpec SpecOf(const std::string& name, Association association, Va
   spec.type = type;
   spec.components = components;
   return spec;
+}
+
+// A float's ordered integer (value_mapping.h): what the attribute codec
+// codes for a lossless float.
+inline int64_t Code32(float f) {
+  uint32_t bits;
+  std::memcpy(&bits, &f, 4);
+  return OrderedFromFloat32Bits(bits);
+}
+inline int64_t Code64(double d) {
+  uint64_t bits;
+  std::memcpy(&bits, &d, 8);
+  return OrderedFromFloat64Bits(bits);
 }
 
 inline std::vector<uint8_t> EncodeFrames(const Mesh& mesh,

@@ -316,6 +316,13 @@ TEST(Version29, FieldsPiecesAndVelocityStillDecode) {
                             "golden-fields-velocity.dpk", "golden-fields-velocity-lossless.dpk"});
 }
 
+// Files of fields that version 2.10 wrote (before the trend rule); its
+// files that code no attribute are today's.
+TEST(Version210, FieldsPiecesAndVelocityStillDecode) {
+  ExpectOldFieldsDecode(10, {"golden-fields.dpk", "golden-fields-lossless.dpk", "golden-fields-pieces.dpk",
+                             "golden-fields-velocity.dpk", "golden-fields-velocity-lossless.dpk"});
+}
+
 std::string CaseName(const ::testing::TestParamInfo<GoldenCase>& info) {
   std::string name = info.param.file;
   name = name.substr(7, name.size() - 11);  // golden-X.dpk -> X

@@ -10,11 +10,14 @@
 
 #include "attribute_codec.h"
 #include "blend_rule.h"
+#include "codec_helpers.h"
 #include "connectivity_codec.h"
 #include "test_meshes.h"
 
 namespace dynapack {
 namespace {
+
+using testing::Code32;
 
 // Quantizes frames into coding order with a fine step.
 std::vector<int32_t> Quantize(const std::vector<double>& xyz, const CodingOrder& order, double step) {
@@ -184,12 +187,6 @@ TEST(AttributeCodec, NeighbourLengthsFollowANoiseLevelThatMoves) {
   EXPECT_LT(double(bytes[1]), 0.99 * double(bytes[0])) << bytes[1] << " against " << bytes[0];
 }
 
-
-int64_t Code32(float f) {
-  uint32_t bits;
-  std::memcpy(&bits, &f, 4);
-  return OrderedFromFloat32Bits(bits);
-}
 
 TEST(RatioRule, PredictsInTheLogarithmAndFallsBackWhereThatIsNotExact) {
   const int64_t fallback = -12345;

@@ -12,22 +12,16 @@
 #endif
 
 #include "attribute_codec.h"
+#include "codec_helpers.h"
 #include "coding_order_of.h"
 #include "test_meshes.h"
 
 namespace dynapack {
 namespace {
 
-int64_t Code32(float f) {
-  uint32_t bits;
-  std::memcpy(&bits, &f, 4);
-  return OrderedFromFloat32Bits(bits);
-}
-int64_t Code64(double d) {
-  uint64_t bits;
-  std::memcpy(&bits, &d, 8);
-  return OrderedFromFloat64Bits(bits);
-}
+using testing::Code32;
+using testing::Code64;
+
 double Value(FloatBits type, int64_t code) {
   double out = 0;
   EXPECT_TRUE(ReplicaInput(type, code, &out));

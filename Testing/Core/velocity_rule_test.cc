@@ -22,6 +22,8 @@
 namespace dynapack {
 namespace {
 
+using testing::Code32;
+
 TEST(VelocityRule, StepOffsetsRoundHalfUpAndSkipWhatIsNotFinite) {
   const double inf = std::numeric_limits<double>::infinity();
   const std::vector<double> u = {1.0, 1.25, -1.25, 0.75, std::nan(""), inf, 1e300, -2.0};
@@ -29,12 +31,6 @@ TEST(VelocityRule, StepOffsetsRoundHalfUpAndSkipWhatIsNotFinite) {
   std::vector<int64_t> offsets(u.size());
   VelocityOffsets(FloatBits::kNone, prev.data(), u.data(), 2.0, u.size(), offsets.data());
   EXPECT_EQ(offsets, (std::vector<int64_t>{2, 3, -2, 2, 0, 0, 0, -4}));
-}
-
-int64_t Code32(float f) {
-  uint32_t bits;
-  std::memcpy(&bits, &f, 4);
-  return OrderedFromFloat32Bits(bits);
 }
 
 TEST(VelocityRule, FloatOffsetsAddOnTheFloats) {
@@ -171,8 +167,10 @@ TEST(VelocityRule, AVelocityShrinksAutoPositions) {
       ASSERT_LE(std::fabs(double(v[i]) - s.velocity[f][i]), 1e-3 * (1 + 1e-6));
     }
   }
-  // The velocity array costs about the same either way; the positions far less.
-  EXPECT_LT(double(real.size()), 0.9 * double(shuffled.size())) << real.size() << " against " << shuffled.size();
+  // The velocity array costs about the same either way; the positions less
+  // (from 2.11 the shuffled file's positions follow their own swing by the
+  // trend rule, which leaves the velocity less to win).
+  EXPECT_LT(double(real.size()), 0.95 * double(shuffled.size())) << real.size() << " against " << shuffled.size();
   std::printf("velocity rule: %zu bytes, %zu with the velocities shuffled\n", real.size(), shuffled.size());
 }
 

@@ -46,9 +46,11 @@ void CheckSection(const AttributeSection& section) {
 
 void Section(FuzzInput& in) {
   const uint32_t frame = in.Byte();
-  // A 2.10 file's sections (compact), a 2.8 one's, a 2.7 one's, or an older one's.
+  // A 2.11 file's sections (the trend rule's predictor 7 entries), a 2.10
+  // one's (compact), a 2.8 one's, a 2.7 one's, or an older one's.
   const uint32_t features = (frame & 1 ? format::kFeatureRateCaps : 0) | (frame & 2 ? format::kFeatureVelocityRule : 0) |
-                            (frame & 4 ? format::kFeatureCompactFrames : 0);
+                            (frame & 4 ? format::kFeatureCompactFrames : 0) |
+                            (frame & 8 ? format::kFeatureTrendRule : 0);
   const std::vector<uint8_t> bytes = in.Rest();
   Result<AttributeSection> section = ParseAttributeSection(ByteSpan{bytes.data(), bytes.size()}, frame, features);
   if (!section.ok()) return;

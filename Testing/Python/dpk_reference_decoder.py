@@ -82,6 +82,9 @@ class Bytes:
     def u64(self):
         return int.from_bytes(self.take(8), "little")
 
+    def f32(self):
+        return struct.unpack("<f", self.take(4))[0]
+
     def f64(self):
         return struct.unpack("<d", self.take(8))[0]
 
@@ -489,6 +492,8 @@ REPLICA_VALUES_SEEN = set()
 RATE_CAPS_SEEN = set()
 # The targets the velocity rule predicted: None (steps), 32 or 64 (floats).
 VELOCITY_TARGETS_SEEN = set()
+# The same of the trend rule (2.11).
+TRENDS_SEEN = set()
 # Still blocks (2.9) decoded: how many said still and how many did not.
 STILL_BLOCKS_SEEN = {0: 0, 1: 0}
 
@@ -605,7 +610,7 @@ def parse_head(payload):
     h["components"] = r.u32()
     h["window"] = r.u32() if h["features"] & 1 else 1
     f = h["features"]
-    check(not f & ~0x1FFFF, "unknown required feature")
+    check(not f & ~0x3FFFF, "unknown required feature")
     check(1 <= h["window"] <= 255, "reference window out of range")
     p = h["predictor"]
     check(p <= 4, "unknown predictor")
@@ -1248,6 +1253,7 @@ def parse_attr(payload):
 def parse_section(section, frame, features):
     rate_caps = bool(features & 8192)
     velocity_rule = bool(features & 16384)
+    trend_rule = bool(features & 131072)  # 2.11: predictor 7 on any attribute, a varint source, an f32 weight
     compact = bool(features & 65536)  # 2.10: varint stream sizes; loose arrays named by frame and entry
     r = Bytes(section)
     coded = []
@@ -1259,9 +1265,9 @@ def parse_section(section, frame, features):
         if storage == 0:
             entry["predictor"] = r.u8()
             entry["weights"] = (r.u8(), r.u8()) if entry["predictor"] == 4 else (0, 0)
-            if velocity_rule and entry["predictor"] == 7:  # 2.8: the velocity rule's source and weight
-                entry["source"] = r.u32()
-                entry["weight"] = r.f64()
+            if entry["predictor"] == 7 and (velocity_rule or trend_rule):  # 2.8: the velocity rule's source and weight
+                entry["source"] = r.varint() if trend_rule else r.u32()
+                entry["weight"] = r.f32() if trend_rule else r.f64()
                 check(entry["source"] < count and math.isfinite(entry["weight"]), "velocity rule damaged")
             entry["rate_cap"] = r.u8() if rate_caps else 5
             check(5 <= entry["rate_cap"] <= 7, "rate cap out of range")
@@ -1442,8 +1448,8 @@ class AttributeCoder:
         self.float_bits = self.value_floats if features & 2048 else None  # when predictor 5 may code it
         self.replica = bool(features & 4096) and components == 3  # predictor 6
         self.rate_caps = bool(features & 8192)
-        # predictor 7 (2.8): three components
-        self.velocity = bool(features & 16384) and components == 3
+        # predictor 7: three components (2.8), any with the trend rule (2.11)
+        self.velocity = (bool(features & 16384) and components == 3) or bool(features & 131072)
         self.still_blocks = bool(features & 32768)
         self.compact = bool(features & 65536)
         self.reset()
@@ -1624,6 +1630,32 @@ def plain(v):
     return v == 0 or (math.isfinite(v) and abs(v) >= 2.0 ** -1022)
 
 
+def trend_numbers(floats, before, earlier):
+    """The trend rule's source (2.11): the change from `earlier` to `before`,
+    on steps (floats None) the codes' difference, on floats (32 or 64) the
+    floats' difference, 0 where either float (of its own type) or the
+    difference (a double) is neither zero nor normal."""
+    if floats is None:
+        return [float(wrap64(b - e)) for b, e in zip(before, earlier)]
+    mask = (1 << floats) - 1
+    exponent_bits, mantissa_bits = (8, 23) if floats == 32 else (11, 52)
+    fmt = ("<I", "<f") if floats == 32 else ("<Q", "<d")
+
+    def value(code):
+        """The float, or None when it is neither zero nor normal."""
+        bits = ordered_float_code(code, floats) & mask
+        exponent = (bits >> mantissa_bits) & ((1 << exponent_bits) - 1)
+        if exponent == (1 << exponent_bits) - 1 or (exponent == 0 and bits & ((1 << mantissa_bits) - 1)):
+            return None
+        return struct.unpack(fmt[1], struct.pack(fmt[0], bits))[0]
+    out = []
+    for b, e in zip(before, earlier):
+        vb, ve = value(b), value(e)
+        d = 0.0 if vb is None or ve is None else vb - ve
+        out.append(d if plain(d) else 0.0)
+    return out
+
+
 def velocity_offsets(floats, prev, numbers, weight):
     """The velocity rule's offsets p - v' (mod 2^64): on steps (floats None)
     round(W u), 0 where not finite or not below 2^62; on floats (32 or 64)
@@ -1797,6 +1829,8 @@ def decode(data):
             keyframe = is_keyframe(head, g)
             fresh = keyframe or (g > 0 and frames[g - 1]["copy_of"] is not None)
             r = f["reference"]
+            if fresh:
+                run_start = g
             if f["flags"] & 4:
                 check(features & 1 and not fresh and g - r <= head["window"], "reference out of reach")
                 restart = g
@@ -1836,7 +1870,15 @@ def decode(data):
                         continue
                     vals = [0] * (a["components"] * len(coder.records))
                     offsets = None
-                    if entry["storage"] == 0 and entry["predictor"] == 7 and "source" in entry and prev is not None:
+                    if (entry["storage"] == 0 and entry["predictor"] == 7 and "source" in entry and prev is not None
+                            and entry["source"] == index):
+                        # 2.11, the trend rule: the change from the frame before the reference, in this run.
+                        check(features & 131072 and r - 1 >= run_start, "the trend rule reaches before the run's fresh start")
+                        TRENDS_SEEN.add(coder.value_floats)
+                        offsets = velocity_offsets(coder.value_floats, prev,
+                                                   trend_numbers(coder.value_floats, prev, held[r - 1][1][index]),
+                                                   entry["weight"])
+                    elif entry["storage"] == 0 and entry["predictor"] == 7 and "source" in entry and prev is not None:
                         source = coders[entry["source"]][0]
                         check(entry["source"] != index and source["components"] == 3 and source["association"] == 0
                               and a["association"] == 0, "the velocity rule names a source it cannot read")

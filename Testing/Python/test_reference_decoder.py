@@ -50,6 +50,8 @@ GOLDEN = [
     "v2.8/golden-fields-velocity.dpk", "v2.8/golden-fields-velocity-lossless.dpk",
     "v2.9/golden-fields.dpk", "v2.9/golden-fields-lossless.dpk", "v2.9/golden-fields-pieces.dpk",
     "v2.9/golden-fields-velocity.dpk", "v2.9/golden-fields-velocity-lossless.dpk",
+    "v2.10/golden-fields.dpk", "v2.10/golden-fields-lossless.dpk", "v2.10/golden-fields-pieces.dpk",
+    "v2.10/golden-fields-velocity.dpk", "v2.10/golden-fields-velocity-lossless.dpk",
     "v1.0/golden-space.dpk", "v1.0/golden-time.dpk", "v1.0/golden-elp.dpk", "v1.0/golden-replica-k4.dpk",
     "v2.0/golden-space.dpk", "v2.0/golden-time.dpk", "v2.0/golden-elp.dpk", "v2.0/golden-elp-w4.dpk",
     "v2.0/golden-replica-k4.dpk",
@@ -405,7 +407,7 @@ def run(args, work):
         f = h["features"]
         covered["layouts"].add("adjacent" if f & 32 else "input" if f & 2 else "walk")
         covered["predictors"].add(h["predictor"])
-        covered["features"] |= {b for b in range(16) if f >> b & 1}
+        covered["features"] |= {b for b in range(18) if f >> b & 1}
         covered["attributes"] += len(mine["attributes"])
         covered["loose arrays"] += sum(len(fr["loose"]) for fr in mine["frames"])
         print("%-50s %s  %2d frames, copies %-24s %.1f s" % (
@@ -414,13 +416,17 @@ def run(args, work):
     print("covered: layouts %s; predictors %s; feature bits %s; %d attributes; %d loose arrays" % (
         sorted(covered["layouts"]), sorted(covered["predictors"]), sorted(covered["features"]),
         covered["attributes"], covered["loose arrays"]))
-    print("attribute predictors: %s; the Replica rule on %s; rate caps %s; the velocity rule on %s" % (
-        sorted(ref.ATTRIBUTE_PREDICTORS_SEEN), sorted(str(v) for v in ref.REPLICA_VALUES_SEEN),
-        sorted(ref.RATE_CAPS_SEEN), sorted(str(v) for v in ref.VELOCITY_TARGETS_SEEN)))
+    print("attribute predictors: %s; the Replica rule on %s; rate caps %s; the velocity rule on %s; "
+          "the trend rule on %s" % (
+              sorted(ref.ATTRIBUTE_PREDICTORS_SEEN), sorted(str(v) for v in ref.REPLICA_VALUES_SEEN),
+              sorted(ref.RATE_CAPS_SEEN), sorted(str(v) for v in ref.VELOCITY_TARGETS_SEEN),
+              sorted(str(v) for v in ref.TRENDS_SEEN)))
     if args.dynapack and not {2, 3, 4, 5, 6} <= ref.ATTRIBUTE_PREDICTORS_SEEN:
         failures.append("attribute predictors %s are not all covered" % sorted({2, 3, 4, 5, 6} - ref.ATTRIBUTE_PREDICTORS_SEEN))
     if not {None, 32} <= ref.VELOCITY_TARGETS_SEEN:  # golden-fields-velocity{,-lossless}.dpk
         failures.append("the velocity rule (attribute predictor 7) did not predict both steps and floats")
+    if not (None in ref.TRENDS_SEEN and ref.TRENDS_SEEN & {32, 64}):  # the 2.11 golden files
+        failures.append("the trend rule (2.11) did not predict both steps and floats")
     if args.dynapack and not (None in ref.REPLICA_VALUES_SEEN and ref.REPLICA_VALUES_SEEN & {32, 64}):
         failures.append("the Replica rule did not read both floats and integers")
     if args.dynapack and not {5, 7} <= ref.RATE_CAPS_SEEN:
