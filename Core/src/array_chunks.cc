@@ -111,7 +111,6 @@ Result<std::vector<AttributeInfo>> ParseAttributeTable(const uint8_t* data, size
 
 namespace {
 
-// A section's entry for a coded attribute up to its streams' bytes.
 // Predictor 7's source and weight: a varint and a float32 from 2.11
 // (kFeatureTrendRule), a u32 and a float64 in 2.8 to 2.10; nothing in a file
 // without either feature (the codec refuses the predictor there).
@@ -128,6 +127,7 @@ bool ReadVelocityRule(ByteReader* r, uint32_t required_features, uint64_t count,
   return std::isfinite(c->weight) && c->source < count;
 }
 
+// A section's entry for a coded attribute up to its streams' bytes.
 void PutCodedHead(ByteWriter* w, const CodedAttribute& c, size_t num_streams, uint32_t required_features) {
   w->U8(uint8_t(c.storage));
   if (c.storage != AttributeStorage::kCoded) return;

@@ -54,9 +54,9 @@ struct LooseEntry {
 // The section after a frame's position streams: coded attributes, then
 // loose arrays. required_features: the file's (with kFeatureRateCaps a
 // coded attribute names its rate cap; with kFeatureVelocityRule or
-// kFeatureTrendRule predictor 7 names its source and weight; with kFeatureCompactFrames the streams'
-// sizes are varints and a loose array stored earlier is named by its frame
-// and index there).
+// kFeatureTrendRule predictor 7 names its source and weight; with
+// kFeatureCompactFrames the streams' sizes are varints and a loose array
+// stored earlier is named by its frame and index there).
 void SerializeAttributeSection(const std::vector<CodedAttribute>& coded,
                                const std::vector<std::vector<std::vector<uint8_t>>>& streams,
                                const std::vector<LooseEntry>& loose, uint32_t required_features,

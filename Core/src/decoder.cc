@@ -766,13 +766,17 @@ struct Decoder::Impl {
   // that starts at `restart`.
   Status VelocityOffsetsOf(size_t i, const CodedAttribute& stored, uint32_t reference, uint32_t restart,
                            const int64_t* previous, const int64_t** offsets) {
-    if (!previous) return Status::Ok();  // the codec refuses it
+    constexpr uint32_t kPredictorSeven = format::kFeatureVelocityRule | format::kFeatureTrendRule;
+    if (!previous || !(header.required_features & kPredictorSeven)) return Status::Ok();  // the codec refuses it
     DecodedAttributeState& target = coded[i];
     std::vector<double>& velocity_numbers = target.velocity_numbers;
     std::vector<int64_t>& velocity_offsets = target.velocity_offsets;
     const FloatBits floats = LosslessFloats(target.info);
-    if (stored.source == i) {
-      if (!(header.required_features & format::kFeatureTrendRule) || reference < restart + 1)
+    const bool trend = stored.source == i;
+    if (trend && !(header.required_features & format::kFeatureTrendRule))
+      return Status(StatusCode::kCorruptData, "the velocity rule names a source it cannot read");
+    if (trend) {
+      if (reference <= restart)
         return Status(StatusCode::kCorruptData, "the trend rule reaches before the run's fresh start");
       const int64_t* earlier = target.held.Find(reference - 1);
       if (!earlier) return Status(StatusCode::kCorruptData, "the trend rule's earlier frame is not held");

@@ -1,5 +1,6 @@
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <map>
 #include <new>
 #include <set>
@@ -509,7 +510,7 @@ struct Encoder::Impl {
   // (2.11) reads: held, and within the run a frame of it (not fresh)
   // decodes in; null otherwise.
   const int64_t* TrendReach(size_t i, bool fresh, uint32_t reference) const {
-    if (fresh || !(header_features & format::kFeatureTrendRule) || reference < restart + 1) return nullptr;
+    if (fresh || !(header_features & format::kFeatureTrendRule) || reference <= restart) return nullptr;
     return coded[i].held.Find(reference - 1);
   }
 
@@ -536,9 +537,13 @@ struct Encoder::Impl {
     numbers.resize(count);
     auto try_source = [&](size_t j) {
       double weight = FitVelocityWeight(floats, values, before, numbers.data(), count);
-      // 2.11 stores the weight as a float32: the offsets are made with it.
-      if (header_features & format::kFeatureTrendRule) weight = double(float(weight));
-      if (weight == 0 || !std::isfinite(weight)) return;
+      // 2.11 stores the weight as a float32: the offsets are made with it
+      // (a weight past float32's range, which no conversion may take, none).
+      if (header_features & format::kFeatureTrendRule) {
+        if (!(std::fabs(weight) <= std::numeric_limits<float>::max())) return;
+        weight = double(float(weight));
+      }
+      if (weight == 0) return;
       VelocityOffsets(floats, before, numbers.data(), weight, count, offsets.data());
       uint64_t cost = 0;
       for (size_t v = 0; v < count; ++v)

@@ -1871,9 +1871,9 @@ def decode(data):
                     vals = [0] * (a["components"] * len(coder.records))
                     offsets = None
                     if (entry["storage"] == 0 and entry["predictor"] == 7 and "source" in entry and prev is not None
-                            and entry["source"] == index):
+                            and entry["source"] == index and features & 131072):
                         # 2.11, the trend rule: the change from the frame before the reference, in this run.
-                        check(features & 131072 and r - 1 >= run_start, "the trend rule reaches before the run's fresh start")
+                        check(r - 1 >= run_start, "the trend rule reaches before the run's fresh start")
                         TRENDS_SEEN.add(coder.value_floats)
                         offsets = velocity_offsets(coder.value_floats, prev,
                                                    trend_numbers(coder.value_floats, prev, held[r - 1][1][index]),
