@@ -14,6 +14,7 @@ add_library(dynapack_core
   src/connectivity_codec.cc
   src/frame_codec.cc
   src/value_mapping.cc
+  src/value_table.cc
   src/attribute_codec.cc
   src/velocity_rule.cc
   src/cell_structure.cc

@@ -13,6 +13,7 @@ add_executable(dynapack_core_tests
   Core/still_blocks_test.cc
   Core/velocity_rule_test.cc
   Core/trend_rule_test.cc
+  Core/value_table_test.cc
   Core/range_coder_test.cc
   Core/rans_coder_test.cc
   Core/codec_roundtrip_test.cc

@@ -130,7 +130,7 @@ bool ReadVelocityRule(ByteReader* r, uint32_t required_features, uint64_t count,
 // A section's entry for a coded attribute up to its streams' bytes.
 void PutCodedHead(ByteWriter* w, const CodedAttribute& c, size_t num_streams, uint32_t required_features) {
   w->U8(uint8_t(c.storage));
-  if (c.storage != AttributeStorage::kCoded) return;
+  if (c.storage == AttributeStorage::kSameAsReference) return;
   w->U8(c.predictor);
   if (c.predictor == kBlendPredictor) {
     w->U8(c.weights[0]);
@@ -151,14 +151,25 @@ void PutCodedHead(ByteWriter* w, const CodedAttribute& c, size_t num_streams, ui
 
 }  // namespace
 
+uint32_t ValueTableStreams(uint32_t required_features, uint64_t table_values) {
+  return (required_features & format::kFeatureCompactFrames) && table_values < format::kSingleStreamValues ? 1 : 2;
+}
+
 uint64_t CodedAttributeBytes(const CodedAttribute& c, uint32_t required_features) {
   std::vector<uint8_t> head;
   ByteWriter w(&head);
   PutCodedHead(&w, c, c.streams.size(), required_features);
   uint64_t bytes = 0;
-  for (const ByteSpan& s : c.streams) {
-    w.U32OrVarint(required_features & format::kFeatureCompactFrames, uint32_t(s.size));
-    bytes += s.size;
+  auto add = [&](const std::vector<ByteSpan>& streams) {
+    for (const ByteSpan& s : streams) {
+      w.U32OrVarint(required_features & format::kFeatureCompactFrames, uint32_t(s.size));
+      bytes += s.size;
+    }
+  };
+  add(c.streams);
+  if (c.storage == AttributeStorage::kOnValueTable) {
+    w.VarU64(c.table_values);
+    add(c.table_streams);
   }
   return bytes + head.size();
 }
@@ -171,11 +182,16 @@ void SerializeAttributeSection(const std::vector<CodedAttribute>& coded,
   ByteWriter w(out);
   w.VarU64(coded.size());
   for (size_t i = 0; i < coded.size(); ++i) {
-    PutCodedHead(&w, coded[i], streams[i].size(), required_features);
-    if (coded[i].storage != AttributeStorage::kCoded) continue;
-    for (const auto& s : streams[i]) {
-      w.U32OrVarint(compact, uint32_t(s.size()));
-      w.Bytes(s.data(), s.size());
+    const CodedAttribute& c = coded[i];
+    const bool on_table = c.storage == AttributeStorage::kOnValueTable;
+    const size_t table_streams = on_table ? ValueTableStreams(required_features, c.table_values) : 0;
+    const size_t value_streams = streams[i].size() - std::min(table_streams, streams[i].size());
+    PutCodedHead(&w, c, value_streams, required_features);
+    if (c.storage == AttributeStorage::kSameAsReference) continue;
+    for (size_t k = 0; k < streams[i].size(); ++k) {
+      if (on_table && k == value_streams) w.VarU64(c.table_values);
+      w.U32OrVarint(compact, uint32_t(streams[i][k].size()));
+      w.Bytes(streams[i][k].data(), streams[i][k].size());
     }
   }
   w.VarU64(loose.size());
@@ -217,10 +233,12 @@ Result<AttributeSection> ParseAttributeSection(const ByteSpan& span, uint32_t fr
   out.coded.resize(count);
   for (CodedAttribute& c : out.coded) {
     uint8_t storage;
-    if (!r.U8(&storage) || storage > uint8_t(AttributeStorage::kSameAsReference))
-      return Corrupt("attribute section damaged");
+    const uint8_t last_storage = uint8_t(required_features & format::kFeatureValueTables
+                                             ? AttributeStorage::kOnValueTable
+                                             : AttributeStorage::kSameAsReference);
+    if (!r.U8(&storage) || storage > last_storage) return Corrupt("attribute section damaged");
     c.storage = AttributeStorage(storage);
-    if (c.storage != AttributeStorage::kCoded) continue;
+    if (c.storage == AttributeStorage::kSameAsReference) continue;
     uint64_t streams;
     if (!r.U8(&c.predictor) ||
         (c.predictor == kBlendPredictor && (!r.U8(&c.weights[0]) || !r.U8(&c.weights[1]))) ||
@@ -229,14 +247,23 @@ Result<AttributeSection> ParseAttributeSection(const ByteSpan& span, uint32_t fr
          (!r.U8(&c.rate_cap) || c.rate_cap < format::kBaseRateCap || c.rate_cap > format::kFinestRateCap)) ||
         !r.VarU64(&streams) || streams > r.remaining() / stream_bytes)
       return Corrupt("attribute section damaged");
+    auto read_streams = [&](std::vector<ByteSpan>* spans) {
+      for (ByteSpan& s : *spans) {
+        uint32_t size;
+        // Every stream starts with the rANS state, as the bound above has it.
+        if (!r.U32OrVarint(compact, &size) || size < kRansStateBytes || !r.Span(size, &s.data)) return false;
+        s.size = size;
+      }
+      return true;
+    };
     c.streams.resize(streams);
-    for (ByteSpan& s : c.streams) {
-      uint32_t size;
-      // Every stream starts with the rANS state, as the bound above has it.
-      if (!r.U32OrVarint(compact, &size) || size < kRansStateBytes || !r.Span(size, &s.data))
-        return Corrupt("attribute stream truncated");
-      s.size = size;
-    }
+    if (!read_streams(&c.streams)) return Corrupt("attribute stream truncated");
+    if (c.storage != AttributeStorage::kOnValueTable) continue;
+    // A table value takes a bit at least (symbol_bounds.h bounds it closer).
+    if (!r.VarU64(&c.table_values) || c.table_values == 0 || c.table_values / 8 > r.remaining())
+      return Corrupt("value table damaged");
+    c.table_streams.resize(ValueTableStreams(required_features, c.table_values));
+    if (!read_streams(&c.table_streams)) return Corrupt("value table truncated");
   }
   uint64_t loose;
   if (!r.VarU64(&loose) || loose > r.remaining()) return Corrupt("loose arrays damaged");

@@ -24,7 +24,15 @@ Result<std::vector<AttributeInfo>> ParseAttributeTable(const uint8_t* data, size
 enum class AttributeStorage : uint8_t {
   kCoded = 0,          // a predictor and the streams
   kSameAsReference = 1,  // equal to the reference frame's values: nothing stored
+  // 2.12 (kFeatureValueTables): the values' ranks in a table of their
+  // distinct values, coded by the space rule, then the table.
+  kOnValueTable = 2,
 };
+
+// 2.12: a value table's streams. The table is coded as a one-component
+// attribute frame of its own, so it takes AttributeStreams(1) streams, or
+// one below format::kSingleStreamValues values with compact frames.
+uint32_t ValueTableStreams(uint32_t required_features, uint64_t table_values);
 
 struct CodedAttribute {
   AttributeStorage storage = AttributeStorage::kCoded;
@@ -38,6 +46,11 @@ struct CodedAttribute {
   uint32_t source = 0;
   double weight = 0;
   std::vector<ByteSpan> streams;
+  // kOnValueTable: the table's length (1 or more) and, once parsed, its
+  // streams (serializing, they are the last ValueTableStreams of the
+  // attribute's streams).
+  uint64_t table_values = 0;
+  std::vector<ByteSpan> table_streams;
 };
 
 // A loose array in a frame: stored here, or the same as in an earlier frame.

@@ -116,6 +116,7 @@ AttributeCoding AttributeCodingOf(uint32_t required_features) {
   coding.still_blocks = required_features & format::kFeatureStillBlocks;
   coding.compact_frames = required_features & format::kFeatureCompactFrames;
   coding.trend_rule = required_features & format::kFeatureTrendRule;
+  coding.value_tables = required_features & format::kFeatureValueTables;
   return coding;
 }
 

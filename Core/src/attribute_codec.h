@@ -79,6 +79,7 @@ struct AttributeCoding {
   bool still_blocks = false;   // 2.9, kFeatureStillBlocks
   bool compact_frames = false;  // 2.10, kFeatureCompactFrames: small frames on one stream
   bool trend_rule = false;      // 2.11, kFeatureTrendRule: predictor 7 on any attribute
+  bool value_tables = false;    // 2.12, kFeatureValueTables (value_table.h)
 };
 // The features of a file's HEAD.
 AttributeCoding AttributeCodingOf(uint32_t required_features);
@@ -109,6 +110,7 @@ class AttributeCodec {
   }
 
   uint32_t components() const { return components_; }
+  const AttributeCoding& coding() const { return coding_; }
   size_t num_elements() const { return loop_.size(); }
   // A frame's streams: AttributeStreams(components), or from 2.10 one for
   // fewer than format::kSingleStreamValues values.

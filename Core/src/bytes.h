@@ -37,6 +37,12 @@ class ByteWriter {
     }
     U8(uint8_t(v));
   }
+  // The bytes VarU64 writes for v.
+  static size_t VarU64Bytes(uint64_t v) {
+    size_t n = 1;
+    for (; v >= 0x80; v >>= 7) ++n;
+    return n;
+  }
   // A u32, or as a varint (format 2.10's compact frames).
   void U32OrVarint(bool varint, uint32_t v) { varint ? VarU64(v) : U32(v); }
   size_t size() const { return out_->size(); }

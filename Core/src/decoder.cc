@@ -22,6 +22,7 @@
 #include "symbol_bounds.h"
 #include "thread_pool.h"
 #include "value_mapping.h"
+#include "value_table.h"
 #include "velocity_rule.h"
 
 namespace dynapack {
@@ -40,6 +41,7 @@ struct DecodedAttributeState : AttributeStream {
   // since the attributes of a frame decode at once.
   std::vector<double> velocity_numbers;
   std::vector<int64_t> velocity_offsets;
+  std::vector<int64_t> value_table;  // 2.12: a frame's, while it decodes
 };
 
 // The rule a frame's attribute section gives a coded attribute.
@@ -546,7 +548,8 @@ struct Decoder::Impl {
     }
     Result<AttributeSection> section = ParseSection(c.attributes, 0);
     if (!section.ok()) return section.status();
-    if (section.value().coded.empty() || section.value().coded[0].storage != AttributeStorage::kCoded)
+    // (Ranks on a value table are coded by the same walk.)
+    if (section.value().coded.empty() || section.value().coded[0].storage == AttributeStorage::kSameAsReference)
       return Status(StatusCode::kCorruptData, "frame 0 holds no points");
     const CodedAttribute& points = section.value().coded[0];
     return AttributeCodec(&connectivity.order.records, 3, AttributeCodingOf(header.required_features),
@@ -708,7 +711,10 @@ struct Decoder::Impl {
           Status s = VelocityOffsetsOf(i, stored, c.reference, restart, part.previous, &part.offsets);
           if (!s.ok()) return AttributeError(i, s);
         }
-        part.cost = a.values + 20 * bytes_of(stored.streams);
+        if (stored.storage == AttributeStorage::kOnValueTable &&
+            (stored.predictor != uint8_t(ValuePredictor::kSpace) || stored.table_values > a.values))
+          return AttributeError(i, Status(StatusCode::kCorruptData, "value table damaged"));
+        part.cost = a.values + 20 * (bytes_of(stored.streams) + bytes_of(stored.table_streams));
       }
       parts.push_back(part);
       frame_values += a.values;
@@ -734,8 +740,17 @@ struct Decoder::Impl {
         std::memcpy(values, part.previous, 8 * a.values);
         return Status::Ok();
       }
-      Status s = a.codec->Decode(stored.streams.data(), stored.streams.size(), part.previous, RuleOf(stored), values,
-                                 part.offsets);
+      Status s;
+      if (stored.storage == AttributeStorage::kOnValueTable) {
+        // Ranks, predicted in space alone, then their values.
+        if ((s = DecodeValueTable(stored.table_streams.data(), stored.table_streams.size(), stored.table_values,
+                                  a.codec->coding(), &a.value_table)).ok() &&
+            (s = a.codec->Decode(stored.streams.data(), stored.streams.size(), nullptr, RuleOf(stored), values)).ok())
+          s = ValuesOfRanks(a.value_table, values, a.values);
+      } else {
+        s = a.codec->Decode(stored.streams.data(), stored.streams.size(), part.previous, RuleOf(stored), values,
+                            part.offsets);
+      }
       return s.ok() ? s : AttributeError(part.attribute, s);
     };
     // The longest first, so that the threads end together.

@@ -24,6 +24,7 @@
 #include "release.h"
 #include "thread_pool.h"
 #include "value_mapping.h"
+#include "value_table.h"
 #include "velocity_rule.h"
 
 namespace dynapack {
@@ -319,7 +320,7 @@ struct Encoder::Impl {
                 const std::vector<VertexRecord>* records) {
     // Every coding feature; the header names those the attributes can use.
     coded.emplace_back(info, order, records, options.reference_window,
-                       AttributeCoding{true, true, true, true, true, true, true, true});
+                       AttributeCoding{true, true, true, true, true, true, true, true, true});
   }
 
   Status Emit(const std::vector<uint8_t>& bytes) {
@@ -355,7 +356,7 @@ struct Encoder::Impl {
     // Only a file with coded values uses the neighbour contexts and the rate caps.
     if (!coded.empty())
       h.required_features |= format::kFeatureNeighbourContexts | format::kFeatureRateCaps |
-                             format::kFeatureStillBlocks | format::kFeatureTrendRule;
+                             format::kFeatureStillBlocks | format::kFeatureTrendRule | format::kFeatureValueTables;
     // The ratio rule may code lossless floats.
     for (const AttributeStream& a : coded)
       if (LosslessFloats(a.info) != FloatBits::kNone) h.required_features |= format::kFeatureRatioRule;
@@ -498,6 +499,33 @@ struct Encoder::Impl {
     return slow_streams;
   }
 
+  // A frame predicted in space whose values are few (2.12): coded as it is
+  // and as ranks on its value table, each on its own copy of the models;
+  // the smaller is kept, with its models.
+  static std::vector<std::vector<uint8_t>> EncodeOnBestTable(AttributeStream* a, const int64_t* values,
+                                                             const int64_t* before,
+                                                             const std::vector<int64_t>& table, ValueRule* rule,
+                                                             CodedAttribute* c) {
+    std::vector<int64_t> ranks(a->values);
+    RanksOf(table, values, a->values, ranks.data());
+    AttributeCodec ranked = *a->codec;
+    ValueRule rank_rule = *rule;
+    rank_rule.predictor = ValuePredictor::kSpace;  // ranks are no floats for the ratio rule
+    std::vector<std::vector<uint8_t>> on_table = EncodeAtBestRate(&ranked, ranks.data(), nullptr, &rank_rule, nullptr);
+    std::vector<std::vector<uint8_t>> table_streams = EncodeValueTable(table, a->codec->coding());
+    std::vector<std::vector<uint8_t>> plain = EncodeAtBestRate(a->codec.get(), values, before, rule, nullptr);
+    // The table's framing too: its length and its streams' sizes.
+    size_t table_bytes = StreamBytes(table_streams) + ByteWriter::VarU64Bytes(table.size());
+    for (const auto& s : table_streams) table_bytes += ByteWriter::VarU64Bytes(s.size());
+    if (StreamBytes(on_table) + table_bytes >= StreamBytes(plain)) return plain;
+    *a->codec = std::move(ranked);
+    *rule = rank_rule;
+    c->storage = AttributeStorage::kOnValueTable;
+    c->table_values = table.size();
+    for (auto& s : table_streams) on_table.push_back(std::move(s));
+    return on_table;
+  }
+
   // Whether an attribute may be predicted by another's velocity (2.8).
   bool VelocityPairs() const {
     for (size_t i = 0; i < coded.size(); ++i)
@@ -598,7 +626,12 @@ struct Encoder::Impl {
       } else {
         offsets = nullptr;
       }
-      (*streams)[i] = EncodeAtBestRate(a.codec.get(), values, before, &rule, offsets);
+      std::vector<int64_t> table;
+      const bool space = rule.predictor == ValuePredictor::kSpace || rule.predictor == ValuePredictor::kRatio;
+      if ((header_features & format::kFeatureValueTables) && space && SparseValues(values, a.values, &table))
+        (*streams)[i] = EncodeOnBestTable(&a, values, before, table, &rule, &c);
+      else
+        (*streams)[i] = EncodeAtBestRate(a.codec.get(), values, before, &rule, offsets);
       c.predictor = uint8_t(rule.predictor);
       c.source = rule.source;
       c.weight = rule.weight;

@@ -13,7 +13,7 @@ namespace dynapack::format {
 // mangling of the file.
 constexpr uint8_t kMagic[8] = {0x89, 'D', 'P', 'K', '\r', '\n', 0x1a, '\n'};
 constexpr uint16_t kVersionMajor = 2;  // what this writer writes
-constexpr uint16_t kVersionMinor = 11;  // readers accept any minor
+constexpr uint16_t kVersionMinor = 12;  // readers accept any minor
 // A file says the oldest minor that has what it uses: 2.1, 2.2 with
 // pieces (kFeaturePieces), 2.3 with number runs (kFeatureNumberRuns), 2.4
 // with order contexts (kFeatureOrderContexts), 2.5 with the neighbour
@@ -22,7 +22,8 @@ constexpr uint16_t kVersionMinor = 11;  // readers accept any minor
 // rate caps and component contexts (kFeatureRateCaps), 2.8 with the
 // velocity rule (kFeatureVelocityRule), 2.9 with still blocks
 // (kFeatureStillBlocks), 2.10 with compact frames (kFeatureCompactFrames),
-// 2.11 with the trend rule (kFeatureTrendRule).
+// 2.11 with the trend rule (kFeatureTrendRule), 2.12 with value tables
+// (kFeatureValueTables).
 constexpr uint16_t kVersionMinorBase = 1;
 constexpr uint16_t kVersionMinorPieces = 2;
 constexpr uint16_t kVersionMinorNumberRuns = 3;
@@ -34,6 +35,7 @@ constexpr uint16_t kVersionMinorVelocityRule = 8;
 constexpr uint16_t kVersionMinorStillBlocks = 9;
 constexpr uint16_t kVersionMinorCompactFrames = 10;
 constexpr uint16_t kVersionMinorTrendRule = 11;
+constexpr uint16_t kVersionMinorValueTables = 12;
 // Files of major 1 are read too: their frames are on the 1.0 range coder
 // (Core/src/frame_codec_v1.cc).
 constexpr uint16_t kVersionMajorRangeCodedFrames = 1;
@@ -144,10 +146,19 @@ constexpr uint64_t kSingleStreamValues = 4096;
 // in small time steps goes on the way it went (a temperature relaxing, a
 // surface swinging), which neither its neighbours nor v' alone tell.
 constexpr uint32_t kFeatureTrendRule = 131072;
+// 2.12: an attribute frame coded without a reference may be stored on a
+// value table: its distinct values sorted, and each value as its rank there,
+// coded by the space rule. Meshes whose coordinates repeat (a subdivided
+// sphere, a grid, an extruded or mirrored part) and fields of a few levels
+// have few distinct values, spread far apart in their integers; their ranks
+// are close together, and neighbours' ranks predict each other as well as
+// the values do.
+constexpr uint32_t kFeatureValueTables = 262144;
 // The attribute coding features, which need attributes.
 constexpr uint32_t kAttributeCodingFeatures = kFeatureNeighbourContexts | kFeatureRatioRule | kFeatureReplicaRule |
                                               kFeatureRateCaps | kFeatureVelocityRule | kFeatureStillBlocks |
-                                              kFeatureCompactFrames | kFeatureTrendRule;
+                                              kFeatureCompactFrames | kFeatureTrendRule |
+                                              kFeatureValueTables;
 // The features of CONN's input-order layouts.
 constexpr uint32_t kConnectivityCodingFeatures = kFeatureNumberRuns | kFeatureOrderContexts;
 // The coding features a file of pieces shows in its HEAD when any piece

@@ -323,6 +323,13 @@ TEST(Version210, FieldsPiecesAndVelocityStillDecode) {
                              "golden-fields-velocity.dpk", "golden-fields-velocity-lossless.dpk"});
 }
 
+// Files of fields that version 2.11 wrote (before value tables); its
+// files that code no attribute are today's.
+TEST(Version211, FieldsPiecesAndVelocityStillDecode) {
+  ExpectOldFieldsDecode(11, {"golden-fields.dpk", "golden-fields-lossless.dpk", "golden-fields-pieces.dpk",
+                             "golden-fields-velocity.dpk", "golden-fields-velocity-lossless.dpk"});
+}
+
 std::string CaseName(const ::testing::TestParamInfo<GoldenCase>& info) {
   std::string name = info.param.file;
   name = name.substr(7, name.size() - 11);  // golden-X.dpk -> X

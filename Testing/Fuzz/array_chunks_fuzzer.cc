@@ -31,6 +31,8 @@ std::vector<uint8_t> Reserialize(const AttributeSection& section, uint32_t featu
   for (const CodedAttribute& c : section.coded) {
     streams.emplace_back();
     for (const ByteSpan& s : c.streams) streams.back().emplace_back(s.data, s.data + s.size);
+    // 2.12: a value table's streams follow the ranks'.
+    for (const ByteSpan& s : c.table_streams) streams.back().emplace_back(s.data, s.data + s.size);
   }
   std::vector<uint8_t> out;
   SerializeAttributeSection(section.coded, streams, section.loose, features, &out);
@@ -46,11 +48,13 @@ void CheckSection(const AttributeSection& section) {
 
 void Section(FuzzInput& in) {
   const uint32_t frame = in.Byte();
-  // A 2.11 file's sections (the trend rule's predictor 7 entries), a 2.10
-  // one's (compact), a 2.8 one's, a 2.7 one's, or an older one's.
+  // A 2.12 file's sections (value tables), a 2.11 one's (the trend rule's
+  // predictor 7 entries), a 2.10 one's (compact), a 2.8 one's, a 2.7
+  // one's, or an older one's.
   const uint32_t features = (frame & 1 ? format::kFeatureRateCaps : 0) | (frame & 2 ? format::kFeatureVelocityRule : 0) |
                             (frame & 4 ? format::kFeatureCompactFrames : 0) |
-                            (frame & 8 ? format::kFeatureTrendRule : 0);
+                            (frame & 8 ? format::kFeatureTrendRule : 0) |
+                            (frame & 16 ? format::kFeatureValueTables : 0);
   const std::vector<uint8_t> bytes = in.Rest();
   Result<AttributeSection> section = ParseAttributeSection(ByteSpan{bytes.data(), bytes.size()}, frame, features);
   if (!section.ok()) return;

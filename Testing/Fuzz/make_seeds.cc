@@ -11,6 +11,7 @@
 // Usage: dynapack_fuzz_seeds OUT
 #include <dynapack/dynapack.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -93,9 +94,13 @@ void GoldenSeeds(const fs::path& path, const fs::path& out) {
       if (!f.ok()) continue;
       // The fuzzer takes the file's features from the frame byte's low bits.
       const uint32_t features = header.ok() ? header.value().required_features : 0;
-      const uint8_t frame_byte = uint8_t((f.value().index & ~15u) | (features & format::kFeatureRateCaps ? 1 : 0) |
+      // Its high bits at or past the frame's number, so that its loose
+      // arrays' references to earlier frames stay earlier.
+      const uint32_t high = std::min<uint32_t>((f.value().index + 31) & ~31u, 224);
+      const uint8_t frame_byte = uint8_t(high | (features & format::kFeatureRateCaps ? 1 : 0) |
                                          (features & format::kFeatureVelocityRule ? 2 : 0) | (compact ? 4 : 0) |
-                                         (features & format::kFeatureTrendRule ? 8 : 0));
+                                         (features & format::kFeatureTrendRule ? 8 : 0) |
+                                         (features & format::kFeatureValueTables ? 16 : 0));
       std::vector<uint8_t> section = {1, frame_byte};
       section.insert(section.end(), f.value().attributes.data, f.value().attributes.data + f.value().attributes.size);
       WriteSeed(out / "array_chunks", name + "-section-" + std::to_string(frame++), section);

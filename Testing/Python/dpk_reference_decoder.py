@@ -494,6 +494,7 @@ RATE_CAPS_SEEN = set()
 VELOCITY_TARGETS_SEEN = set()
 # The same of the trend rule (2.11).
 TRENDS_SEEN = set()
+VALUE_TABLES_SEEN = set()  # 2.12: (attribute type, table length) of frames on value tables
 # Still blocks (2.9) decoded: how many said still and how many did not.
 STILL_BLOCKS_SEEN = {0: 0, 1: 0}
 
@@ -610,7 +611,7 @@ def parse_head(payload):
     h["components"] = r.u32()
     h["window"] = r.u32() if h["features"] & 1 else 1
     f = h["features"]
-    check(not f & ~0x3FFFF, "unknown required feature")
+    check(not f & ~0x7FFFF, "unknown required feature")
     check(1 <= h["window"] <= 255, "reference window out of range")
     p = h["predictor"]
     check(p <= 4, "unknown predictor")
@@ -1260,9 +1261,10 @@ def parse_section(section, frame, features):
     count = r.varint()
     for _ in range(count):
         storage = r.u8()
-        check(storage <= 1, "storage out of range")
+        value_tables = bool(features & 262144)  # 2.12: storage 2, ranks on a value table
+        check(storage <= (2 if value_tables else 1), "storage out of range")
         entry = {"storage": storage}
-        if storage == 0:
+        if storage in (0, 2):
             entry["predictor"] = r.u8()
             entry["weights"] = (r.u8(), r.u8()) if entry["predictor"] == 4 else (0, 0)
             if entry["predictor"] == 7 and (velocity_rule or trend_rule):  # 2.8: the velocity rule's source and weight
@@ -1277,6 +1279,16 @@ def parse_section(section, frame, features):
                 check(size >= 8, "attribute stream too short")
                 streams.append(r.take(size))
             entry["streams"] = streams
+            if storage == 2:
+                # The table's length, then its streams: one below 4096 values (compact frames), else two.
+                entry["table_values"] = r.varint()
+                check(entry["table_values"] >= 1, "value table damaged")
+                table_streams = []
+                for _ in range(1 if compact and entry["table_values"] < 4096 else 2):
+                    size = r.varint() if compact else r.u32()
+                    check(size >= 8, "attribute stream too short")
+                    table_streams.append(r.take(size))
+                entry["table_streams"] = table_streams
         coded.append(entry)
     loose = []
     for _ in range(r.varint()):
@@ -1605,6 +1617,29 @@ class AttributeCoder:
         check(all(c.finished() for c in coders), "attribute stream not read whole")
 
 
+def decode_on_value_table(entry, coder, features, value_type):
+    """2.12: the frame's distinct values, sorted, coded as a one-component
+    attribute of their own (fresh models, each predicted by the one before,
+    rate cap 5); then the values' ranks in it, coded by the space rule
+    without a reference."""
+    count = entry["table_values"]
+    check(count <= coder.C * len(coder.records), "value table damaged")
+    check(entry["predictor"] == 0, "value table damaged")
+    table = [0] * count
+    table_coder = AttributeCoder([(0, 0, 0, 0)] * count, 1, features, 4, 0.0)
+    table_coder.decode({"streams": entry["table_streams"], "predictor": 0, "weights": (0, 0), "rate_cap": 5},
+                       None, table)
+    check(all(x < y for x, y in zip(table, table[1:])), "value table out of order")
+    ranks = [0] * (coder.C * len(coder.records))
+    coder.decode(entry, None, ranks)
+    out = []
+    for rank in ranks:
+        check(0 <= rank < count, "a rank past its value table")
+        out.append(table[rank])
+    VALUE_TABLES_SEEN.add((value_type, count))
+    return out
+
+
 # ---------------------------------------------------------------------------
 # Values from integers (for comparison with a decoder that gives values)
 
@@ -1886,7 +1921,10 @@ def decode(data):
                         VELOCITY_TARGETS_SEEN.add(coder.value_floats)
                         offsets = velocity_offsets(coder.value_floats, prev,
                                                    [attribute_number(c, source) for c in driving], entry["weight"])
-                    coder.decode(entry, prev, vals, offsets)
+                    if entry["storage"] == 2:
+                        vals = decode_on_value_table(entry, coder, features, a["type"])
+                    else:
+                        coder.decode(entry, prev, vals, offsets)
                     values.append(vals)
             if in_section:
                 cur = values[0]

@@ -52,6 +52,8 @@ GOLDEN = [
     "v2.9/golden-fields-velocity.dpk", "v2.9/golden-fields-velocity-lossless.dpk",
     "v2.10/golden-fields.dpk", "v2.10/golden-fields-lossless.dpk", "v2.10/golden-fields-pieces.dpk",
     "v2.10/golden-fields-velocity.dpk", "v2.10/golden-fields-velocity-lossless.dpk",
+    "v2.11/golden-fields.dpk", "v2.11/golden-fields-lossless.dpk", "v2.11/golden-fields-pieces.dpk",
+    "v2.11/golden-fields-velocity.dpk", "v2.11/golden-fields-velocity-lossless.dpk",
     "v1.0/golden-space.dpk", "v1.0/golden-time.dpk", "v1.0/golden-elp.dpk", "v1.0/golden-replica-k4.dpk",
     "v2.0/golden-space.dpk", "v2.0/golden-time.dpk", "v2.0/golden-elp.dpk", "v2.0/golden-elp-w4.dpk",
     "v2.0/golden-replica-k4.dpk",
@@ -407,7 +409,7 @@ def run(args, work):
         f = h["features"]
         covered["layouts"].add("adjacent" if f & 32 else "input" if f & 2 else "walk")
         covered["predictors"].add(h["predictor"])
-        covered["features"] |= {b for b in range(18) if f >> b & 1}
+        covered["features"] |= {b for b in range(19) if f >> b & 1}
         covered["attributes"] += len(mine["attributes"])
         covered["loose arrays"] += sum(len(fr["loose"]) for fr in mine["frames"])
         print("%-50s %s  %2d frames, copies %-24s %.1f s" % (
@@ -427,6 +429,9 @@ def run(args, work):
         failures.append("the velocity rule (attribute predictor 7) did not predict both steps and floats")
     if not (None in ref.TRENDS_SEEN and ref.TRENDS_SEEN & {32, 64}):  # the 2.11 golden files
         failures.append("the trend rule (2.11) did not predict both steps and floats")
+    print("value tables (2.12): %s" % sorted(ref.VALUE_TABLES_SEEN))
+    if not {t for t, _ in ref.VALUE_TABLES_SEEN} & {8, 9}:  # golden-fields-lossless.dpk's points
+        failures.append("no frame of lossless floats was decoded on a value table (2.12)")
     if args.dynapack and not (None in ref.REPLICA_VALUES_SEEN and ref.REPLICA_VALUES_SEEN & {32, 64}):
         failures.append("the Replica rule did not read both floats and integers")
     if args.dynapack and not {5, 7} <= ref.RATE_CAPS_SEEN:
