@@ -259,9 +259,9 @@ Result<AttributeSection> ParseAttributeSection(const ByteSpan& span, uint32_t fr
     c.streams.resize(streams);
     if (!read_streams(&c.streams)) return Corrupt("attribute stream truncated");
     if (c.storage != AttributeStorage::kOnValueTable) continue;
-    // A table value takes a bit at least (symbol_bounds.h bounds it closer).
-    if (!r.VarU64(&c.table_values) || c.table_values == 0 || c.table_values / 8 > r.remaining())
-      return Corrupt("value table damaged");
+    // (A table of small steps takes far less than a bit a value: its length
+    // is bounded by the attribute's values, which the decoder checks.)
+    if (!r.VarU64(&c.table_values) || c.table_values == 0) return Corrupt("value table damaged");
     c.table_streams.resize(ValueTableStreams(required_features, c.table_values));
     if (!read_streams(&c.table_streams)) return Corrupt("value table truncated");
   }

@@ -203,5 +203,40 @@ TEST(ValueTable, RepeatedCoordinatesAndLevelsCostFewBitsAndComeBackBitForBit) {
   }
 }
 
+// Ids numbering the quads of a grid, in two far ranges (from 0 and from
+// 2^30) by alternate rows: the space rule straddles the ranges on the
+// values, not on the ranks, and the table, steps of 1 but one, costs a few
+// bytes for its 2,025 values (less than the bit a value a parser might
+// expect).
+TEST(ValueTable, ATableOfSmallStepsComesBack) {
+  const testing::TestMesh m = testing::Grid(46, 46);
+  const PolyMesh poly = PolyOf(m.mesh);
+  const uint32_t cells = m.mesh.num_triangles();
+  std::vector<int32_t> ids(cells);
+  for (uint32_t c = 0; c < cells; ++c) {
+    const uint32_t quad = c / 2, row = quad / 45;  // two triangles a quad, 45 quads a row
+    ids[c] = int32_t(quad % 45 + 45 * (row / 2) + (row % 2 ? 1u << 30 : 0u));
+  }
+  std::vector<float> xyz(m.positions.begin(), m.positions.end());
+  MemorySink sink;
+  auto encoder = Encoder::Open(&sink, poly, {testing::SpecOf("id", Association::kCell, ValueType::kInt32, 1)}, {});
+  ASSERT_TRUE(encoder.ok()) << encoder.status().message();
+  FrameAttributes a;
+  a.values = {{ids.data(), cells}};
+  ASSERT_TRUE(encoder.value()->PushFrame(xyz.data(), 0, a).ok());
+  ASSERT_TRUE(encoder.value()->Finish().ok());
+  const std::vector<uint8_t> file = sink.TakeBytes();
+  auto d = Decoder::OpenBuffer(file);
+  ASSERT_TRUE(d.ok()) << d.status().message();
+  Result<std::vector<uint64_t>> bytes = d.value()->MeasureAttributeBytes();
+  ASSERT_TRUE(bytes.ok()) << bytes.status().message();
+  std::printf("ids on a table: %llu bytes\n", (unsigned long long)bytes.value()[0]);
+  // Under 8 bits a value; without the table (2.11) they took 15 (7,656 bytes).
+  EXPECT_LT(bytes.value()[0], uint64_t(cells));
+  std::vector<int32_t> back(cells);
+  ASSERT_TRUE(d.value()->DecodeAttribute(0, 0, back.data()).ok());
+  EXPECT_EQ(back, ids);
+}
+
 }  // namespace
 }  // namespace dynapack
