@@ -129,9 +129,16 @@ bool ReadVelocityRule(ByteReader* r, uint32_t required_features, uint64_t count,
 
 // A section's entry for a coded attribute up to its streams' bytes.
 void PutCodedHead(ByteWriter* w, const CodedAttribute& c, size_t num_streams, uint32_t required_features) {
-  w->U8(uint8_t(c.storage));
+  const bool lean = required_features & format::kFeatureLeanFrames;
+  if (lean) {
+    // 2.13: storage, predictor and rate cap in one byte.
+    const bool same = c.storage == AttributeStorage::kSameAsReference;
+    w->U8(uint8_t(uint8_t(c.storage) | (same ? 0 : c.predictor << 2 | (c.rate_cap - format::kBaseRateCap) << 5)));
+  } else {
+    w->U8(uint8_t(c.storage));
+  }
   if (c.storage == AttributeStorage::kSameAsReference) return;
-  w->U8(c.predictor);
+  if (!lean) w->U8(c.predictor);
   if (c.predictor == kBlendPredictor) {
     w->U8(c.weights[0]);
     w->U8(c.weights[1]);
@@ -145,8 +152,23 @@ void PutCodedHead(ByteWriter* w, const CodedAttribute& c, size_t num_streams, ui
       w->F64(c.weight);
     }
   }
-  if (required_features & format::kFeatureRateCaps) w->U8(c.rate_cap);
+  if ((required_features & format::kFeatureRateCaps) && !lean) w->U8(c.rate_cap);
   w->VarU64(num_streams);
+}
+
+// 2.13: a packed head byte's storage, predictor and rate cap; false for a
+// byte no writer makes.
+bool UnpackHead(uint8_t head, uint32_t required_features, CodedAttribute* c) {
+  const uint8_t storage = head & 3, predictor = (head >> 2) & 7, cap = uint8_t(format::kBaseRateCap + ((head >> 5) & 3));
+  const bool tables = required_features & format::kFeatureValueTables;
+  if ((head & 0x80) || storage > (tables ? 2 : 1) || cap > format::kFinestRateCap ||
+      (cap != format::kBaseRateCap && !(required_features & format::kFeatureRateCaps)))
+    return false;
+  c->storage = AttributeStorage(storage);
+  if (c->storage == AttributeStorage::kSameAsReference) return head == storage;
+  c->predictor = predictor;
+  c->rate_cap = cap;
+  return true;
 }
 
 }  // namespace
@@ -177,10 +199,14 @@ uint64_t CodedAttributeBytes(const CodedAttribute& c, uint32_t required_features
 void SerializeAttributeSection(const std::vector<CodedAttribute>& coded,
                                const std::vector<std::vector<std::vector<uint8_t>>>& streams,
                                const std::vector<LooseEntry>& loose, uint32_t required_features,
-                               std::vector<uint8_t>* out) {
+                               std::vector<uint8_t>* out, const std::vector<uint8_t>& shared) {
   const bool compact = required_features & format::kFeatureCompactFrames;
   ByteWriter w(out);
   w.VarU64(coded.size());
+  if ((required_features & format::kFeatureLeanFrames) && !coded.empty()) {
+    w.VarU64(shared.size());
+    w.Bytes(shared.data(), shared.size());
+  }
   for (size_t i = 0; i < coded.size(); ++i) {
     const CodedAttribute& c = coded[i];
     const bool on_table = c.storage == AttributeStorage::kOnValueTable;
@@ -231,19 +257,31 @@ Result<AttributeSection> ParseAttributeSection(const ByteSpan& span, uint32_t fr
   uint64_t count;
   if (!r.VarU64(&count) || count > r.remaining()) return Corrupt("attribute section damaged");
   out.coded.resize(count);
+  const bool lean = required_features & format::kFeatureLeanFrames;
+  if (lean && count > 0) {
+    uint64_t size;
+    if (!r.VarU64(&size) || (size != 0 && size < kRansStateBytes) || size > r.remaining() ||
+        !r.Span(size_t(size), &out.shared.data))
+      return Corrupt("shared attribute stream truncated");
+    out.shared.size = size_t(size);
+  }
   for (CodedAttribute& c : out.coded) {
     uint8_t storage;
     const uint8_t last_storage = uint8_t(required_features & format::kFeatureValueTables
                                              ? AttributeStorage::kOnValueTable
                                              : AttributeStorage::kSameAsReference);
-    if (!r.U8(&storage) || storage > last_storage) return Corrupt("attribute section damaged");
-    c.storage = AttributeStorage(storage);
+    if (lean) {
+      if (!r.U8(&storage) || !UnpackHead(storage, required_features, &c)) return Corrupt("attribute section damaged");
+    } else {
+      if (!r.U8(&storage) || storage > last_storage) return Corrupt("attribute section damaged");
+      c.storage = AttributeStorage(storage);
+    }
     if (c.storage == AttributeStorage::kSameAsReference) continue;
     uint64_t streams;
-    if (!r.U8(&c.predictor) ||
+    if ((!lean && !r.U8(&c.predictor)) ||
         (c.predictor == kBlendPredictor && (!r.U8(&c.weights[0]) || !r.U8(&c.weights[1]))) ||
         (c.predictor == kVelocityPredictor && !ReadVelocityRule(&r, required_features, count, &c)) ||
-        (rate_caps &&
+        (rate_caps && !lean &&
          (!r.U8(&c.rate_cap) || c.rate_cap < format::kBaseRateCap || c.rate_cap > format::kFinestRateCap)) ||
         !r.VarU64(&streams) || streams > r.remaining() / stream_bytes)
       return Corrupt("attribute section damaged");

@@ -70,14 +70,19 @@ struct LooseEntry {
 // kFeatureTrendRule predictor 7 names its source and weight; with
 // kFeatureCompactFrames the streams' sizes are varints and a loose array
 // stored earlier is named by its frame and index there).
+// With kFeatureLeanFrames, `shared` is the frame's shared stream (empty:
+// none), which the attributes coded on one stream share.
 void SerializeAttributeSection(const std::vector<CodedAttribute>& coded,
                                const std::vector<std::vector<std::vector<uint8_t>>>& streams,
                                const std::vector<LooseEntry>& loose, uint32_t required_features,
-                               std::vector<uint8_t>* out);
+                               std::vector<uint8_t>* out, const std::vector<uint8_t>& shared = {});
 // The bytes a coded attribute takes in its frame's section (its entry and
 // its streams), as SerializeAttributeSection writes it.
 uint64_t CodedAttributeBytes(const CodedAttribute& coded, uint32_t required_features);
 struct AttributeSection {
+  // 2.13 (kFeatureLeanFrames): the stream the attributes coded on one
+  // stream share, in their order (size 0: none).
+  ByteSpan shared{nullptr, 0};
   std::vector<CodedAttribute> coded;  // spans into the payload parsed
   std::vector<LooseEntry> loose;
 };

@@ -117,6 +117,7 @@ AttributeCoding AttributeCodingOf(uint32_t required_features) {
   coding.compact_frames = required_features & format::kFeatureCompactFrames;
   coding.trend_rule = required_features & format::kFeatureTrendRule;
   coding.value_tables = required_features & format::kFeatureValueTables;
+  coding.lean_frames = required_features & format::kFeatureLeanFrames;
   return coding;
 }
 
@@ -630,33 +631,56 @@ std::vector<std::vector<uint8_t>> AttributeCodec::Encode(const int64_t* cur, con
   offsets_ = offsets;  // the encoder asks for the velocity rule only with its offsets
   Dispatch<true>(rule, coders_.data(), const_cast<int64_t*>(cur), prev);
   offsets_ = nullptr;
+  if (single_ && coding_.lean_frames) last_steps_ = coders_[0].steps();
   std::vector<std::vector<uint8_t>> streams;
   for (size_t s = 0; s < streams_used; ++s) streams.push_back(coders_[s].Finish());
   single_ = false;
   return streams;
 }
 
-Status AttributeCodec::Decode(const ByteSpan* streams, size_t num_streams, const int64_t* prev,
-                              const ValueRule& rule, int64_t* cur, const int64_t* offsets) {
-  if (num_streams != size_t(this->num_streams()))
-    return Status(StatusCode::kCorruptData, "wrong number of attribute streams");
+Status AttributeCodec::CheckRule(const ValueRule& rule, const int64_t* prev, const int64_t* offsets) const {
   if (UnknownPredictor(rule.predictor) || rule.change_weight > 2 * kBlendOne || rule.space_weight > 2 * kBlendOne)
     return Status(StatusCode::kCorruptData, "unknown attribute predictor");
   if (UnknownRateCap(rule.rate_cap)) return Status(StatusCode::kCorruptData, "unknown attribute rate cap");
   if (rule.predictor == ValuePredictor::kVelocity && (!prev || !offsets))
     return Status(StatusCode::kCorruptData, "the velocity rule without a reference frame or its source");
+  return Status::Ok();
+}
+
+bool AttributeCodec::DecodeOn(RansDecoder* decoders, bool single, const int64_t* prev, const ValueRule& rule,
+                              int64_t* cur, const int64_t* offsets) {
   SetRateCap(rule.rate_cap);
   std::vector<int64_t> zeros;  // as in Encode
   if (!prev) {
     zeros.assign(size_t(components_) * loop_.size(), 0);
     prev = zeros.data();
   }
-  std::vector<RansDecoder> decoders = Decoders(streams, num_streams);
   offsets_ = offsets;
-  single_ = num_streams == 1;
-  bool ok = Dispatch<false>(rule, decoders.data(), cur, prev);
+  single_ = single;
+  const bool ok = Dispatch<false>(rule, decoders, cur, prev);
   offsets_ = nullptr;
   single_ = false;
+  return ok;
+}
+
+Status AttributeCodec::DecodeShared(RansDecoder* shared, const int64_t* prev, const ValueRule& rule, int64_t* cur,
+                                    const int64_t* offsets) {
+  if (!SingleStream()) return Status(StatusCode::kCorruptData, "wrong number of attribute streams");
+  Status s = CheckRule(rule, prev, offsets);
+  if (!s.ok()) return s;
+  if (!DecodeOn(shared, true, prev, rule, cur, offsets) || shared->overran())
+    return Status(StatusCode::kCorruptData, "attribute data damaged");
+  return Status::Ok();
+}
+
+Status AttributeCodec::Decode(const ByteSpan* streams, size_t num_streams, const int64_t* prev,
+                              const ValueRule& rule, int64_t* cur, const int64_t* offsets) {
+  if (num_streams != size_t(this->num_streams()))
+    return Status(StatusCode::kCorruptData, "wrong number of attribute streams");
+  Status checked = CheckRule(rule, prev, offsets);
+  if (!checked.ok()) return checked;
+  std::vector<RansDecoder> decoders = Decoders(streams, num_streams);
+  bool ok = DecodeOn(decoders.data(), num_streams == 1, prev, rule, cur, offsets);
   for (const RansDecoder& d : decoders) ok = ok && d.Finished();
   if (!ok) return Status(StatusCode::kCorruptData, "attribute data damaged");
   return Status::Ok();

@@ -80,6 +80,7 @@ struct AttributeCoding {
   bool compact_frames = false;  // 2.10, kFeatureCompactFrames: small frames on one stream
   bool trend_rule = false;      // 2.11, kFeatureTrendRule: predictor 7 on any attribute
   bool value_tables = false;    // 2.12, kFeatureValueTables (value_table.h)
+  bool lean_frames = false;     // 2.13, kFeatureLeanFrames: one-stream attributes share a stream
 };
 // The features of a file's HEAD.
 AttributeCoding AttributeCodingOf(uint32_t required_features);
@@ -127,6 +128,14 @@ class AttributeCodec {
                                            const int64_t* offsets = nullptr);
   Status Decode(const ByteSpan* streams, size_t num_streams, const int64_t* prev, const ValueRule& rule,
                 int64_t* cur, const int64_t* offsets = nullptr);
+  // 2.13 (lean frames): a frame of a codec on one stream, from the frame's
+  // shared stream, which goes on to the next attribute (its caller checks
+  // that it ends where it should).
+  Status DecodeShared(RansDecoder* shared, const int64_t* prev, const ValueRule& rule, int64_t* cur,
+                      const int64_t* offsets = nullptr);
+  // 2.13: the steps the last Encode of a one-stream frame recorded, which a
+  // frame's shared stream takes in the attributes' order.
+  const std::vector<uint64_t>& last_steps() const { return last_steps_; }
   // Whether the file's features let this codec use the velocity rule.
   // (2.11: the trend rule, which is predictor 7 too, applies to any.)
   bool VelocityApplies() const { return (coding_.velocity_rule && components_ == 3) || coding_.trend_rule; }
@@ -150,6 +159,11 @@ class AttributeCodec {
   template <bool kEncode, typename Coder>
   bool Dispatch(const ValueRule& rule, Coder* coders, int64_t* cur, const int64_t* prev);
   static std::vector<RansDecoder> Decoders(const ByteSpan* streams, size_t num_streams);
+  // The checks of a frame's rule before it decodes.
+  Status CheckRule(const ValueRule& rule, const int64_t* prev, const int64_t* offsets) const;
+  // A checked frame on `decoders` (one when single); false when corrupt.
+  bool DecodeOn(RansDecoder* decoders, bool single, const int64_t* prev, const ValueRule& rule, int64_t* cur,
+                const int64_t* offsets);
 
   // The model row and column of a residual's length: its own last length,
   // and in format 2.5 its neighbours' (a noisy region is noisy around).
@@ -222,6 +236,7 @@ class AttributeCodec {
   const int64_t* offsets_ = nullptr;         // kVelocity's, while a frame is coded
   bool single_ = false;                      // while a frame is coded: on one stream (2.10)
   std::vector<RansEncoder> coders_;
+  std::vector<uint64_t> last_steps_;  // 2.13: see last_steps()
 };
 
 // An attribute as the encoder and the decoder both hold it: what it is, its

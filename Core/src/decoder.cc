@@ -36,7 +36,12 @@ struct DecodedAttributeState : AttributeStream {
   // 2.8: another attribute's velocity rule reads it (a frame named it), so
   // it is decoded even when not enabled (it is then not given out).
   bool drives = false;
-  bool Decoded() const { return enabled || drives; }
+  // 2.13: coded on its frames' shared streams (one stream of its own
+  // otherwise), so decoded whenever any attribute there is
+  // (group_decoded): the stream holds them in order.
+  bool shared_member = false;
+  bool group_decoded = false;
+  bool Decoded() const { return enabled || drives || (shared_member && group_decoded); }
   // 2.8: the velocity rule's source as numbers, and its offsets; its own,
   // since the attributes of a frame decode at once.
   std::vector<double> velocity_numbers;
@@ -85,6 +90,9 @@ struct Decoder::Impl {
   std::vector<DecodedAttributeState> coded;  // lossless positions first, then the attributes
   std::unique_ptr<ThreadPool> pool;  // made at the first such frame
   bool source_found = false;  // a frame named a source not decoded (Seek then starts again)
+  // 2.13, while MeasureAttributeBytes decodes: per attribute, the bytes of
+  // the shared streams its decoding read.
+  std::vector<uint64_t>* shared_bytes = nullptr;
   bool lossless = false, with_attributes = false;
   bool auto_positions = false;  // quantized positions in the attribute section
   bool in_section = false;      // lossless or auto: positions are attribute 0
@@ -289,6 +297,8 @@ struct Decoder::Impl {
     if (!section.ok()) return Status(section.status().code(), "frame 0: " + section.status().message());
     const size_t first = in_section ? 1 : 0;
     const bool still_blocks = header.required_features & format::kFeatureStillBlocks;
+    const bool lean = header.required_features & format::kFeatureLeanFrames;
+    uint64_t shared_values = 0;
     if (section.value().coded.size() != first + attribute_infos.size())
       return Status(StatusCode::kCorruptData, "frame 0 holds the wrong number of attributes");
     for (size_t i = 0; i < attribute_infos.size(); ++i) {
@@ -299,9 +309,17 @@ struct Decoder::Impl {
       uint64_t most = 0;
       for (const ByteSpan& stream : streams) most += MaxValuesIn(stream.size, still_blocks);
       const bool one_stream = OneStream(AttributeCodingOf(header.required_features), spec.components, elements);
+      if (one_stream && lean) {  // 2.13: on the shared stream, checked below
+        if (!streams.empty())
+          return Status(StatusCode::kCorruptData, "array '" + spec.name + "': wrong number of attribute streams");
+        shared_values += elements * spec.components;
+        continue;
+      }
       if (streams.size() != (one_stream ? 1 : AttributeStreams(spec.components)) || elements * spec.components > most)
         return Status(StatusCode::kCorruptData, "array '" + spec.name + "': more values than frame 0 can hold");
     }
+    if (shared_values > MaxValuesIn(section.value().shared.size, still_blocks))
+      return Status(StatusCode::kCorruptData, "the arrays of frame 0's shared stream hold more values than it can");
     return Status::Ok();
   }
 
@@ -314,6 +332,16 @@ struct Decoder::Impl {
   void AddCoded(const AttributeInfo& info, const std::vector<uint32_t>* order,
                 const std::vector<VertexRecord>* records, uint32_t window) {
     coded.emplace_back(info, order, records, window, AttributeCodingOf(header.required_features));
+    DecodedAttributeState& a = coded.back();
+    a.shared_member = (header.required_features & format::kFeatureLeanFrames) && a.codec->num_streams() == 1;
+    a.group_decoded = a.shared_member;  // every attribute starts enabled
+  }
+
+  // 2.13: the shared stream's members are decoded when any of them is.
+  void RefreshSharedGroup() {
+    bool any = false;
+    for (const DecodedAttributeState& a : coded) any = any || (a.shared_member && (a.enabled || a.drives));
+    for (DecodedAttributeState& a : coded) a.group_decoded = a.shared_member && any;
   }
 
   const std::vector<uint8_t>* Find(uint32_t tag) const {
@@ -678,12 +706,16 @@ struct Decoder::Impl {
     // values and bytes: each coded bit costs some 60 instructions, a value
     // some 25 besides).
     constexpr size_t kPositionsPart = ~size_t(0);
+    // 2.13: the attributes on the frame's shared stream, decoded in order as
+    // one part (their own parts are in `members`).
+    constexpr size_t kSharedPart = ~size_t(0) - 1;
     struct Part {
       size_t attribute;
       const int64_t* previous = nullptr;
       const int64_t* offsets = nullptr;  // the velocity rule's
       uint64_t cost = 0;
     };
+    std::vector<Part> members;
     auto bytes_of = [](const std::vector<ByteSpan>& streams) {
       uint64_t bytes = 0;
       for (const ByteSpan& stream : streams) bytes += stream.size;
@@ -716,8 +748,17 @@ struct Decoder::Impl {
           return AttributeError(i, Status(StatusCode::kCorruptData, "value table damaged"));
         part.cost = a.values + 20 * (bytes_of(stored.streams) + bytes_of(stored.table_streams));
       }
-      parts.push_back(part);
       frame_values += a.values;
+      if (a.shared_member) {
+        members.push_back(part);
+        continue;
+      }
+      parts.push_back(part);
+    }
+    if (!members.empty()) {
+      uint64_t cost = 20 * section->shared.size;
+      for (const Part& m : members) cost += m.cost;
+      parts.push_back({kSharedPart, nullptr, nullptr, cost});
     }
     const bool fresh = Fresh(g);
     auto decode_part = [&](const Part& part) -> Status {
@@ -732,26 +773,25 @@ struct Decoder::Impl {
         return codec->Decode(data, sizes, previous_positions ? previous_positions : values, keyframe, fresh, values,
                              coding);
       }
-      DecodedAttributeState& a = coded[part.attribute];
-      const CodedAttribute& stored = section->coded[part.attribute];
-      if (fresh) a.codec->Reset();
-      int64_t* values = a.held.Slot(g);
-      if (stored.storage == AttributeStorage::kSameAsReference) {
-        std::memcpy(values, part.previous, 8 * a.values);
+      if (part.attribute == kSharedPart) {
+        // 2.13: the members in order on one stream, which must end with the last.
+        RansDecoder shared(section->shared.data, section->shared.size);
+        bool any = false;
+        for (const Part& m : members) {
+          const bool coded_here = section->coded[m.attribute].storage != AttributeStorage::kSameAsReference;
+          if (coded_here && !section->coded[m.attribute].streams.empty())
+            return AttributeError(m.attribute, Status(StatusCode::kCorruptData, "wrong number of attribute streams"));
+          any = any || coded_here;
+          const uint64_t before = shared.consumed();
+          Status s = DecodeAttributePart(g, fresh, *section, m.attribute, m.previous, m.offsets, &shared);
+          if (!s.ok()) return s;
+          if (shared_bytes && coded_here) (*shared_bytes)[m.attribute] += shared.consumed() - before;
+        }
+        if (any ? !shared.Finished() : section->shared.size != 0)
+          return Status(StatusCode::kCorruptData, "shared attribute stream damaged");
         return Status::Ok();
       }
-      Status s;
-      if (stored.storage == AttributeStorage::kOnValueTable) {
-        // Ranks, predicted in space alone, then their values.
-        if ((s = DecodeValueTable(stored.table_streams.data(), stored.table_streams.size(), stored.table_values,
-                                  a.codec->coding(), &a.value_table)).ok() &&
-            (s = a.codec->Decode(stored.streams.data(), stored.streams.size(), nullptr, RuleOf(stored), values)).ok())
-          s = ValuesOfRanks(a.value_table, values, a.values);
-      } else {
-        s = a.codec->Decode(stored.streams.data(), stored.streams.size(), part.previous, RuleOf(stored), values,
-                            part.offsets);
-      }
-      return s.ok() ? s : AttributeError(part.attribute, s);
+      return DecodeAttributePart(g, fresh, *section, part.attribute, part.previous, part.offsets, nullptr);
     };
     // The longest first, so that the threads end together.
     std::vector<size_t> schedule(parts.size());
@@ -764,9 +804,38 @@ struct Decoder::Impl {
     for (size_t k = 0; k < parts.size(); ++k) {
       if (!status[k].ok()) return status[k];  // the first part's error, as decoding in order would give
       if (parts[k].attribute == kPositionsPart) held.Hold(g);
+      else if (parts[k].attribute == kSharedPart)
+        for (const Part& m : members) coded[m.attribute].held.Hold(g);
       else coded[parts[k].attribute].held.Hold(g);
     }
     return Status::Ok();
+  }
+
+  // Decodes attribute i of frame g into its ring's slot: from its own
+  // streams, or (2.13) from the frame's shared stream when `shared` is given.
+  Status DecodeAttributePart(uint32_t g, bool fresh, const AttributeSection& section, size_t i,
+                             const int64_t* previous, const int64_t* offsets, RansDecoder* shared) {
+    DecodedAttributeState& a = coded[i];
+    const CodedAttribute& stored = section.coded[i];
+    if (fresh) a.codec->Reset();
+    int64_t* values = a.held.Slot(g);
+    if (stored.storage == AttributeStorage::kSameAsReference) {
+      std::memcpy(values, previous, 8 * a.values);
+      return Status::Ok();
+    }
+    const bool table = stored.storage == AttributeStorage::kOnValueTable;
+    // Ranks are predicted in space alone (no reference), then made values.
+    if (table) previous = nullptr, offsets = nullptr;
+    Status s;
+    if (table && !(s = DecodeValueTable(stored.table_streams.data(), stored.table_streams.size(),
+                                        stored.table_values, a.codec->coding(), &a.value_table))
+                      .ok())
+      return AttributeError(i, s);
+    s = shared ? a.codec->DecodeShared(shared, previous, RuleOf(stored), values, offsets)
+               : a.codec->Decode(stored.streams.data(), stored.streams.size(), previous, RuleOf(stored), values,
+                                 offsets);
+    if (s.ok() && table) s = ValuesOfRanks(a.value_table, values, a.values);
+    return s.ok() ? s : AttributeError(i, s);
   }
 
   Status AttributeError(size_t i, const Status& s) const {
@@ -804,6 +873,7 @@ struct Decoder::Impl {
         return Status(StatusCode::kCorruptData, "the velocity rule names a source it cannot read");
       if (!source.Decoded()) {
         coded[stored.source].drives = source_found = true;  // Seek decodes the run again
+        RefreshSharedGroup();
         return Status(StatusCode::kCorruptData, "the velocity rule's source was not decoded");
       }
       const int64_t* driving = source.held.Find(reference);
@@ -1085,8 +1155,18 @@ void Decoder::SetAttributeEnabled(size_t attribute, bool enabled) {
   if (attribute >= d.attribute_infos.size()) return;
   DecodedAttributeState& a = d.coded[d.FirstAttribute() + attribute];
   if (a.enabled == enabled) return;
+  const bool was_decoded = a.Decoded();
   a.enabled = enabled;
+  d.RefreshSharedGroup();
   if (a.drives) return;  // decoded all along
+  if (a.shared_member) {
+    // On a shared stream: decoded all along if its group was.
+    if (was_decoded && a.Decoded()) return;
+    for (DecodedAttributeState& m : d.coded)
+      if (m.shared_member && !m.Decoded()) m.current = nullptr;
+    if (!was_decoded && a.Decoded()) d.ForgetFrames();  // the group has no values for the frames held
+    return;
+  }
   a.current = nullptr;
   if (enabled) d.ForgetFrames();  // it has no values for the frames held
 }
@@ -1136,6 +1216,25 @@ Result<std::vector<uint64_t>> Decoder::MeasureAttributeBytes() {
         bytes[i - d.FirstAttribute()] += n;
     }
     bytes.back() += c.value().attributes.size - coded_bytes;
+  }
+  // 2.13: the shared streams' bytes, each attribute's as far as decoding
+  // them reads (a decoder of its own decodes every frame, every array on).
+  bool members = false;
+  for (const DecodedAttributeState& a : d.coded) members = members || a.shared_member;
+  if (!members || !d.file) return bytes;
+  Result<std::unique_ptr<Decoder>> second = OpenShared(d.file, d.options);
+  if (!second.ok()) return second.status();
+  Impl& e = *second.value()->impl_;
+  std::vector<uint64_t> shared(e.coded.size(), 0);
+  e.shared_bytes = &shared;
+  for (uint32_t f = 0; f < e.frames.size(); ++f) {
+    Status s = Guarded([&] { return e.Seek(f); });
+    if (!s.ok()) return damaged(f, s);
+  }
+  // (The positions' part goes nowhere, as their own streams'.)
+  for (size_t i = 0; i < shared.size(); ++i) {
+    if (i >= d.FirstAttribute()) bytes[i - d.FirstAttribute()] += shared[i];
+    bytes.back() -= shared[i];
   }
   return bytes;
 }

@@ -320,7 +320,7 @@ struct Encoder::Impl {
                 const std::vector<VertexRecord>* records) {
     // Every coding feature; the header names those the attributes can use.
     coded.emplace_back(info, order, records, options.reference_window,
-                       AttributeCoding{true, true, true, true, true, true, true, true, true});
+                       AttributeCoding{true, true, true, true, true, true, true, true, true, true});
   }
 
   Status Emit(const std::vector<uint8_t>& bytes) {
@@ -356,7 +356,8 @@ struct Encoder::Impl {
     // Only a file with coded values uses the neighbour contexts and the rate caps.
     if (!coded.empty())
       h.required_features |= format::kFeatureNeighbourContexts | format::kFeatureRateCaps |
-                             format::kFeatureStillBlocks | format::kFeatureTrendRule | format::kFeatureValueTables;
+                             format::kFeatureStillBlocks | format::kFeatureTrendRule | format::kFeatureValueTables |
+                             format::kFeatureLeanFrames;
     // The ratio rule may code lossless floats.
     for (const AttributeStream& a : coded)
       if (LosslessFloats(a.info) != FloatBits::kNone) h.required_features |= format::kFeatureRatioRule;
@@ -603,7 +604,7 @@ struct Encoder::Impl {
   // enough codes them at once; the bytes are the same on any thread count.
   void CodeAttributes(bool keyframe, bool fresh, uint32_t reference,
                       std::vector<CodedAttribute>* section,
-                      std::vector<std::vector<std::vector<uint8_t>>>* streams) {
+                      std::vector<std::vector<std::vector<uint8_t>>>* streams, std::vector<uint8_t>* shared) {
     section->assign(coded.size(), CodedAttribute());
     streams->assign(coded.size(), {});
     velocity_buffers.resize(coded.size());
@@ -642,6 +643,19 @@ struct Encoder::Impl {
     size_t frame_values = 0;
     for (const AttributeStream& a : coded) frame_values += a.values;
     RunFrameParts(&attribute_pool, options.threads, coded.size(), frame_values, coded.size(), code);
+    // 2.13: the attributes coded on one stream go on the frame's shared
+    // stream, in order; each had its own only to be sized.
+    shared->clear();
+    if (!(header_features & format::kFeatureLeanFrames)) return;
+    RansEncoder shared_coder;
+    bool any = false;
+    for (size_t i = 0; i < coded.size(); ++i) {
+      if ((*section)[i].storage == AttributeStorage::kSameAsReference || coded[i].codec->num_streams() != 1) continue;
+      shared_coder.Append(coded[i].codec->last_steps());
+      (*streams)[i].erase((*streams)[i].begin());  // a value table's streams stay its own
+      any = true;
+    }
+    if (any) *shared = shared_coder.Finish();
   }
 
   std::vector<LooseEntry> LooseEntries(uint32_t frame, const std::vector<LooseArray>& arrays) {
@@ -747,6 +761,7 @@ struct Encoder::Impl {
     std::vector<std::vector<uint8_t>> streams;
     std::vector<CodedAttribute> section;
     std::vector<std::vector<std::vector<uint8_t>>> section_streams;
+    std::vector<uint8_t> shared_stream;
     uint8_t flags = keyframe ? format::kFrameFlagKeyframe : 0;
     uint32_t reference = frame - 1;
     if (copy_of != format::kNotACopy) {
@@ -757,7 +772,7 @@ struct Encoder::Impl {
       if (!in_section) reference = Code(current, frame, fresh, keyframe, oldest_reference, &streams);
       else if (!keyframe && !fresh) reference = LosslessReference(frame, oldest_reference);
       if (reference + 1 != frame && !keyframe) flags |= format::kFrameFlagReference;
-      CodeAttributes(keyframe, fresh, reference, &section, &section_streams);
+      CodeAttributes(keyframe, fresh, reference, &section, &section_streams, &shared_stream);
       if (fresh) restart = frame;
       coded_frames.emplace(fingerprint, CodedFrame{frame, restart});
     }
@@ -766,7 +781,7 @@ struct Encoder::Impl {
     if (has_section)
       SerializeAttributeSection(section, section_streams,
                                 LooseEntries(frame, attributes ? attributes->loose : std::vector<LooseArray>{}),
-                                header_features, &attribute_bytes);
+                                header_features, &attribute_bytes, shared_stream);
     std::vector<uint8_t> chunk;
     AppendChunk(format::kTagFrame,
                 FrameChunk::Serialize(frame, time, flags, reference, extra, streams,

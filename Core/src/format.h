@@ -13,7 +13,7 @@ namespace dynapack::format {
 // mangling of the file.
 constexpr uint8_t kMagic[8] = {0x89, 'D', 'P', 'K', '\r', '\n', 0x1a, '\n'};
 constexpr uint16_t kVersionMajor = 2;  // what this writer writes
-constexpr uint16_t kVersionMinor = 12;  // readers accept any minor
+constexpr uint16_t kVersionMinor = 13;  // readers accept any minor
 // A file says the oldest minor that has what it uses: 2.1, 2.2 with
 // pieces (kFeaturePieces), 2.3 with number runs (kFeatureNumberRuns), 2.4
 // with order contexts (kFeatureOrderContexts), 2.5 with the neighbour
@@ -23,7 +23,7 @@ constexpr uint16_t kVersionMinor = 12;  // readers accept any minor
 // velocity rule (kFeatureVelocityRule), 2.9 with still blocks
 // (kFeatureStillBlocks), 2.10 with compact frames (kFeatureCompactFrames),
 // 2.11 with the trend rule (kFeatureTrendRule), 2.12 with value tables
-// (kFeatureValueTables).
+// (kFeatureValueTables), 2.13 with lean frames (kFeatureLeanFrames).
 constexpr uint16_t kVersionMinorBase = 1;
 constexpr uint16_t kVersionMinorPieces = 2;
 constexpr uint16_t kVersionMinorNumberRuns = 3;
@@ -36,6 +36,7 @@ constexpr uint16_t kVersionMinorStillBlocks = 9;
 constexpr uint16_t kVersionMinorCompactFrames = 10;
 constexpr uint16_t kVersionMinorTrendRule = 11;
 constexpr uint16_t kVersionMinorValueTables = 12;
+constexpr uint16_t kVersionMinorLeanFrames = 13;
 // Files of major 1 are read too: their frames are on the 1.0 range coder
 // (Core/src/frame_codec_v1.cc).
 constexpr uint16_t kVersionMajorRangeCodedFrames = 1;
@@ -154,11 +155,17 @@ constexpr uint32_t kFeatureTrendRule = 131072;
 // are close together, and neighbours' ranks predict each other as well as
 // the values do.
 constexpr uint32_t kFeatureValueTables = 262144;
+// 2.13: the attributes of a frame that are coded on one stream each (fewer
+// than kSingleStreamValues values) share one stream, and an attribute's
+// storage, predictor and rate cap take one byte. A frame of a mesh of a few
+// hundred points spent some 10 bytes an attribute on a stream's state and
+// size, and 3 on that head: a tenth of such a frame at a tolerance.
+constexpr uint32_t kFeatureLeanFrames = 524288;
 // The attribute coding features, which need attributes.
 constexpr uint32_t kAttributeCodingFeatures = kFeatureNeighbourContexts | kFeatureRatioRule | kFeatureReplicaRule |
                                               kFeatureRateCaps | kFeatureVelocityRule | kFeatureStillBlocks |
                                               kFeatureCompactFrames | kFeatureTrendRule |
-                                              kFeatureValueTables;
+                                              kFeatureValueTables | kFeatureLeanFrames;
 // The features of CONN's input-order layouts.
 constexpr uint32_t kConnectivityCodingFeatures = kFeatureNumberRuns | kFeatureOrderContexts;
 // The coding features a file of pieces shows in its HEAD when any piece

@@ -48,6 +48,10 @@ class RansEncoder {
   std::vector<uint8_t> Finish();
   // Room for `steps` steps, so that a long stream is not grown by copies.
   void Reserve(size_t steps) { steps_.reserve(steps); }
+  // The steps recorded since the last Finish, and steps of another encoder
+  // recorded after them (2.13: attributes that share a frame's stream).
+  const std::vector<uint64_t>& steps() const { return steps_; }
+  void Append(const std::vector<uint64_t>& steps) { steps_.insert(steps_.end(), steps.begin(), steps.end()); }
 
  private:
   void Record(uint32_t start, uint32_t freq, uint32_t raw, int n) {
@@ -112,6 +116,8 @@ class RansDecoder {
   bool Finished() const { return x_ == kRansLowerBound && next_ == size_; }
   // True once a read went past the stream's end: the data was corrupt.
   bool overran() const { return next_ > size_; }
+  // The bytes read so far (the state, then whole words).
+  uint64_t consumed() const { return next_; }
 
  private:
   uint32_t NextWord() {

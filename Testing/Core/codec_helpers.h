@@ -5,6 +5,7 @@
 #include <dynapack/dynapack.h>
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <random>
@@ -55,6 +56,32 @@ inline std::vector<uint8_t> EncodeFrames(const Mesh& mesh,
   Status s = encoder.value()->Finish();
   EXPECT_TRUE(s.ok()) << s.message();
   return sink.TakeBytes();
+}
+
+// An nx x ny grid of quads (points numbered row by row).
+inline PolyMesh QuadGrid(int nx, int ny) {
+  PolyMesh mesh;
+  mesh.num_points = uint32_t(nx * ny);
+  mesh.cells.polys.offsets.push_back(0);
+  for (int j = 0; j + 1 < ny; ++j)
+    for (int i = 0; i + 1 < nx; ++i) {
+      const uint32_t a = uint32_t(j * nx + i), w = uint32_t(nx);
+      mesh.cells.polys.connectivity.insert(mesh.cells.polys.connectivity.end(), {a, a + 1, a + 1 + w, a + w});
+      mesh.cells.polys.offsets.push_back(mesh.cells.polys.connectivity.size());
+    }
+  return mesh;
+}
+
+// Three arrays of the field tests: "heat" (float32 points, lossless),
+// "flow" (float64 point vectors within 1e-3 over [-range, range]) and
+// "zone" (int32 cells).
+inline std::vector<AttributeSpec> HeatFlowZoneSpecs(double range) {
+  std::vector<AttributeSpec> specs = {SpecOf("heat", Association::kPoint, ValueType::kFloat32, 1),
+                                      SpecOf("flow", Association::kPoint, ValueType::kFloat64, 3),
+                                      SpecOf("zone", Association::kCell, ValueType::kInt32, 1)};
+  specs[1].tolerance = {Tolerance::Mode::kAbsolute, 1e-3};
+  specs[1].range = std::array<double, 2>{-range, range};
+  return specs;
 }
 
 inline double MaxError(const std::vector<double>& a, const std::vector<double>& b) {

@@ -92,22 +92,10 @@ TEST_P(Golden, BytesAreUnchanged) {
 // lossless positions in a second file.
 std::vector<uint8_t> EncodeFields(bool lossless, uint32_t pieces = 1) {
   constexpr int nx = 9, ny = 7, frames = 6;
-  PolyMesh mesh;
-  mesh.num_points = nx * ny;
-  mesh.cells.polys.offsets.push_back(0);
-  for (int j = 0; j + 1 < ny; ++j)
-    for (int i = 0; i + 1 < nx; ++i) {
-      const uint32_t a = uint32_t(j * nx + i);
-      mesh.cells.polys.connectivity.insert(mesh.cells.polys.connectivity.end(), {a, a + 1, a + 1 + nx, a + nx});
-      mesh.cells.polys.offsets.push_back(mesh.cells.polys.connectivity.size());
-    }
+  PolyMesh mesh = testing::QuadGrid(nx, ny);
   mesh.cells.lines = {{0, 3}, {0, 1, 2}};
   const uint64_t cells = mesh.cells.num_cells();
-  std::vector<AttributeSpec> specs = {testing::SpecOf("heat", Association::kPoint, ValueType::kFloat32, 1),
-                                      testing::SpecOf("flow", Association::kPoint, ValueType::kFloat64, 3),
-                                      testing::SpecOf("zone", Association::kCell, ValueType::kInt32, 1)};
-  specs[1].tolerance = {Tolerance::Mode::kAbsolute, 1e-3};
-  specs[1].range = std::array<double, 2>{-2, 2};
+  const std::vector<AttributeSpec> specs = testing::HeatFlowZoneSpecs(2);
   EncoderOptions options;
   options.lossless = lossless;
   options.keyframe_interval = 4;
@@ -327,6 +315,13 @@ TEST(Version210, FieldsPiecesAndVelocityStillDecode) {
 // files that code no attribute are today's.
 TEST(Version211, FieldsPiecesAndVelocityStillDecode) {
   ExpectOldFieldsDecode(11, {"golden-fields.dpk", "golden-fields-lossless.dpk", "golden-fields-pieces.dpk",
+                             "golden-fields-velocity.dpk", "golden-fields-velocity-lossless.dpk"});
+}
+
+// Files of fields that version 2.12 wrote (before lean frames); its files
+// that code no attribute are today's.
+TEST(Version212, FieldsPiecesAndVelocityStillDecode) {
+  ExpectOldFieldsDecode(12, {"golden-fields.dpk", "golden-fields-lossless.dpk", "golden-fields-pieces.dpk",
                              "golden-fields-velocity.dpk", "golden-fields-velocity-lossless.dpk"});
 }
 

@@ -188,7 +188,7 @@ TEST(ValueTable, RepeatedCoordinatesAndLevelsCostFewBitsAndComeBackBitForBit) {
   EXPECT_LT(double(a.size()), 0.6 * double(b.size()));
   auto d = Decoder::OpenBuffer(a);
   ASSERT_TRUE(d.ok()) << d.status().message();
-  EXPECT_EQ(d.value()->info().version_minor, format::kVersionMinorValueTables);
+  EXPECT_GE(d.value()->info().version_minor, format::kVersionMinorValueTables);
   const uint32_t n = m.mesh.num_vertices;
   // Seeking backwards and across keyframes: each keyframe's table is its own.
   for (uint32_t f : {3u, 0u, 2u, 1u}) {

@@ -1,6 +1,7 @@
 // The array parsers (Core/src/array_chunks.h), by the first byte:
 //   0: the ATTR table;
-//   1: a frame's attribute section (the second byte: the frame's number);
+//   1: a frame's attribute section (the second byte: the frame's number,
+//      whose low bits say the file's features);
 //   2: format 2.0's VTK arrays: frame 0's, then a later frame's that may
 //      refer to them (the second and third bytes: frame 0's length).
 // Each gives an error, or arrays of consistent sizes that serialize to
@@ -35,7 +36,8 @@ std::vector<uint8_t> Reserialize(const AttributeSection& section, uint32_t featu
     for (const ByteSpan& s : c.table_streams) streams.back().emplace_back(s.data, s.data + s.size);
   }
   std::vector<uint8_t> out;
-  SerializeAttributeSection(section.coded, streams, section.loose, features, &out);
+  SerializeAttributeSection(section.coded, streams, section.loose, features, &out,
+                            std::vector<uint8_t>(section.shared.data, section.shared.data + section.shared.size));
   return out;
 }
 
@@ -48,13 +50,14 @@ void CheckSection(const AttributeSection& section) {
 
 void Section(FuzzInput& in) {
   const uint32_t frame = in.Byte();
-  // A 2.12 file's sections (value tables), a 2.11 one's (the trend rule's
-  // predictor 7 entries), a 2.10 one's (compact), a 2.8 one's, a 2.7
-  // one's, or an older one's.
+  // A 2.13 file's sections (lean frames), a 2.12 one's (value tables), a
+  // 2.11 one's (the trend rule's predictor 7 entries), a 2.10 one's
+  // (compact), a 2.8 one's, a 2.7 one's, or an older one's.
   const uint32_t features = (frame & 1 ? format::kFeatureRateCaps : 0) | (frame & 2 ? format::kFeatureVelocityRule : 0) |
                             (frame & 4 ? format::kFeatureCompactFrames : 0) |
                             (frame & 8 ? format::kFeatureTrendRule : 0) |
-                            (frame & 16 ? format::kFeatureValueTables : 0);
+                            (frame & 16 ? format::kFeatureValueTables : 0) |
+                            (frame & 32 ? format::kFeatureLeanFrames : 0);
   const std::vector<uint8_t> bytes = in.Rest();
   Result<AttributeSection> section = ParseAttributeSection(ByteSpan{bytes.data(), bytes.size()}, frame, features);
   if (!section.ok()) return;

@@ -96,11 +96,12 @@ void GoldenSeeds(const fs::path& path, const fs::path& out) {
       const uint32_t features = header.ok() ? header.value().required_features : 0;
       // Its high bits at or past the frame's number, so that its loose
       // arrays' references to earlier frames stay earlier.
-      const uint32_t high = std::min<uint32_t>((f.value().index + 31) & ~31u, 224);
+      const uint32_t high = std::min<uint32_t>((f.value().index + 63) & ~63u, 192);
       const uint8_t frame_byte = uint8_t(high | (features & format::kFeatureRateCaps ? 1 : 0) |
                                          (features & format::kFeatureVelocityRule ? 2 : 0) | (compact ? 4 : 0) |
                                          (features & format::kFeatureTrendRule ? 8 : 0) |
-                                         (features & format::kFeatureValueTables ? 16 : 0));
+                                         (features & format::kFeatureValueTables ? 16 : 0) |
+                                         (features & format::kFeatureLeanFrames ? 32 : 0));
       std::vector<uint8_t> section = {1, frame_byte};
       section.insert(section.end(), f.value().attributes.data, f.value().attributes.data + f.value().attributes.size);
       WriteSeed(out / "array_chunks", name + "-section-" + std::to_string(frame++), section);

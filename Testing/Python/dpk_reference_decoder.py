@@ -495,6 +495,7 @@ VELOCITY_TARGETS_SEEN = set()
 # The same of the trend rule (2.11).
 TRENDS_SEEN = set()
 VALUE_TABLES_SEEN = set()  # 2.12: (attribute type, table length) of frames on value tables
+SHARED_STREAMS_SEEN = [0]  # 2.13: attributes decoded from a frame's shared stream
 # Still blocks (2.9) decoded: how many said still and how many did not.
 STILL_BLOCKS_SEEN = {0: 0, 1: 0}
 
@@ -611,7 +612,7 @@ def parse_head(payload):
     h["components"] = r.u32()
     h["window"] = r.u32() if h["features"] & 1 else 1
     f = h["features"]
-    check(not f & ~0x7FFFF, "unknown required feature")
+    check(not f & ~0xFFFFF, "unknown required feature")
     check(1 <= h["window"] <= 255, "reference window out of range")
     p = h["predictor"]
     check(p <= 4, "unknown predictor")
@@ -1256,22 +1257,33 @@ def parse_section(section, frame, features):
     velocity_rule = bool(features & 16384)
     trend_rule = bool(features & 131072)  # 2.11: predictor 7 on any attribute, a varint source, an f32 weight
     compact = bool(features & 65536)  # 2.10: varint stream sizes; loose arrays named by frame and entry
+    lean = bool(features & 524288)  # 2.13: a shared stream; storage, predictor and rate cap in one byte
     r = Bytes(section)
     coded = []
     count = r.varint()
+    shared = None
+    if lean and count:
+        size = r.varint()
+        check(size == 0 or size >= 8, "shared attribute stream too short")
+        shared = r.take(size)
     for _ in range(count):
         storage = r.u8()
         value_tables = bool(features & 262144)  # 2.12: storage 2, ranks on a value table
+        head = storage
+        if lean:
+            storage, predictor, cap = head & 3, (head >> 2) & 7, 5 + ((head >> 5) & 3)
+            check(not head & 0x80 and cap <= 7 and (cap == 5 or rate_caps), "attribute head out of range")
+            check(storage != 1 or head == 1, "attribute head out of range")
         check(storage <= (2 if value_tables else 1), "storage out of range")
-        entry = {"storage": storage}
+        entry = {"storage": storage, "shared": shared}  # 2.13: the frame's shared stream (None before)
         if storage in (0, 2):
-            entry["predictor"] = r.u8()
+            entry["predictor"] = predictor if lean else r.u8()
             entry["weights"] = (r.u8(), r.u8()) if entry["predictor"] == 4 else (0, 0)
             if entry["predictor"] == 7 and (velocity_rule or trend_rule):  # 2.8: the velocity rule's source and weight
                 entry["source"] = r.varint() if trend_rule else r.u32()
                 entry["weight"] = r.f32() if trend_rule else r.f64()
                 check(entry["source"] < count and math.isfinite(entry["weight"]), "velocity rule damaged")
-            entry["rate_cap"] = r.u8() if rate_caps else 5
+            entry["rate_cap"] = cap if lean else r.u8() if rate_caps else 5
             check(5 <= entry["rate_cap"] <= 7, "rate cap out of range")
             streams = []
             for _ in range(r.varint()):
@@ -1545,13 +1557,21 @@ class AttributeCoder:
             return wrap64(before + d(a))
         return before
 
-    def decode(self, entry, prev, out, offsets=None):
+    def on_one_stream(self):
+        """2.10 (compact frames): fewer than 4096 values a frame are coded on one stream."""
+        return self.compact and self.C * len(self.records) < 4096
+
+    def decode(self, entry, prev, out, offsets=None, shared=None):
+        """shared (2.13): the frame's shared stream (a Rans), which goes on to
+        the next attribute; its caller checks that it ends with the last."""
         C = self.C
         n = len(self.records)
         nstreams = 2 if C == 1 else C
-        # 2.10 (compact frames): fewer than 4096 values are coded on one stream.
-        single = self.compact and C * n < 4096
-        check(len(entry["streams"]) == (1 if single else nstreams), "wrong number of attribute streams")
+        single = self.on_one_stream()
+        if shared is not None:
+            check(single and not entry["streams"], "wrong number of attribute streams")
+        else:
+            check(len(entry["streams"]) == (1 if single else nstreams), "wrong number of attribute streams")
         predictor, weights = entry["predictor"], entry["weights"]
         ATTRIBUTE_PREDICTORS_SEEN.add(predictor)
         check((predictor <= 4 or (predictor == 5 and self.float_bits) or (predictor == 6 and self.replica) or
@@ -1562,7 +1582,7 @@ class AttributeCoder:
         self.set_cap(entry["rate_cap"])
         if prev is None:
             prev = [0] * (C * n)
-        coders = [Rans(s) for s in entry["streams"]]
+        coders = [shared] if shared is not None else [Rans(s) for s in entry["streams"]]
         mem = self.memory
         sentinel = n
         still = [0] * C  # the S of the block, per component
@@ -1614,10 +1634,11 @@ class AttributeCoder:
                                            self.last_length, at, large)
                 out[at] = wrap64(p + r)
                 mem[at] = cs
-        check(all(c.finished() for c in coders), "attribute stream not read whole")
+        if shared is None:
+            check(all(c.finished() for c in coders), "attribute stream not read whole")
 
 
-def decode_on_value_table(entry, coder, features, value_type):
+def decode_on_value_table(entry, coder, features, value_type, shared=None):
     """2.12: the frame's distinct values, sorted, coded as a one-component
     attribute of their own (fresh models, each predicted by the one before,
     rate cap 5); then the values' ranks in it, coded by the space rule
@@ -1631,7 +1652,7 @@ def decode_on_value_table(entry, coder, features, value_type):
                        None, table)
     check(all(x < y for x, y in zip(table, table[1:])), "value table out of order")
     ranks = [0] * (coder.C * len(coder.records))
-    coder.decode(entry, None, ranks)
+    coder.decode(entry, None, ranks, shared=shared)
     out = []
     for rank in ranks:
         check(0 <= rank < count, "a rank past its value table")
@@ -1895,7 +1916,16 @@ def decode(data):
             if features & 4:
                 coded, _ = parse_section(f["section"], g, features)
                 check(len(coded) == len(coders), "frame holds the wrong number of attributes")
+                # 2.13: the attributes on one stream each share the frame's, in order.
+                lean = bool(features & 524288)
+                shared = Rans(coded[0]["shared"]) if lean and coded and coded[0]["shared"] else None
+                shared_used = False
                 for index, ((a, coder, _), entry) in enumerate(zip(coders, coded)):
+                    member = lean and coder.on_one_stream() and entry["storage"] != 1
+                    if member:
+                        check(shared is not None, "shared attribute stream missing")
+                        shared_used = True
+                        SHARED_STREAMS_SEEN[0] += 1
                     if fresh:
                         coder.reset()
                     prev = None if keyframe else held[r][1][len(values)]
@@ -1922,10 +1952,13 @@ def decode(data):
                         offsets = velocity_offsets(coder.value_floats, prev,
                                                    [attribute_number(c, source) for c in driving], entry["weight"])
                     if entry["storage"] == 2:
-                        vals = decode_on_value_table(entry, coder, features, a["type"])
+                        vals = decode_on_value_table(entry, coder, features, a["type"], shared if member else None)
                     else:
-                        coder.decode(entry, prev, vals, offsets)
+                        coder.decode(entry, prev, vals, offsets, shared if member else None)
                     values.append(vals)
+                if lean and coded:
+                    check(shared.finished() if shared_used else not coded[0]["shared"],
+                          "shared attribute stream damaged")
             if in_section:
                 cur = values[0]
                 if auto:
