@@ -93,6 +93,7 @@ struct Decoder::Impl {
   // 2.13, while MeasureAttributeBytes decodes: per attribute, the bytes of
   // the shared streams its decoding read.
   std::vector<uint64_t>* shared_bytes = nullptr;
+  std::vector<uint8_t> shared_counted;  // per frame, once shared_bytes has it
   bool lossless = false, with_attributes = false;
   bool auto_positions = false;  // quantized positions in the attribute section
   bool in_section = false;      // lossless or auto: positions are attribute 0
@@ -700,6 +701,17 @@ struct Decoder::Impl {
       section = parsed.take();
       if (section->coded.size() != coded.size())
         return Status(StatusCode::kCorruptData, "frame holds the wrong number of attributes");
+      // 2.13: the shared stream is there exactly when a member is coded,
+      // and no coded member has streams of its own (decoded or not).
+      bool coded_member = false;
+      for (size_t i = 0; i < coded.size(); ++i) {
+        if (!coded[i].shared_member || section->coded[i].storage == AttributeStorage::kSameAsReference) continue;
+        if (!section->coded[i].streams.empty())
+          return AttributeError(i, Status(StatusCode::kCorruptData, "wrong number of attribute streams"));
+        coded_member = true;
+      }
+      if ((section->shared.size != 0) != coded_member)
+        return Status(StatusCode::kCorruptData, "shared attribute stream damaged");
     }
     // A part: the positions (kPositionsPart) or an attribute, with what its
     // decoding reads, and its cost for the schedule (its time goes with its
@@ -716,6 +728,9 @@ struct Decoder::Impl {
       uint64_t cost = 0;
     };
     std::vector<Part> members;
+    // Per attribute, the bytes of the shared stream it took (for
+    // MeasureAttributeBytes, which counts a frame decoded again once).
+    std::vector<uint64_t> frame_shared_bytes(shared_bytes ? coded.size() : 0, 0);
     auto bytes_of = [](const std::vector<ByteSpan>& streams) {
       uint64_t bytes = 0;
       for (const ByteSpan& stream : streams) bytes += stream.size;
@@ -775,20 +790,18 @@ struct Decoder::Impl {
       }
       if (part.attribute == kSharedPart) {
         // 2.13: the members in order on one stream, which must end with the last.
+        // (Each member's streams and the stream's presence are checked above.)
         RansDecoder shared(section->shared.data, section->shared.size);
         bool any = false;
         for (const Part& m : members) {
           const bool coded_here = section->coded[m.attribute].storage != AttributeStorage::kSameAsReference;
-          if (coded_here && !section->coded[m.attribute].streams.empty())
-            return AttributeError(m.attribute, Status(StatusCode::kCorruptData, "wrong number of attribute streams"));
           any = any || coded_here;
           const uint64_t before = shared.consumed();
           Status s = DecodeAttributePart(g, fresh, *section, m.attribute, m.previous, m.offsets, &shared);
           if (!s.ok()) return s;
-          if (shared_bytes && coded_here) (*shared_bytes)[m.attribute] += shared.consumed() - before;
+          if (coded_here && shared_bytes) frame_shared_bytes[m.attribute] = shared.consumed() - before;
         }
-        if (any ? !shared.Finished() : section->shared.size != 0)
-          return Status(StatusCode::kCorruptData, "shared attribute stream damaged");
+        if (any && !shared.Finished()) return Status(StatusCode::kCorruptData, "shared attribute stream damaged");
         return Status::Ok();
       }
       return DecodeAttributePart(g, fresh, *section, part.attribute, part.previous, part.offsets, nullptr);
@@ -807,6 +820,10 @@ struct Decoder::Impl {
       else if (parts[k].attribute == kSharedPart)
         for (const Part& m : members) coded[m.attribute].held.Hold(g);
       else coded[parts[k].attribute].held.Hold(g);
+    }
+    if (shared_bytes && !shared_counted[g]) {
+      shared_counted[g] = 1;
+      for (size_t i = 0; i < frame_shared_bytes.size(); ++i) (*shared_bytes)[i] += frame_shared_bytes[i];
     }
     return Status::Ok();
   }
@@ -1225,8 +1242,12 @@ Result<std::vector<uint64_t>> Decoder::MeasureAttributeBytes() {
   Result<std::unique_ptr<Decoder>> second = OpenShared(d.file, d.options);
   if (!second.ok()) return second.status();
   Impl& e = *second.value()->impl_;
+  // The members alone (a velocity rule's source comes back by itself).
+  for (size_t i = 0; i < d.attribute_infos.size(); ++i)
+    if (!e.coded[d.FirstAttribute() + i].shared_member) second.value()->SetAttributeEnabled(i, false);
   std::vector<uint64_t> shared(e.coded.size(), 0);
   e.shared_bytes = &shared;
+  e.shared_counted.assign(e.frames.size(), 0);
   for (uint32_t f = 0; f < e.frames.size(); ++f) {
     Status s = Guarded([&] { return e.Seek(f); });
     if (!s.ok()) return damaged(f, s);

@@ -47,7 +47,9 @@ Frame MakeFrame(int f) {
   return out;
 }
 
-std::vector<uint8_t> Encode(Predictor predictor) {
+// loop: the last frame repeats frame 0 (a copy frame, whose source a
+// decoder going on from the frame before no longer holds).
+std::vector<uint8_t> Encode(Predictor predictor, bool loop = false) {
   const std::vector<AttributeSpec> specs = testing::HeatFlowZoneSpecs(1);
   EncoderOptions options;
   options.predictor = predictor;
@@ -56,7 +58,7 @@ std::vector<uint8_t> Encode(Predictor predictor) {
   EXPECT_TRUE(encoder.ok()) << encoder.status().message();
   if (!encoder.ok()) return {};
   for (int f = 0; f < kFrames; ++f) {
-    const Frame fr = MakeFrame(f);
+    const Frame fr = MakeFrame(loop && f == kFrames - 1 ? 0 : f);
     FrameAttributes a;
     a.values = {{fr.heat.data(), kPoints}, {fr.flow.data(), kPoints}, {fr.zone.data(), kCells}};
     EXPECT_TRUE(encoder.value()->PushFrame(fr.xyz.data(), 0.1 * f, a).ok());
@@ -127,8 +129,12 @@ TEST(LeanFrames, SmallArraysShareAFramesStream) {
   }
 }
 
-TEST(LeanFrames, ArraysOfASharedStreamCanBeLeftOutAndComeBack) {
-  const std::vector<uint8_t> file = Encode(Predictor::kAuto);  // the positions on the shared stream too
+// Auto positions are on the shared stream too (so it is always decoded);
+// ELP ones are not, and the shared stream is then left out with its arrays.
+class LeanFramesSelection : public ::testing::TestWithParam<Predictor> {};
+
+TEST_P(LeanFramesSelection, ArraysOfASharedStreamCanBeLeftOutAndComeBack) {
+  const std::vector<uint8_t> file = Encode(GetParam());
   auto opened = Decoder::OpenBuffer(file);
   ASSERT_TRUE(opened.ok()) << opened.status().message();
   Decoder& d = *opened.value();
@@ -156,10 +162,15 @@ TEST(LeanFrames, ArraysOfASharedStreamCanBeLeftOutAndComeBack) {
   for (size_t v = 0; v < flow.size(); ++v) ASSERT_LE(std::fabs(flow[v] - want.flow[v]), 1e-3 * (1 + 1e-9));
 }
 
-TEST(LeanFrames, MeasuredBytesAddUpToTheSections) {
+INSTANTIATE_TEST_SUITE_P(Positions, LeanFramesSelection, ::testing::Values(Predictor::kAuto, Predictor::kElp));
+
+class LeanFramesBytes : public ::testing::TestWithParam<bool> {};
+
+TEST_P(LeanFramesBytes, MeasuredBytesAddUpToTheSections) {
   // ELP positions: the sections hold the arrays alone, so the arrays' bytes
-  // and the loose arrays' are all of them.
-  const std::vector<uint8_t> file = Encode(Predictor::kElp);
+  // and the loose arrays' are all of them. Looped: the last frame is a copy
+  // of frame 0, which measuring decodes again, and counts once.
+  const std::vector<uint8_t> file = Encode(Predictor::kElp, GetParam());
   auto d = Decoder::OpenBuffer(file);
   ASSERT_TRUE(d.ok()) << d.status().message();
   Result<std::vector<uint64_t>> bytes = d.value()->MeasureAttributeBytes();
@@ -180,7 +191,10 @@ TEST(LeanFrames, MeasuredBytesAddUpToTheSections) {
   EXPECT_GT(bytes.value()[0], bytes.value()[1]);
   EXPECT_GT(bytes.value()[1], bytes.value()[2]);
   EXPECT_GT(bytes.value()[2], 0u);
+  for (uint64_t b : bytes.value()) EXPECT_LE(b, sections);
 }
+
+INSTANTIATE_TEST_SUITE_P(Loops, LeanFramesBytes, ::testing::Bool());
 
 }  // namespace
 }  // namespace dynapack

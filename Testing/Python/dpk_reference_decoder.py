@@ -619,7 +619,7 @@ def parse_head(payload):
     check(p != 4 or f & (64 | 8), "predictor 4 without auto or lossless positions")
     check(not f & 64 or (p == 4 and f & 4 and not f & 8), "auto positions malformed")
     check(not f & 8 or f & 4, "lossless positions need attributes")
-    check(not f & (1024 | 2048 | 4096 | 8192 | 16384 | 32768 | 65536) or f & (4 | 128),
+    check(not f & (1024 | 2048 | 4096 | 8192 | 16384 | 32768 | 65536 | 131072 | 262144 | 524288) or f & (4 | 128),
           "attribute coding features without attributes")
     check(h["point_type"] <= 1, "unknown point type")
     check(h["bits"] <= 30, "bits out of range")

@@ -471,8 +471,10 @@ class Decoder {
   // The frame's loose arrays (and, in files of format 2.0, the arrays its
   // VTK writer stored).
   Result<std::vector<LooseArray>> DecodeLooseArrays(uint32_t frame);
-  // Bytes each attribute takes over all frames (reads every frame chunk);
-  // one more entry at the end: the loose arrays'.
+  // Bytes each attribute takes over all frames (reads every frame chunk;
+  // from 2.13, decodes the small attributes that share frames' streams, to
+  // give each its part); one more entry at the end: the loose arrays' and
+  // the sections' own framing.
   Result<std::vector<uint64_t>> MeasureAttributeBytes();
 
   // Decodes frame `frame` into 3 x num_vertices values, original vertex
