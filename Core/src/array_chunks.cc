@@ -156,12 +156,11 @@ void PutCodedHead(ByteWriter* w, const CodedAttribute& c, size_t num_streams, ui
   w->VarU64(num_streams);
 }
 
-// 2.13: a packed head byte's storage, predictor and rate cap; false for a
-// byte no writer makes.
-bool UnpackHead(uint8_t head, uint32_t required_features, CodedAttribute* c) {
+// 2.13: a packed head byte's storage (at most last_storage), predictor and
+// rate cap; false for a byte no writer makes.
+bool UnpackHead(uint8_t head, uint32_t required_features, uint8_t last_storage, CodedAttribute* c) {
   const uint8_t storage = head & 3, predictor = (head >> 2) & 7, cap = uint8_t(format::kBaseRateCap + ((head >> 5) & 3));
-  const bool tables = required_features & format::kFeatureValueTables;
-  if ((head & 0x80) || storage > (tables ? 2 : 1) || cap > format::kFinestRateCap ||
+  if ((head & 0x80) || storage > last_storage || cap > format::kFinestRateCap ||
       (cap != format::kBaseRateCap && !(required_features & format::kFeatureRateCaps)))
     return false;
   c->storage = AttributeStorage(storage);
@@ -265,13 +264,14 @@ Result<AttributeSection> ParseAttributeSection(const ByteSpan& span, uint32_t fr
       return Corrupt("shared attribute stream truncated");
     out.shared.size = size_t(size);
   }
+  const uint8_t last_storage = uint8_t(required_features & format::kFeatureValueTables
+                                           ? AttributeStorage::kOnValueTable
+                                           : AttributeStorage::kSameAsReference);
   for (CodedAttribute& c : out.coded) {
     uint8_t storage;
-    const uint8_t last_storage = uint8_t(required_features & format::kFeatureValueTables
-                                             ? AttributeStorage::kOnValueTable
-                                             : AttributeStorage::kSameAsReference);
     if (lean) {
-      if (!r.U8(&storage) || !UnpackHead(storage, required_features, &c)) return Corrupt("attribute section damaged");
+      if (!r.U8(&storage) || !UnpackHead(storage, required_features, last_storage, &c))
+        return Corrupt("attribute section damaged");
     } else {
       if (!r.U8(&storage) || storage > last_storage) return Corrupt("attribute section damaged");
       c.storage = AttributeStorage(storage);

@@ -792,16 +792,14 @@ struct Decoder::Impl {
         // 2.13: the members in order on one stream, which must end with the last.
         // (Each member's streams and the stream's presence are checked above.)
         RansDecoder shared(section->shared.data, section->shared.size);
-        bool any = false;
         for (const Part& m : members) {
-          const bool coded_here = section->coded[m.attribute].storage != AttributeStorage::kSameAsReference;
-          any = any || coded_here;
           const uint64_t before = shared.consumed();
           Status s = DecodeAttributePart(g, fresh, *section, m.attribute, m.previous, m.offsets, &shared);
           if (!s.ok()) return s;
-          if (coded_here && shared_bytes) frame_shared_bytes[m.attribute] = shared.consumed() - before;
+          if (shared_bytes) frame_shared_bytes[m.attribute] = shared.consumed() - before;  // 0 for a copy
         }
-        if (any && !shared.Finished()) return Status(StatusCode::kCorruptData, "shared attribute stream damaged");
+        if (section->shared.size != 0 && !shared.Finished())
+          return Status(StatusCode::kCorruptData, "shared attribute stream damaged");
         return Status::Ok();
       }
       return DecodeAttributePart(g, fresh, *section, part.attribute, part.previous, part.offsets, nullptr);

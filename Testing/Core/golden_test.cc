@@ -274,6 +274,12 @@ void ExpectOldFieldsDecode(int minor, std::vector<std::string> names = {"golden-
 
 TEST(Version23, FieldsAndPiecesStillDecode) { ExpectOldFieldsDecode(3); }
 
+// The golden files of fields from 2.8 on: those of 2.1's fields, and the
+// velocity rule's.
+const std::vector<std::string> kFieldsAndVelocity = {"golden-fields.dpk", "golden-fields-lossless.dpk",
+                                                     "golden-fields-pieces.dpk", "golden-fields-velocity.dpk",
+                                                     "golden-fields-velocity-lossless.dpk"};
+
 // Files of fields that version 2.4 wrote (before the neighbour length
 // contexts); its files of positions alone are today's.
 TEST(Version24, FieldsAndPiecesStillDecode) { ExpectOldFieldsDecode(4); }
@@ -293,36 +299,31 @@ TEST(Version27, FieldsAndPiecesStillDecode) { ExpectOldFieldsDecode(7); }
 // Files of fields that version 2.8 wrote (before the still blocks); its
 // files that code no attribute are today's.
 TEST(Version28, FieldsPiecesAndVelocityStillDecode) {
-  ExpectOldFieldsDecode(8, {"golden-fields.dpk", "golden-fields-lossless.dpk", "golden-fields-pieces.dpk",
-                            "golden-fields-velocity.dpk", "golden-fields-velocity-lossless.dpk"});
+  ExpectOldFieldsDecode(8, kFieldsAndVelocity);
 }
 
 // Files of fields that version 2.9 wrote (before compact frames); its
 // files that code no attribute are today's.
 TEST(Version29, FieldsPiecesAndVelocityStillDecode) {
-  ExpectOldFieldsDecode(9, {"golden-fields.dpk", "golden-fields-lossless.dpk", "golden-fields-pieces.dpk",
-                            "golden-fields-velocity.dpk", "golden-fields-velocity-lossless.dpk"});
+  ExpectOldFieldsDecode(9, kFieldsAndVelocity);
 }
 
 // Files of fields that version 2.10 wrote (before the trend rule); its
 // files that code no attribute are today's.
 TEST(Version210, FieldsPiecesAndVelocityStillDecode) {
-  ExpectOldFieldsDecode(10, {"golden-fields.dpk", "golden-fields-lossless.dpk", "golden-fields-pieces.dpk",
-                             "golden-fields-velocity.dpk", "golden-fields-velocity-lossless.dpk"});
+  ExpectOldFieldsDecode(10, kFieldsAndVelocity);
 }
 
 // Files of fields that version 2.11 wrote (before value tables); its
 // files that code no attribute are today's.
 TEST(Version211, FieldsPiecesAndVelocityStillDecode) {
-  ExpectOldFieldsDecode(11, {"golden-fields.dpk", "golden-fields-lossless.dpk", "golden-fields-pieces.dpk",
-                             "golden-fields-velocity.dpk", "golden-fields-velocity-lossless.dpk"});
+  ExpectOldFieldsDecode(11, kFieldsAndVelocity);
 }
 
 // Files of fields that version 2.12 wrote (before lean frames); its files
 // that code no attribute are today's.
 TEST(Version212, FieldsPiecesAndVelocityStillDecode) {
-  ExpectOldFieldsDecode(12, {"golden-fields.dpk", "golden-fields-lossless.dpk", "golden-fields-pieces.dpk",
-                             "golden-fields-velocity.dpk", "golden-fields-velocity-lossless.dpk"});
+  ExpectOldFieldsDecode(12, kFieldsAndVelocity);
 }
 
 std::string CaseName(const ::testing::TestParamInfo<GoldenCase>& info) {
