@@ -15,6 +15,7 @@ add_executable(dynapack_core_tests
   Core/trend_rule_test.cc
   Core/value_table_test.cc
   Core/lean_frames_test.cc
+  Core/kinematic_rule_test.cc
   Core/range_coder_test.cc
   Core/rans_coder_test.cc
   Core/codec_roundtrip_test.cc

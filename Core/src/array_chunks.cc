@@ -114,11 +114,19 @@ namespace {
 // Predictor 7's source and weight: a varint and a float32 from 2.11
 // (kFeatureTrendRule), a u32 and a float64 in 2.8 to 2.10; nothing in a file
 // without either feature (the codec refuses the predictor there).
-bool ReadVelocityRule(ByteReader* r, uint32_t required_features, uint64_t count, CodedAttribute* c) {
+// 2.14: a kinematic rule's (c->now) weight of the source's frame follows,
+// a float32; its source is another attribute.
+bool ReadVelocityRule(ByteReader* r, uint32_t required_features, uint64_t count, uint64_t index,
+                      CodedAttribute* c) {
+  if (c->now && !(required_features & format::kFeatureTrendRule)) return false;
   if (required_features & format::kFeatureTrendRule) {
     float weight;
     if (!r->VarU32(&c->source) || !r->F32(&weight)) return false;
     c->weight = weight;
+    if (c->now) {
+      if (!r->F32(&weight) || c->source == index || !std::isfinite(weight)) return false;
+      c->now_weight = weight;
+    }
   } else if (required_features & format::kFeatureVelocityRule) {
     if (!r->U32(&c->source) || !r->F64(&c->weight)) return false;
   } else {
@@ -133,7 +141,8 @@ void PutCodedHead(ByteWriter* w, const CodedAttribute& c, size_t num_streams, ui
   if (lean) {
     // 2.13: storage, predictor and rate cap in one byte.
     const bool same = c.storage == AttributeStorage::kSameAsReference;
-    w->U8(uint8_t(uint8_t(c.storage) | (same ? 0 : c.predictor << 2 | (c.rate_cap - format::kBaseRateCap) << 5)));
+    w->U8(uint8_t(uint8_t(c.storage) | (same ? 0 : c.predictor << 2 | (c.rate_cap - format::kBaseRateCap) << 5 |
+                                                       (c.now ? 0x80 : 0))));
   } else {
     w->U8(uint8_t(c.storage));
   }
@@ -147,6 +156,7 @@ void PutCodedHead(ByteWriter* w, const CodedAttribute& c, size_t num_streams, ui
     if (required_features & format::kFeatureTrendRule) {  // 2.11: the encoder's weights are floats
       w->VarU64(c.source);
       w->F32(float(c.weight));
+      if (c.now) w->F32(float(c.now_weight));
     } else if (required_features & format::kFeatureVelocityRule) {
       w->U32(c.source);
       w->F64(c.weight);
@@ -160,13 +170,17 @@ void PutCodedHead(ByteWriter* w, const CodedAttribute& c, size_t num_streams, ui
 // rate cap; false for a byte no writer makes.
 bool UnpackHead(uint8_t head, uint32_t required_features, uint8_t last_storage, CodedAttribute* c) {
   const uint8_t storage = head & 3, predictor = (head >> 2) & 7, cap = uint8_t(format::kBaseRateCap + ((head >> 5) & 3));
-  if ((head & 0x80) || storage > last_storage || cap > format::kFinestRateCap ||
+  // Bit 7 (2.14): the kinematic rule, on predictor 7 only.
+  const bool now = head & 0x80;
+  if ((now && (!(required_features & format::kFeatureKinematicRule) || predictor != kVelocityPredictor)) ||
+      storage > last_storage || cap > format::kFinestRateCap ||
       (cap != format::kBaseRateCap && !(required_features & format::kFeatureRateCaps)))
     return false;
   c->storage = AttributeStorage(storage);
   if (c->storage == AttributeStorage::kSameAsReference) return head == storage;
   c->predictor = predictor;
   c->rate_cap = cap;
+  c->now = now;
   return true;
 }
 
@@ -267,7 +281,8 @@ Result<AttributeSection> ParseAttributeSection(const ByteSpan& span, uint32_t fr
   const uint8_t last_storage = uint8_t(required_features & format::kFeatureValueTables
                                            ? AttributeStorage::kOnValueTable
                                            : AttributeStorage::kSameAsReference);
-  for (CodedAttribute& c : out.coded) {
+  for (uint64_t index = 0; index < count; ++index) {
+    CodedAttribute& c = out.coded[index];
     uint8_t storage;
     if (lean) {
       if (!r.U8(&storage) || !UnpackHead(storage, required_features, last_storage, &c))
@@ -280,7 +295,7 @@ Result<AttributeSection> ParseAttributeSection(const ByteSpan& span, uint32_t fr
     uint64_t streams;
     if ((!lean && !r.U8(&c.predictor)) ||
         (c.predictor == kBlendPredictor && (!r.U8(&c.weights[0]) || !r.U8(&c.weights[1]))) ||
-        (c.predictor == kVelocityPredictor && !ReadVelocityRule(&r, required_features, count, &c)) ||
+        (c.predictor == kVelocityPredictor && !ReadVelocityRule(&r, required_features, count, index, &c)) ||
         (rate_caps && !lean &&
          (!r.U8(&c.rate_cap) || c.rate_cap < format::kBaseRateCap || c.rate_cap > format::kFinestRateCap)) ||
         !r.VarU64(&streams) || streams > r.remaining() / stream_bytes)

@@ -45,6 +45,11 @@ struct CodedAttribute {
   // and the weight is a float32.
   uint32_t source = 0;
   double weight = 0;
+  // 2.14 (kFeatureKinematicRule), predictor 7 with another source: the
+  // weight of the source's values in this frame too (`now`), which then
+  // decodes before this attribute.
+  bool now = false;
+  double now_weight = 0;
   std::vector<ByteSpan> streams;
   // kOnValueTable: the table's length (1 or more) and, once parsed, its
   // streams (serializing, they are the last ValueTableStreams of the

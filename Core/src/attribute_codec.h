@@ -65,6 +65,10 @@ struct ValueRule {
   // kVelocity: the attribute whose values make the offsets, and their weight.
   uint32_t source = 0;
   double weight = 0;
+  // 2.14, the kinematic rule: the source's values in this frame too, at
+  // now_weight (the caller's offsets carry them; the codec reads offsets).
+  bool now = false;
+  double now_weight = 0;
 };
 
 // The attribute coding features a file has (HEAD's feature bits).

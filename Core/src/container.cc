@@ -318,6 +318,7 @@ Result<std::vector<IndexEntry>> ParseIndex(const std::vector<uint8_t>& payload,
 }
 
 uint16_t MinorFor(uint32_t required_features) {
+  if (required_features & format::kFeatureKinematicRule) return format::kVersionMinorKinematicRule;
   if (required_features & format::kFeatureLeanFrames) return format::kVersionMinorLeanFrames;
   if (required_features & format::kFeatureValueTables) return format::kVersionMinorValueTables;
   if (required_features & format::kFeatureTrendRule) return format::kVersionMinorTrendRule;

@@ -45,6 +45,7 @@ struct DecodedAttributeState : AttributeStream {
   // 2.8: the velocity rule's source as numbers, and its offsets; its own,
   // since the attributes of a frame decode at once.
   std::vector<double> velocity_numbers;
+  std::vector<double> kinematic_numbers;  // 2.14: the source's numbers in the frame decoded
   std::vector<int64_t> velocity_offsets;
   std::vector<int64_t> value_table;  // 2.12: a frame's, while it decodes
 };
@@ -726,6 +727,10 @@ struct Decoder::Impl {
       const int64_t* previous = nullptr;
       const int64_t* offsets = nullptr;  // the velocity rule's
       uint64_t cost = 0;
+      // 2.14: the kinematic rule's target, which decodes after its source
+      // (its offsets made then): on the shared stream after the members
+      // that are not, else in a second round of parts.
+      bool now = false;
     };
     std::vector<Part> members;
     // Per attribute, the bytes of the shared stream it took (for
@@ -755,8 +760,11 @@ struct Decoder::Impl {
         part.cost = a.values / 8;  // a copy
       } else {
         if (stored.predictor == uint8_t(ValuePredictor::kVelocity)) {
-          Status s = VelocityOffsetsOf(i, stored, c.reference, restart, part.previous, &part.offsets);
+          Status s = stored.now ? KinematicSourceOf(i, *section)
+                                : VelocityOffsetsOf(i, stored, c.reference, restart, part.previous, nullptr,
+                                                    &part.offsets);
           if (!s.ok()) return AttributeError(i, s);
+          part.now = stored.now && part.previous;
         }
         if (stored.storage == AttributeStorage::kOnValueTable &&
             (stored.predictor != uint8_t(ValuePredictor::kSpace) || stored.table_values > a.values))
@@ -770,12 +778,24 @@ struct Decoder::Impl {
       }
       parts.push_back(part);
     }
+    // 2.14: the kinematic rule's targets after the members they read.
+    std::stable_partition(members.begin(), members.end(), [](const Part& m) { return !m.now; });
     if (!members.empty()) {
       uint64_t cost = 20 * section->shared.size;
       for (const Part& m : members) cost += m.cost;
       parts.push_back({kSharedPart, nullptr, nullptr, cost});
     }
     const bool fresh = Fresh(g);
+    // 2.14: a kinematic target's offsets, from its source decoded in this
+    // frame (KinematicSourceOf checked the pair when the parts were made).
+    auto kinematic = [&](const Part& part, const int64_t** offsets) -> Status {
+      *offsets = nullptr;
+      if (!part.now) return Status::Ok();
+      const CodedAttribute& stored = section->coded[part.attribute];
+      Status s = VelocityOffsetsOf(part.attribute, stored, c.reference, restart, part.previous,
+                                   coded[stored.source].held.Slot(g), offsets);
+      return s.ok() ? s : AttributeError(part.attribute, s);
+    };
     auto decode_part = [&](const Part& part) -> Status {
       if (part.attribute == kPositionsPart) {
         int32_t* values = held.Slot(g);
@@ -794,7 +814,9 @@ struct Decoder::Impl {
         RansDecoder shared(section->shared.data, section->shared.size);
         for (const Part& m : members) {
           const uint64_t before = shared.consumed();
-          Status s = DecodeAttributePart(g, fresh, *section, m.attribute, m.previous, m.offsets, &shared);
+          const int64_t* offsets = m.offsets;
+          Status s = m.now ? kinematic(m, &offsets) : Status::Ok();
+          if (s.ok()) s = DecodeAttributePart(g, fresh, *section, m.attribute, m.previous, offsets, &shared);
           if (!s.ok()) return s;
           if (shared_bytes) frame_shared_bytes[m.attribute] = shared.consumed() - before;  // 0 for a copy
         }
@@ -802,16 +824,23 @@ struct Decoder::Impl {
           return Status(StatusCode::kCorruptData, "shared attribute stream damaged");
         return Status::Ok();
       }
-      return DecodeAttributePart(g, fresh, *section, part.attribute, part.previous, part.offsets, nullptr);
+      const int64_t* offsets = part.offsets;
+      Status s = part.now ? kinematic(part, &offsets) : Status::Ok();
+      return s.ok() ? DecodeAttributePart(g, fresh, *section, part.attribute, part.previous, offsets, nullptr) : s;
     };
-    // The longest first, so that the threads end together.
-    std::vector<size_t> schedule(parts.size());
-    std::iota(schedule.begin(), schedule.end(), size_t(0));
-    std::stable_sort(schedule.begin(), schedule.end(),
-                     [&](size_t x, size_t y) { return parts[x].cost > parts[y].cost; });
+    // The longest first, so that the threads end together; the kinematic
+    // rule's targets (2.14) in a second round, once their sources are in.
     std::vector<Status> status(parts.size());
-    RunFrameParts(&pool, options.threads, coded.size() + 1, frame_values, parts.size(),
-                  [&](size_t k) { status[schedule[k]] = decode_part(parts[schedule[k]]); });
+    for (const bool later : {false, true}) {
+      std::vector<size_t> schedule;
+      for (size_t k = 0; k < parts.size(); ++k)
+        if (parts[k].now == later) schedule.push_back(k);
+      if (schedule.empty()) continue;
+      std::stable_sort(schedule.begin(), schedule.end(),
+                       [&](size_t x, size_t y) { return parts[x].cost > parts[y].cost; });
+      RunFrameParts(&pool, options.threads, coded.size() + 1, frame_values, schedule.size(),
+                    [&](size_t k) { status[schedule[k]] = decode_part(parts[schedule[k]]); });
+    }
     for (size_t k = 0; k < parts.size(); ++k) {
       if (!status[k].ok()) return status[k];  // the first part's error, as decoding in order would give
       if (parts[k].attribute == kPositionsPart) held.Hold(g);
@@ -863,8 +892,10 @@ struct Decoder::Impl {
   // or, when the source is the attribute itself (2.11, the trend rule), its
   // change from the frame before the reference, which must be of the run
   // that starts at `restart`.
+  // 2.14 (the kinematic rule, stored.now): the source's values in this
+  // frame too, `now`.
   Status VelocityOffsetsOf(size_t i, const CodedAttribute& stored, uint32_t reference, uint32_t restart,
-                           const int64_t* previous, const int64_t** offsets) {
+                           const int64_t* previous, const int64_t* now, const int64_t** offsets) {
     constexpr uint32_t kPredictorSeven = format::kFeatureVelocityRule | format::kFeatureTrendRule;
     if (!previous || !(header.required_features & kPredictorSeven)) return Status::Ok();  // the codec refuses it
     DecodedAttributeState& target = coded[i];
@@ -894,13 +925,46 @@ struct Decoder::Impl {
       const int64_t* driving = source.held.Find(reference);
       if (!driving) return Status(StatusCode::kCorruptData, "the velocity rule's source is not held");
       velocity_numbers.resize(source.values);
-      NumbersOf(source.mapping, LosslessFloats(source.info) != FloatBits::kNone, driving, source.values,
-                velocity_numbers.data());
+      const bool source_floats = LosslessFloats(source.info) != FloatBits::kNone;
+      NumbersOf(source.mapping, source_floats, driving, source.values, velocity_numbers.data());
+      if (now && stored.now) {
+        std::vector<double>& now_numbers = target.kinematic_numbers;
+        now_numbers.resize(source.values);
+        NumbersOf(source.mapping, source_floats, now, source.values, now_numbers.data());
+        KinematicNumbers(velocity_numbers.data(), now_numbers.data(), stored.weight, stored.now_weight,
+                         source.values, velocity_numbers.data());
+      }
     }
     velocity_offsets.resize(target.values);
-    VelocityOffsets(floats, previous, velocity_numbers.data(), stored.weight, target.values,
+    // The kinematic rule's numbers carry their weights.
+    VelocityOffsets(floats, previous, velocity_numbers.data(), now && stored.now ? 1.0 : stored.weight, target.values,
                     velocity_offsets.data());
     *offsets = velocity_offsets.data();
+    return Status::Ok();
+  }
+
+  // 2.14: the checks of a kinematic rule's pair as the parts are made (in
+  // order, before any decodes): a file whose features allow it; a source
+  // that is another three-component point attribute of as many values,
+  // decoded (else Seek decodes the run again with it), not itself a
+  // target (it decodes first), and on the shared stream exactly when its
+  // target is.
+  Status KinematicSourceOf(size_t i, const AttributeSection& section) {
+    const CodedAttribute& stored = section.coded[i];
+    const DecodedAttributeState& target = coded[i];
+    if (!(header.required_features & format::kFeatureKinematicRule) || stored.source == i)
+      return Status(StatusCode::kCorruptData, "the kinematic rule names a source it cannot read");
+    const DecodedAttributeState& source = coded[stored.source];  // the section parser checked the index
+    const CodedAttribute& driven = section.coded[stored.source];
+    if (!VelocityPoints(target.info) || !VelocityPoints(source.info) || source.values != target.values ||
+        (driven.storage != AttributeStorage::kSameAsReference && driven.now) ||
+        source.shared_member != target.shared_member)
+      return Status(StatusCode::kCorruptData, "the kinematic rule names a source it cannot read");
+    if (!source.Decoded()) {
+      coded[stored.source].drives = source_found = true;  // Seek decodes the run again
+      RefreshSharedGroup();
+      return Status(StatusCode::kCorruptData, "the velocity rule's source was not decoded");
+    }
     return Status::Ok();
   }
 

@@ -302,7 +302,7 @@ struct Encoder::Impl {
   // Per coded attribute, its own since a frame's attributes code at once:
   // the velocity rule's source as numbers, a candidate's offsets, the best.
   struct VelocityBuffers {
-    std::vector<double> numbers;
+    std::vector<double> numbers, now_numbers, kinematic;  // the last two: 2.14's
     std::vector<int64_t> candidate, best;
   };
   std::vector<VelocityBuffers> velocity_buffers;
@@ -364,7 +364,8 @@ struct Encoder::Impl {
     // The Replica rule may code three components.
     for (const AttributeStream& a : coded)
       if (a.info.spec.components == 3) h.required_features |= format::kFeatureReplicaRule;
-    if (VelocityPairs()) h.required_features |= format::kFeatureVelocityRule;
+    // 2.14: the kinematic rule, predictor 7 reading its source's frame too.
+    if (VelocityPairs()) h.required_features |= format::kFeatureVelocityRule | format::kFeatureKinematicRule;
     if (options.predictor == Predictor::kAuto && !options.lossless) h.required_features |= format::kFeatureAutoPositions;
     if (options.lossless) {
       h.required_features |= format::kFeatureLosslessPositions;
@@ -564,16 +565,16 @@ struct Encoder::Impl {
     std::vector<int64_t>& offsets = buffers.candidate;
     offsets.resize(count);
     numbers.resize(count);
-    auto try_source = [&](size_t j) {
-      double weight = FitVelocityWeight(floats, values, before, numbers.data(), count);
-      // 2.11 stores the weight as a float32: the offsets are made with it
-      // (a weight past float32's range, which no conversion may take, none).
-      if (header_features & format::kFeatureTrendRule) {
-        if (!(std::fabs(weight) <= std::numeric_limits<float>::max())) return;
-        weight = double(float(weight));
-      }
-      if (weight == 0) return;
-      VelocityOffsets(floats, before, numbers.data(), weight, count, offsets.data());
+    // 2.11 stores the weights as float32s: the offsets are made with them
+    // (a weight past float32's range, which no conversion may take, none).
+    auto stored_weight = [&](double* weight) {
+      if (!(header_features & format::kFeatureTrendRule)) return true;
+      if (!(std::fabs(*weight) <= std::numeric_limits<float>::max())) return false;
+      *weight = double(float(*weight));
+      return true;
+    };
+    // Keeps the offsets of source j when they leave the smallest residuals.
+    auto keep_cheapest = [&](size_t j, double weight, bool now, double now_weight) {
       uint64_t cost = 0;
       for (size_t v = 0; v < count; ++v)
         cost += MagnitudeBits(int64_t(uint64_t(values[v]) - uint64_t(before[v]) - uint64_t(offsets[v])));
@@ -581,16 +582,46 @@ struct Encoder::Impl {
         best_cost = cost;
         rule->source = uint32_t(j);
         rule->weight = weight;
+        rule->now = now;
+        rule->now_weight = now_weight;
         buffers.best.swap(offsets);
         offsets.resize(count);
       }
     };
+    auto try_source = [&](size_t j) {
+      double weight = FitVelocityWeight(floats, values, before, numbers.data(), count);
+      if (!stored_weight(&weight) || weight == 0) return;
+      VelocityOffsets(floats, before, numbers.data(), weight, count, offsets.data());
+      keep_cheapest(j, weight, false, 0);
+    };
+    // 2.14: the source in this frame too (its values are what the decoder
+    // will have decoded first).
+    auto try_kinematic = [&](size_t j, const int64_t* now) {
+      const AttributeStream& source = coded[j];
+      buffers.now_numbers.resize(count);
+      buffers.kinematic.resize(count);
+      NumbersOf(source.mapping, LosslessFloats(source.info) != FloatBits::kNone, now, count,
+                buffers.now_numbers.data());
+      double weight, now_weight;
+      if (!FitKinematicWeights(floats, values, before, numbers.data(), buffers.now_numbers.data(), count, &weight,
+                               &now_weight) ||
+          !stored_weight(&weight) || !stored_weight(&now_weight) || now_weight == 0)
+        return;
+      KinematicNumbers(numbers.data(), buffers.now_numbers.data(), weight, now_weight, count,
+                       buffers.kinematic.data());
+      VelocityOffsets(floats, before, buffers.kinematic.data(), 1.0, count, offsets.data());
+      keep_cheapest(j, weight, true, now_weight);
+    };
+    // The kinematic rule's targets: the positions of the attribute section,
+    // whose sources (arrays) are then never targets themselves.
+    const bool kinematic = (header_features & format::kFeatureKinematicRule) && i == 0 && PositionsInSection();
     for (size_t j = 0; velocity && j < coded.size(); ++j) {
       const AttributeStream& source = coded[j];
       const int64_t* driving = source.held.Find(reference);
       if (j == i || !VelocityPoints(source.info) || !driving || source.values != count) continue;
       NumbersOf(source.mapping, LosslessFloats(source.info) != FloatBits::kNone, driving, count, numbers.data());
       try_source(j);
+      if (kinematic && source.codec->num_streams() == coded[i].codec->num_streams()) try_kinematic(j, attribute_slots[j]);
     }
     if (before_reference) {
       TrendNumbers(floats, before, before_reference, count, numbers.data());
@@ -624,6 +655,8 @@ struct Encoder::Impl {
       if (rule.predictor == ValuePredictor::kVelocity) {
         rule.source = velocity.source;
         rule.weight = velocity.weight;
+        rule.now = velocity.now;
+        rule.now_weight = velocity.now_weight;
       } else {
         offsets = nullptr;
       }
@@ -636,6 +669,8 @@ struct Encoder::Impl {
       c.predictor = uint8_t(rule.predictor);
       c.source = rule.source;
       c.weight = rule.weight;
+      c.now = rule.predictor == ValuePredictor::kVelocity && rule.now;
+      c.now_weight = rule.now_weight;
       c.weights[0] = rule.change_weight;
       c.weights[1] = rule.space_weight;
       c.rate_cap = rule.rate_cap;
@@ -649,12 +684,16 @@ struct Encoder::Impl {
     if (!(header_features & format::kFeatureLeanFrames)) return;
     RansEncoder shared_coder;
     bool any = false;
-    for (size_t i = 0; i < coded.size(); ++i) {
-      if ((*section)[i].storage == AttributeStorage::kSameAsReference || coded[i].codec->num_streams() != 1) continue;
-      shared_coder.Append(coded[i].codec->last_steps());
-      (*streams)[i].erase((*streams)[i].begin());  // a value table's streams stay its own
-      any = true;
-    }
+    // In order, the kinematic rule's targets (2.14) after the others.
+    for (const bool now : {false, true})
+      for (size_t i = 0; i < coded.size(); ++i) {
+        const CodedAttribute& c = (*section)[i];
+        if (c.storage == AttributeStorage::kSameAsReference || coded[i].codec->num_streams() != 1 || c.now != now)
+          continue;
+        shared_coder.Append(coded[i].codec->last_steps());
+        (*streams)[i].erase((*streams)[i].begin());  // a value table's streams stay its own
+        any = true;
+      }
     if (any) *shared = shared_coder.Finish();
   }
 

@@ -13,7 +13,7 @@ namespace dynapack::format {
 // mangling of the file.
 constexpr uint8_t kMagic[8] = {0x89, 'D', 'P', 'K', '\r', '\n', 0x1a, '\n'};
 constexpr uint16_t kVersionMajor = 2;  // what this writer writes
-constexpr uint16_t kVersionMinor = 13;  // readers accept any minor
+constexpr uint16_t kVersionMinor = 14;  // readers accept any minor
 // A file says the oldest minor that has what it uses: 2.1, 2.2 with
 // pieces (kFeaturePieces), 2.3 with number runs (kFeatureNumberRuns), 2.4
 // with order contexts (kFeatureOrderContexts), 2.5 with the neighbour
@@ -23,7 +23,8 @@ constexpr uint16_t kVersionMinor = 13;  // readers accept any minor
 // velocity rule (kFeatureVelocityRule), 2.9 with still blocks
 // (kFeatureStillBlocks), 2.10 with compact frames (kFeatureCompactFrames),
 // 2.11 with the trend rule (kFeatureTrendRule), 2.12 with value tables
-// (kFeatureValueTables), 2.13 with lean frames (kFeatureLeanFrames).
+// (kFeatureValueTables), 2.13 with lean frames (kFeatureLeanFrames), 2.14
+// with the kinematic rule (kFeatureKinematicRule).
 constexpr uint16_t kVersionMinorBase = 1;
 constexpr uint16_t kVersionMinorPieces = 2;
 constexpr uint16_t kVersionMinorNumberRuns = 3;
@@ -37,6 +38,7 @@ constexpr uint16_t kVersionMinorCompactFrames = 10;
 constexpr uint16_t kVersionMinorTrendRule = 11;
 constexpr uint16_t kVersionMinorValueTables = 12;
 constexpr uint16_t kVersionMinorLeanFrames = 13;
+constexpr uint16_t kVersionMinorKinematicRule = 14;
 // Files of major 1 are read too: their frames are on the 1.0 range coder
 // (Core/src/frame_codec_v1.cc).
 constexpr uint16_t kVersionMajorRangeCodedFrames = 1;
@@ -161,11 +163,17 @@ constexpr uint32_t kFeatureValueTables = 262144;
 // hundred points spent some 10 bytes an attribute on a stream's state and
 // size, and 3 on that head: a tenth of such a frame at a tolerance.
 constexpr uint32_t kFeatureLeanFrames = 524288;
+// 2.14 (needs kFeatureLeanFrames): predictor 7 may read its source in the
+// frame being decoded too, v(i) ~ v'(i) + W u'(i) + W_now u(i): a point
+// moves by its velocity over the frame interval, of which a solver writes
+// the velocity at both ends. The source then decodes first (see
+// AttributeSection and FORMAT.md, "the kinematic rule").
+constexpr uint32_t kFeatureKinematicRule = 1048576;
 // The attribute coding features, which need attributes.
 constexpr uint32_t kAttributeCodingFeatures = kFeatureNeighbourContexts | kFeatureRatioRule | kFeatureReplicaRule |
                                               kFeatureRateCaps | kFeatureVelocityRule | kFeatureStillBlocks |
                                               kFeatureCompactFrames | kFeatureTrendRule |
-                                              kFeatureValueTables | kFeatureLeanFrames;
+                                              kFeatureValueTables | kFeatureLeanFrames | kFeatureKinematicRule;
 // The features of CONN's input-order layouts.
 constexpr uint32_t kConnectivityCodingFeatures = kFeatureNumberRuns | kFeatureOrderContexts;
 // The coding features a file of pieces shows in its HEAD when any piece

@@ -89,6 +89,38 @@ double FitVelocityWeight(FloatBits target, const int64_t* cur, const int64_t* pr
   return std::isfinite(w) ? w : 0;
 }
 
+void KinematicNumbers(const double* before, const double* now, double weight, double now_weight, size_t count,
+                      double* numbers) {
+  auto product = [](double w, double u) {
+    if (!Plain(u)) return 0.0;
+    const double p = w * u;
+    return Plain(p) ? p : 0.0;
+  };
+  for (size_t i = 0; i < count; ++i) numbers[i] = product(weight, before[i]) + product(now_weight, now[i]);
+}
+
+bool FitKinematicWeights(FloatBits target, const int64_t* cur, const int64_t* prev, const double* before,
+                         const double* now, size_t count, double* weight, double* now_weight) {
+  double bb = 0, nn = 0, bn = 0, bd = 0, nd = 0;
+  for (size_t i = 0; i < count; ++i) {
+    const double b = before[i], n = now[i];
+    const double d = target == FloatBits::kNone ? double(int64_t(uint64_t(cur[i]) - uint64_t(prev[i])))
+                                                : FloatValueOf(target, cur[i]) - FloatValueOf(target, prev[i]);
+    if (!std::isfinite(b) || !std::isfinite(n) || !std::isfinite(d)) continue;
+    bb += b * b;
+    nn += n * n;
+    bn += b * n;
+    bd += b * d;
+    nd += n * d;
+  }
+  const double det = bb * nn - bn * bn;
+  // Nearly proportional sources leave the system ill-conditioned.
+  if (!(det > 1e-9 * bb * nn) || !std::isfinite(det)) return false;
+  *weight = (bd * nn - nd * bn) / det;
+  *now_weight = (nd * bb - bd * bn) / det;
+  return std::isfinite(*weight) && std::isfinite(*now_weight);
+}
+
 void VelocityOffsets(FloatBits target, const int64_t* prev, const double* source, double weight, size_t count,
                      int64_t* offsets) {
   if (target == FloatBits::kNone) {

@@ -42,6 +42,23 @@ void TrendNumbers(FloatBits floats, const int64_t* before, const int64_t* earlie
 double FitVelocityWeight(FloatBits target, const int64_t* cur, const int64_t* prev, const double* source,
                          size_t count);
 
+// The kinematic rule (format 2.14): v(i) ~ v'(i) + W u'(i) + W_now u(i),
+// u the source's values in the frame being coded. A point moves over the
+// frame interval by its velocity at both ends' mix (the solver's
+// integrator and output interval set the mix), so the source read at both
+// ends predicts where it goes to a fraction of the one-ended rule's
+// residuals. The numbers W u' + W_now u, each product 0 where an input or
+// it is neither zero nor normal (no flush-to-zero mode changes them), into
+// `numbers` (which may be `before`); VelocityOffsets takes them at weight 1.
+void KinematicNumbers(const double* before, const double* now, double weight, double now_weight, size_t count,
+                      double* numbers);
+
+// The least-squares (W, W_now) of v - v' ~ W u' + W_now u; false when the
+// two sources are (nearly) proportional or not finite, where the one weight
+// of FitVelocityWeight is all there is.
+bool FitKinematicWeights(FloatBits target, const int64_t* cur, const int64_t* prev, const double* before,
+                         const double* now, size_t count, double* weight, double* now_weight);
+
 // The offsets p - v' (modulo 2^64) of the predictions p: on steps,
 // round(W u') (0 where W u' is not finite or not below 2^62 in magnitude);
 // on floats, the ordered bits of the float v' + W u' (0 where v', W u', the

@@ -326,6 +326,12 @@ TEST(Version212, FieldsPiecesAndVelocityStillDecode) {
   ExpectOldFieldsDecode(12, kFieldsAndVelocity);
 }
 
+// Files of fields that version 2.13 wrote (before the kinematic rule); its
+// files that code no velocity pair are today's.
+TEST(Version213, FieldsPiecesAndVelocityStillDecode) {
+  ExpectOldFieldsDecode(13, kFieldsAndVelocity);
+}
+
 std::string CaseName(const ::testing::TestParamInfo<GoldenCase>& info) {
   std::string name = info.param.file;
   name = name.substr(7, name.size() - 11);  // golden-X.dpk -> X

@@ -105,7 +105,7 @@ TEST(StillBlocks, UnusedVerticesInStillBlocksAreShownAndKept) {
     EXPECT_LT(file.size(), 4096u) << "100,000 still vertices should cost next to nothing";
     Result<std::unique_ptr<Decoder>> d = Decoder::OpenBuffer(file);
     ASSERT_TRUE(d.ok()) << d.status().message();
-    EXPECT_EQ(d.value()->info().version_minor, format::kVersionMinor);
+    EXPECT_EQ(d.value()->info().version_minor, format::kVersionMinorLeanFrames);  // no velocity pair: no 2.14
     std::vector<double> xyz(3ull * mesh.num_vertices);
     for (uint32_t f = 0; f < 2; ++f) {
       ASSERT_TRUE(d.value()->DecodeFrame(f, xyz.data()).ok());

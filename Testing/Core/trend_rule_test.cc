@@ -125,7 +125,7 @@ std::vector<uint8_t> EncodeDrift(const std::vector<std::vector<float>>& frames, 
 void ExpectDrift(const std::vector<uint8_t>& file, const std::vector<std::vector<float>>& frames, double tolerance) {
   auto d = Decoder::OpenBuffer(file);
   ASSERT_TRUE(d.ok()) << d.status().message();
-  EXPECT_EQ(d.value()->info().version_minor, format::kVersionMinor);
+  EXPECT_EQ(d.value()->info().version_minor, format::kVersionMinorLeanFrames);  // no velocity pair: no 2.14
   std::vector<float> v(kPoints);
   for (uint32_t f = 0; f < frames.size(); ++f) {
     ASSERT_TRUE(d.value()->DecodeAttribute(f, 0, v.data()).ok()) << "frame " << f;

@@ -50,14 +50,16 @@ void CheckSection(const AttributeSection& section) {
 
 void Section(FuzzInput& in) {
   const uint32_t frame = in.Byte();
-  // A 2.13 file's sections (lean frames), a 2.12 one's (value tables), a
+  // A 2.14 file's sections (the kinematic rule, with lean frames and the
+  // velocity rule), a 2.13 one's (lean frames), a 2.12 one's (value tables), a
   // 2.11 one's (the trend rule's predictor 7 entries), a 2.10 one's
   // (compact), a 2.8 one's, a 2.7 one's, or an older one's.
   const uint32_t features = (frame & 1 ? format::kFeatureRateCaps : 0) | (frame & 2 ? format::kFeatureVelocityRule : 0) |
                             (frame & 4 ? format::kFeatureCompactFrames : 0) |
                             (frame & 8 ? format::kFeatureTrendRule : 0) |
                             (frame & 16 ? format::kFeatureValueTables : 0) |
-                            (frame & 32 ? format::kFeatureLeanFrames : 0);
+                            (frame & 32 ? format::kFeatureLeanFrames : 0) |
+                            ((frame & 34) == 34 ? format::kFeatureKinematicRule : 0);
   const std::vector<uint8_t> bytes = in.Rest();
   Result<AttributeSection> section = ParseAttributeSection(ByteSpan{bytes.data(), bytes.size()}, frame, features);
   if (!section.ok()) return;

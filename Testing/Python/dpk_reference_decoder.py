@@ -496,6 +496,7 @@ VELOCITY_TARGETS_SEEN = set()
 TRENDS_SEEN = set()
 VALUE_TABLES_SEEN = set()  # 2.12: (attribute type, table length) of frames on value tables
 SHARED_STREAMS_SEEN = [0]  # 2.13: attributes decoded from a frame's shared stream
+KINEMATIC_SEEN = [0]  # 2.14: attributes decoded by the kinematic rule
 # Still blocks (2.9) decoded: how many said still and how many did not.
 STILL_BLOCKS_SEEN = {0: 0, 1: 0}
 
@@ -612,14 +613,15 @@ def parse_head(payload):
     h["components"] = r.u32()
     h["window"] = r.u32() if h["features"] & 1 else 1
     f = h["features"]
-    check(not f & ~0xFFFFF, "unknown required feature")
+    check(not f & ~0x1FFFFF, "unknown required feature")
     check(1 <= h["window"] <= 255, "reference window out of range")
     p = h["predictor"]
     check(p <= 4, "unknown predictor")
     check(p != 4 or f & (64 | 8), "predictor 4 without auto or lossless positions")
     check(not f & 64 or (p == 4 and f & 4 and not f & 8), "auto positions malformed")
     check(not f & 8 or f & 4, "lossless positions need attributes")
-    check(not f & (1024 | 2048 | 4096 | 8192 | 16384 | 32768 | 65536 | 131072 | 262144 | 524288) or f & (4 | 128),
+    check(not f & (1024 | 2048 | 4096 | 8192 | 16384 | 32768 | 65536 | 131072 | 262144 | 524288 | 1048576) or
+          f & (4 | 128),
           "attribute coding features without attributes")
     check(h["point_type"] <= 1, "unknown point type")
     check(h["bits"] <= 30, "bits out of range")
@@ -1258,6 +1260,7 @@ def parse_section(section, frame, features):
     trend_rule = bool(features & 131072)  # 2.11: predictor 7 on any attribute, a varint source, an f32 weight
     compact = bool(features & 65536)  # 2.10: varint stream sizes; loose arrays named by frame and entry
     lean = bool(features & 524288)  # 2.13: a shared stream; storage, predictor and rate cap in one byte
+    kinematic = bool(features & 1048576)  # 2.14: head bit 7, predictor 7 reads its source's frame too
     r = Bytes(section)
     coded = []
     count = r.varint()
@@ -1266,13 +1269,15 @@ def parse_section(section, frame, features):
         size = r.varint()
         check(size == 0 or size >= 8, "shared attribute stream too short")
         shared = r.take(size)
-    for _ in range(count):
+    for index in range(count):
         storage = r.u8()
         value_tables = bool(features & 262144)  # 2.12: storage 2, ranks on a value table
         head = storage
+        now = False
         if lean:
-            storage, predictor, cap = head & 3, (head >> 2) & 7, 5 + ((head >> 5) & 3)
-            check(not head & 0x80 and cap <= 7 and (cap == 5 or rate_caps), "attribute head out of range")
+            storage, predictor, cap, now = head & 3, (head >> 2) & 7, 5 + ((head >> 5) & 3), bool(head & 0x80)
+            check((not now or (kinematic and predictor == 7)) and cap <= 7 and (cap == 5 or rate_caps),
+                  "attribute head out of range")
             check(storage != 1 or head == 1, "attribute head out of range")
         check(storage <= (2 if value_tables else 1), "storage out of range")
         entry = {"storage": storage, "shared": shared}  # 2.13: the frame's shared stream (None before)
@@ -1283,6 +1288,11 @@ def parse_section(section, frame, features):
                 entry["source"] = r.varint() if trend_rule else r.u32()
                 entry["weight"] = r.f32() if trend_rule else r.f64()
                 check(entry["source"] < count and math.isfinite(entry["weight"]), "velocity rule damaged")
+                if now:  # 2.14: the weight of the source's values in this frame
+                    check(trend_rule, "velocity rule damaged")
+                    entry["now_weight"] = r.f32()
+                    check(entry["source"] != index and math.isfinite(entry["now_weight"]), "velocity rule damaged")
+            entry["now"] = now
             entry["rate_cap"] = cap if lean else r.u8() if rate_caps else 5
             check(5 <= entry["rate_cap"] <= 7, "rate cap out of range")
             streams = []
@@ -1712,6 +1722,17 @@ def trend_numbers(floats, before, earlier):
     return out
 
 
+def kinematic_numbers(before, now, weight, now_weight):
+    """The kinematic rule's numbers (2.14): W u' + W_now u, each product 0
+    where its input or it is neither zero nor normal."""
+    def product(w, u):
+        if not plain(u):
+            return 0.0
+        p = w * u
+        return p if plain(p) else 0.0
+    return [product(weight, b) + product(now_weight, n) for b, n in zip(before, now)]
+
+
 def velocity_offsets(floats, prev, numbers, weight):
     """The velocity rule's offsets p - v' (mod 2^64): on steps (floats None)
     round(W u), 0 where not finite or not below 2^62; on floats (32 or 64)
@@ -1920,7 +1941,11 @@ def decode(data):
                 lean = bool(features & 524288)
                 shared = Rans(coded[0]["shared"]) if lean and coded and coded[0]["shared"] else None
                 shared_used = False
-                for index, ((a, coder, _), entry) in enumerate(zip(coders, coded)):
+                # 2.14: the kinematic rule's targets decode after the others.
+                values = [None] * len(coders)
+                targets = [i for i, e in enumerate(coded) if e["storage"] != 1 and e.get("now")]
+                for index in [i for i in range(len(coders)) if i not in targets] + targets:
+                    (a, coder, _), entry = coders[index], coded[index]
                     member = lean and coder.on_one_stream() and entry["storage"] != 1
                     if member:
                         check(shared is not None, "shared attribute stream missing")
@@ -1928,10 +1953,10 @@ def decode(data):
                         SHARED_STREAMS_SEEN[0] += 1
                     if fresh:
                         coder.reset()
-                    prev = None if keyframe else held[r][1][len(values)]
+                    prev = None if keyframe else held[r][1][index]
                     if entry["storage"] == 1:
                         check(prev is not None, "a keyframe's attribute refers to an earlier frame")
-                        values.append(prev)
+                        values[index] = prev
                         continue
                     vals = [0] * (a["components"] * len(coder.records))
                     offsets = None
@@ -1949,13 +1974,24 @@ def decode(data):
                               and a["association"] == 0, "the velocity rule names a source it cannot read")
                         driving = held[r][1][entry["source"]]
                         VELOCITY_TARGETS_SEEN.add(coder.value_floats)
-                        offsets = velocity_offsets(coder.value_floats, prev,
-                                                   [attribute_number(c, source) for c in driving], entry["weight"])
+                        numbers = [attribute_number(c, source) for c in driving]
+                        weight = entry["weight"]
+                        if entry["now"]:
+                            # 2.14: the source decoded in this frame too, on the same kind of stream.
+                            source_coder = coders[entry["source"]][1]
+                            check(entry["source"] not in targets and source_coder.on_one_stream() ==
+                                  coder.on_one_stream(), "the kinematic rule names a source it cannot read")
+                            KINEMATIC_SEEN[0] += 1
+                            numbers = kinematic_numbers(numbers, [attribute_number(c, source) for c in
+                                                                  values[entry["source"]]],
+                                                        weight, entry["now_weight"])
+                            weight = 1.0
+                        offsets = velocity_offsets(coder.value_floats, prev, numbers, weight)
                     if entry["storage"] == 2:
                         vals = decode_on_value_table(entry, coder, features, a["type"], shared if member else None)
                     else:
                         coder.decode(entry, prev, vals, offsets, shared if member else None)
-                    values.append(vals)
+                    values[index] = vals
                 if lean and coded:
                     check(shared.finished() if shared_used else not coded[0]["shared"],
                           "shared attribute stream damaged")

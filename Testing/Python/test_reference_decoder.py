@@ -56,6 +56,8 @@ GOLDEN = [
     "v2.11/golden-fields-velocity.dpk", "v2.11/golden-fields-velocity-lossless.dpk",
     "v2.12/golden-fields.dpk", "v2.12/golden-fields-lossless.dpk", "v2.12/golden-fields-pieces.dpk",
     "v2.12/golden-fields-velocity.dpk", "v2.12/golden-fields-velocity-lossless.dpk",
+    "v2.13/golden-fields.dpk", "v2.13/golden-fields-lossless.dpk", "v2.13/golden-fields-pieces.dpk",
+    "v2.13/golden-fields-velocity.dpk", "v2.13/golden-fields-velocity-lossless.dpk",
     "v1.0/golden-space.dpk", "v1.0/golden-time.dpk", "v1.0/golden-elp.dpk", "v1.0/golden-replica-k4.dpk",
     "v2.0/golden-space.dpk", "v2.0/golden-time.dpk", "v2.0/golden-elp.dpk", "v2.0/golden-elp-w4.dpk",
     "v2.0/golden-replica-k4.dpk",
@@ -411,7 +413,7 @@ def run(args, work):
         f = h["features"]
         covered["layouts"].add("adjacent" if f & 32 else "input" if f & 2 else "walk")
         covered["predictors"].add(h["predictor"])
-        covered["features"] |= {b for b in range(20) if f >> b & 1}
+        covered["features"] |= {b for b in range(21) if f >> b & 1}
         covered["attributes"] += len(mine["attributes"])
         covered["loose arrays"] += sum(len(fr["loose"]) for fr in mine["frames"])
         print("%-50s %s  %2d frames, copies %-24s %.1f s" % (
@@ -435,6 +437,9 @@ def run(args, work):
     print("attribute frames on shared streams (2.13): %d" % ref.SHARED_STREAMS_SEEN[0])
     if not ref.SHARED_STREAMS_SEEN[0]:  # the 2.13 golden files
         failures.append("no attribute was decoded from a frame's shared stream (2.13)")
+    print("attribute frames by the kinematic rule (2.14): %d" % ref.KINEMATIC_SEEN[0])
+    if not ref.KINEMATIC_SEEN[0]:  # golden-fields-velocity{,-lossless}.dpk
+        failures.append("no attribute was decoded by the kinematic rule (2.14)")
     if not {t for t, _ in ref.VALUE_TABLES_SEEN} & {8, 9}:  # golden-fields-lossless.dpk's points
         failures.append("no frame of lossless floats was decoded on a value table (2.12)")
     if args.dynapack and not (None in ref.REPLICA_VALUES_SEEN and ref.REPLICA_VALUES_SEEN & {32, 64}):
