@@ -731,6 +731,7 @@ struct Decoder::Impl {
       // (its offsets made then): on the shared stream after the members
       // that are not, else in a second round of parts.
       bool now = false;
+      const int64_t* source_now = nullptr;  // its source's slot, taken here (Slot writes the ring)
     };
     std::vector<Part> members;
     // Per attribute, the bytes of the shared stream it took (for
@@ -765,6 +766,7 @@ struct Decoder::Impl {
                                                     &part.offsets);
           if (!s.ok()) return AttributeError(i, s);
           part.now = stored.now && part.previous;
+          if (part.now) part.source_now = coded[stored.source].held.Slot(g);
         }
         if (stored.storage == AttributeStorage::kOnValueTable &&
             (stored.predictor != uint8_t(ValuePredictor::kSpace) || stored.table_values > a.values))
@@ -792,8 +794,8 @@ struct Decoder::Impl {
       *offsets = nullptr;
       if (!part.now) return Status::Ok();
       const CodedAttribute& stored = section->coded[part.attribute];
-      Status s = VelocityOffsetsOf(part.attribute, stored, c.reference, restart, part.previous,
-                                   coded[stored.source].held.Slot(g), offsets);
+      Status s = VelocityOffsetsOf(part.attribute, stored, c.reference, restart, part.previous, part.source_now,
+                                   offsets);
       return s.ok() ? s : AttributeError(part.attribute, s);
     };
     auto decode_part = [&](const Part& part) -> Status {
