@@ -788,10 +788,11 @@ struct Decoder::Impl {
       parts.push_back({kSharedPart, nullptr, nullptr, cost});
     }
     const bool fresh = Fresh(g);
-    // 2.14: a kinematic target's offsets, from its source decoded in this
-    // frame (KinematicSourceOf checked the pair when the parts were made).
-    auto kinematic = [&](const Part& part, const int64_t** offsets) -> Status {
-      *offsets = nullptr;
+    // A part's velocity offsets: made with the parts, or for a kinematic
+    // target (2.14) now, from its source decoded in this frame
+    // (KinematicSourceOf checked the pair when the parts were made).
+    auto offsets_of = [&](const Part& part, const int64_t** offsets) -> Status {
+      *offsets = part.offsets;
       if (!part.now) return Status::Ok();
       const CodedAttribute& stored = section->coded[part.attribute];
       Status s = VelocityOffsetsOf(part.attribute, stored, c.reference, restart, part.previous, part.source_now,
@@ -816,8 +817,8 @@ struct Decoder::Impl {
         RansDecoder shared(section->shared.data, section->shared.size);
         for (const Part& m : members) {
           const uint64_t before = shared.consumed();
-          const int64_t* offsets = m.offsets;
-          Status s = m.now ? kinematic(m, &offsets) : Status::Ok();
+          const int64_t* offsets;
+          Status s = offsets_of(m, &offsets);
           if (s.ok()) s = DecodeAttributePart(g, fresh, *section, m.attribute, m.previous, offsets, &shared);
           if (!s.ok()) return s;
           if (shared_bytes) frame_shared_bytes[m.attribute] = shared.consumed() - before;  // 0 for a copy
@@ -826,8 +827,8 @@ struct Decoder::Impl {
           return Status(StatusCode::kCorruptData, "shared attribute stream damaged");
         return Status::Ok();
       }
-      const int64_t* offsets = part.offsets;
-      Status s = part.now ? kinematic(part, &offsets) : Status::Ok();
+      const int64_t* offsets;
+      Status s = offsets_of(part, &offsets);
       return s.ok() ? DecodeAttributePart(g, fresh, *section, part.attribute, part.previous, offsets, nullptr) : s;
     };
     // The longest first, so that the threads end together; the kinematic
@@ -901,6 +902,7 @@ struct Decoder::Impl {
     constexpr uint32_t kPredictorSeven = format::kFeatureVelocityRule | format::kFeatureTrendRule;
     if (!previous || !(header.required_features & kPredictorSeven)) return Status::Ok();  // the codec refuses it
     DecodedAttributeState& target = coded[i];
+    const bool kinematic = now && stored.now;
     std::vector<double>& velocity_numbers = target.velocity_numbers;
     std::vector<int64_t>& velocity_offsets = target.velocity_offsets;
     const FloatBits floats = LosslessFloats(target.info);
@@ -919,17 +921,13 @@ struct Decoder::Impl {
       const DecodedAttributeState& source = coded[stored.source];  // the section parser checked the index
       if (!VelocityPoints(target.info) || !VelocityPoints(source.info) || source.values != target.values)
         return Status(StatusCode::kCorruptData, "the velocity rule names a source it cannot read");
-      if (!source.Decoded()) {
-        coded[stored.source].drives = source_found = true;  // Seek decodes the run again
-        RefreshSharedGroup();
-        return Status(StatusCode::kCorruptData, "the velocity rule's source was not decoded");
-      }
+      if (!source.Decoded()) return SourceNotDecoded(stored.source);
       const int64_t* driving = source.held.Find(reference);
       if (!driving) return Status(StatusCode::kCorruptData, "the velocity rule's source is not held");
       velocity_numbers.resize(source.values);
       const bool source_floats = LosslessFloats(source.info) != FloatBits::kNone;
       NumbersOf(source.mapping, source_floats, driving, source.values, velocity_numbers.data());
-      if (now && stored.now) {
+      if (kinematic) {
         std::vector<double>& now_numbers = target.kinematic_numbers;
         now_numbers.resize(source.values);
         NumbersOf(source.mapping, source_floats, now, source.values, now_numbers.data());
@@ -939,7 +937,7 @@ struct Decoder::Impl {
     }
     velocity_offsets.resize(target.values);
     // The kinematic rule's numbers carry their weights.
-    VelocityOffsets(floats, previous, velocity_numbers.data(), now && stored.now ? 1.0 : stored.weight, target.values,
+    VelocityOffsets(floats, previous, velocity_numbers.data(), kinematic ? 1.0 : stored.weight, target.values,
                     velocity_offsets.data());
     *offsets = velocity_offsets.data();
     return Status::Ok();
@@ -962,12 +960,15 @@ struct Decoder::Impl {
         (driven.storage != AttributeStorage::kSameAsReference && driven.now) ||
         source.shared_member != target.shared_member)
       return Status(StatusCode::kCorruptData, "the kinematic rule names a source it cannot read");
-    if (!source.Decoded()) {
-      coded[stored.source].drives = source_found = true;  // Seek decodes the run again
-      RefreshSharedGroup();
-      return Status(StatusCode::kCorruptData, "the velocity rule's source was not decoded");
-    }
-    return Status::Ok();
+    return source.Decoded() ? Status::Ok() : SourceNotDecoded(stored.source);
+  }
+
+  // A frame's velocity or kinematic rule names a source this decoder was
+  // not decoding: it drives from now on, and Seek decodes the run again.
+  Status SourceNotDecoded(uint32_t source) {
+    coded[source].drives = source_found = true;
+    RefreshSharedGroup();
+    return Status(StatusCode::kCorruptData, "the velocity rule's source was not decoded");
   }
 
   bool HoldsFrame(uint32_t frame) const {

@@ -1276,7 +1276,7 @@ def parse_section(section, frame, features):
         now = False
         if lean:
             storage, predictor, cap, now = head & 3, (head >> 2) & 7, 5 + ((head >> 5) & 3), bool(head & 0x80)
-            check((not now or (kinematic and predictor == 7)) and cap <= 7 and (cap == 5 or rate_caps),
+            check((not now or (kinematic and trend_rule and predictor == 7)) and cap <= 7 and (cap == 5 or rate_caps),
                   "attribute head out of range")
             check(storage != 1 or head == 1, "attribute head out of range")
         check(storage <= (2 if value_tables else 1), "storage out of range")
@@ -1288,8 +1288,7 @@ def parse_section(section, frame, features):
                 entry["source"] = r.varint() if trend_rule else r.u32()
                 entry["weight"] = r.f32() if trend_rule else r.f64()
                 check(entry["source"] < count and math.isfinite(entry["weight"]), "velocity rule damaged")
-                if now:  # 2.14: the weight of the source's values in this frame
-                    check(trend_rule, "velocity rule damaged")
+                if now:  # 2.14: the weight of the source's values in this frame (an f32: bit 17 is set)
                     entry["now_weight"] = r.f32()
                     check(entry["source"] != index and math.isfinite(entry["now_weight"]), "velocity rule damaged")
             entry["now"] = now
