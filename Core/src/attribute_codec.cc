@@ -16,6 +16,17 @@ constexpr uint32_t kContexts = 2 * kGroupContexts;  // full neighbourhood or not
 // of the element's previous component too (a vector's residuals are large
 // together): 0, 1..2, 3 and up.
 constexpr uint32_t kPreviousBuckets = 3;
+// The previous component's class (0..15) to its bucket's first context, as
+// a table: it is asked for most values.
+struct PreviousBucketTable {
+  uint16_t first[16];
+};
+constexpr PreviousBucketTable MakePreviousBucketTable() {
+  PreviousBucketTable t{};
+  for (uint32_t c = 0; c < 16; ++c) t.first[c] = uint16_t(kComponentContexts * (c == 0 ? 0 : c <= 2 ? 1 : 2));
+  return t;
+}
+constexpr PreviousBucketTable kPreviousBucketContexts = MakePreviousBucketTable();
 constexpr uint32_t kLowGroupContexts = kComponentContexts * (1 + (kComponentBuckets - 1) * kPreviousBuckets);
 constexpr uint32_t kLowContexts = 2 * kLowGroupContexts;
 // 2.7: the high models (a large residual's class) by the whole class of the
@@ -75,6 +86,11 @@ inline int64_t Predict(Neighbourhood level, uint32_t a, uint32_t b, uint32_t o, 
   } else {
     const int64_t before = prev[i * C + k];
     auto change = [&](size_t j) { return S(U(cur[j]) - U(prev[j])); };
+    if constexpr (kPredictor == ValuePredictor::kMean) {
+      // One formula for every level with a neighbour (without an edge, b is
+      // a, and the mean of a change with itself is that change): one branch.
+      return level == Neighbourhood::kNone ? before : S(U(before) + U(Mean(change(ia), change(ib))));
+    }
     switch (level) {
       case Neighbourhood::kTriangle:
         if constexpr (kPredictor == ValuePredictor::kElp)
@@ -235,11 +251,8 @@ __attribute__((always_inline)) inline uint32_t AttributeCodec::LowContext(bool r
   const uint32_t within = ContextWithin(own, a, b);
   if (!rate_caps) return (partial ? kGroupContexts : 0) + bucket * kComponentContexts + within;
   uint32_t low = (partial ? kLowGroupContexts : 0) + within;
-  if (bucket > 0) {
-    const uint32_t c = previous & 15;
-    const uint32_t previous_bucket = c == 0 ? 0 : c <= 2 ? 1 : 2;
-    low += kComponentContexts * (1 + (bucket - 1) * kPreviousBuckets + previous_bucket);
-  }
+  if (bucket > 0)
+    low += kComponentContexts * (1 + (bucket - 1) * kPreviousBuckets) + kPreviousBucketContexts.first[previous & 15];
   return low;
 }
 
@@ -368,6 +381,57 @@ void AttributeCodec::ReplicaPredictions(const LoopElement& e, const int64_t* cur
     out[k] = Predict<ValuePredictor::kElp>(e.level, e.a, e.b, e.o, cur, prev, i, k, 3, none, replica_floats_);
 }
 
+ResidualHighModel& AttributeCodec::HighModelOf(bool partial, uint32_t k, uint32_t own, uint32_t a, uint32_t b) {
+  return high_models_[HighContext(coding_.rate_caps, partial, k, own, a, b)];
+}
+
+template <ValuePredictor kPredictor>
+AdaptiveModel<2>* AttributeCodec::SignModelOf(uint32_t i, uint32_t k, int64_t predicted, const int64_t* cur,
+                                              const int64_t* prev, uint32_t own, uint32_t a, uint32_t b) {
+  if (!coding_.neighbour_contexts) return nullptr;
+  const LoopElement& e = loop_[i];
+  const uint32_t C = components_;
+  // The side of the prediction the alternative lies on: the space rule, or
+  // for the space predictor the element's value in the reference; none for
+  // an element without neighbours (whose keyframe residuals
+  // ShowKeyframeTail reads without their values).
+  int64_t side = 0;
+  if (e.level != Neighbourhood::kNone) {
+    const int64_t alternative =
+        kPredictor == ValuePredictor::kSpace
+            ? prev[size_t(i) * C + k]
+            : SpaceRule(e.level, size_t(e.a) * C + k, size_t(e.b) * C + k, size_t(e.o) * C + k, cur, i, k, C);
+    side = S(U(alternative) - U(predicted));
+  }
+  return SignModelAt(sign_models_.data(), std::min(k, kComponentBuckets - 1), e.level != Neighbourhood::kTriangle,
+                     SignContext(side == 0 ? 0 : side > 0 ? 1 : 2, own, a, b));
+}
+
+LengthModel* AttributeCodec::LengthModelOf(uint32_t i, uint32_t k) {
+  const LoopElement& e = loop_[i];
+  const uint32_t C = components_;
+  const uint8_t* last = last_length_.data();
+  return LengthModelAt(std::min(k, kComponentBuckets - 1),
+                       LengthContext(last[size_t(i) * C + k], last[size_t(e.a) * C + k], last[size_t(e.b) * C + k]));
+}
+
+template <ValuePredictor kPredictor>
+AttributeCodec::LargeResidual AttributeCodec::DecodeLarge(RansDecoder& rc, uint32_t i, uint32_t k, int64_t predicted,
+                                                          const int64_t* cur, const int64_t* prev, bool* corrupt) {
+  const LoopElement& e = loop_[i];
+  const uint32_t C = components_;
+  const size_t at = size_t(i) * C + k;
+  const uint32_t own = uint32_t(previous_class_[at]);
+  const uint32_t a = uint32_t(previous_class_[size_t(e.a) * C + k]);
+  const uint32_t b = uint32_t(previous_class_[size_t(e.b) * C + k]);
+  LargeResidual r;
+  r.value = DecodeLargeAttributeResidual(
+      rc, HighModelOf(e.level != Neighbourhood::kTriangle, k, own, a, b),
+      SignModelOf<kPredictor>(i, k, predicted, cur, prev, own, a, b), [&] { return LengthModelOf(i, k); },
+      &top_bit_models_[std::min(k, kComponentBuckets - 1)], &last_length_[at], &r.class_and_sign, corrupt);
+  return r;
+}
+
 template <bool kEncode, ValuePredictor kPredictor, uint32_t kComponents, typename Coder>
 bool AttributeCodec::Run(Coder* coders, int64_t* cur, const int64_t* prev, const ValueRule& rule) {
   const LoopElement* loop = loop_.data();
@@ -378,15 +442,13 @@ bool AttributeCodec::Run(Coder* coders, int64_t* cur, const int64_t* prev, const
   ClassMemory* previous_class = previous_class_.data();
   uint8_t* last_length = last_length_.data();
   ResidualLowModel* low_models = low_models_.data();
-  ResidualHighModel* high_models = high_models_.data();
   // The members the loops read, in locals: the loops' byte stores (class
   // memories, lengths) could alias the members, which would then be loaded
   // again for every value.
-  const bool rate_caps = coding_.rate_caps, neighbour_contexts = coding_.neighbour_contexts;
+  const bool rate_caps = coding_.rate_caps;
   const bool blocks = coding_.still_blocks;
   const FloatBits float_bits = float_bits_;
   const int64_t* const offsets = offsets_;
-  AdaptiveModel<2>* const sign_models = sign_models_.data();
   TopBitModels* const top_models = top_bit_models_.data();
   const ValueRule weights = rule;  // the blend's
   bool corrupt = false;
@@ -410,10 +472,13 @@ bool AttributeCodec::Run(Coder* coders, int64_t* cur, const int64_t* prev, const
   std::vector<int64_t> looked_predictions(kEncode ? size_t(C) * format::kStillBlockElements : 0);
   uint32_t looked_begin = 0;
   // One value: element i, component k, on `coder`; inlined, so that k is a
-  // constant at each call (a call per value cost a third of decoding).
+  // constant at each call (a call per value cost a third of decoding). A
+  // residual past the low model goes out of line with the value's indices
+  // only, and finds its models there (DecodeLarge): a small residual, the
+  // common one, then keeps nothing in memory for them.
   auto value = [&](Coder& coder, uint32_t i, uint32_t k) __attribute__((always_inline)) {
     const LoopElement& e = loop[i];
-    const uint32_t group = e.level == Neighbourhood::kTriangle ? 0 : kGroupContexts;
+    const bool partial = e.level != Neighbourhood::kTriangle;
     int64_t predicted;
     if constexpr (kEncode)
       predicted = blocks ? looked_predictions[size_t(i - looked_begin) * C + k] : predict(i, k);
@@ -423,44 +488,23 @@ bool AttributeCodec::Run(Coder* coders, int64_t* cur, const int64_t* prev, const
     const uint32_t own = uint32_t(previous_class[at]);
     const uint32_t a = uint32_t(previous_class[size_t(e.a) * C + k]);
     const uint32_t b = uint32_t(previous_class[size_t(e.b) * C + k]);
-    const uint32_t bucket = std::min(k, kComponentBuckets - 1);
-    ResidualLowModel& low = low_models[LowContext(rate_caps, group != 0, k, own, a, b, previous_component)];
-    // The high model is looked up only for a residual past the low model.
-    auto high_model = [&]() -> ResidualHighModel& {
-      return high_models[HighContext(rate_caps, group != 0, k, own, a, b)];
-    };
-    // A large residual's models; looked up only when one comes.
-    // Its inputs by value: this closure goes by reference to the large
-    // residual's out-of-line path, and capturing the value's locals by
-    // reference would keep them in memory for every value.
-    auto length_model = [this, bucket, own_length = last_length + at, a_length = last_length + size_t(e.a) * C + k,
-                         b_length = last_length + size_t(e.b) * C + k]() {
-      return LengthModelAt(bucket, LengthContext(*own_length, *a_length, *b_length));
-    };
-    auto sign_model = [&]() -> AdaptiveModel<2>* {
-      if (!neighbour_contexts) return nullptr;
-      // The side of the prediction the alternative lies on: the space rule,
-      // or for the space predictor the element's value in the reference;
-      // none for an element without neighbours (whose keyframe residuals
-      // ShowKeyframeTail reads without their values).
-      int64_t side = 0;
-      if (e.level != Neighbourhood::kNone) {
-        const int64_t alternative =
-            kPredictor == ValuePredictor::kSpace
-                ? prev[at]
-                : SpaceRule(e.level, size_t(e.a) * C + k, size_t(e.b) * C + k, size_t(e.o) * C + k, cur, i, k, C);
-        side = S(U(alternative) - U(predicted));
-      }
-      return SignModelAt(sign_models, bucket, group != 0, SignContext(side == 0 ? 0 : side > 0 ? 1 : 2, own, a, b));
-    };
-    TopBitModels* top = &top_models[bucket];
+    ResidualLowModel& low = low_models[LowContext(rate_caps, partial, k, own, a, b, previous_component)];
     uint8_t class_and_sign;
     if constexpr (kEncode) {
-      class_and_sign = EncodeAttributeResidual(coder, low, high_model, sign_model, length_model, top,
-                                               &last_length[at], S(U(cur[at]) - U(predicted)));
+      auto high_model = [&]() -> ResidualHighModel& { return HighModelOf(partial, k, own, a, b); };
+      auto sign_model = [&] { return SignModelOf<kPredictor>(i, k, predicted, cur, prev, own, a, b); };
+      auto length_model = [&] { return LengthModelOf(i, k); };
+      class_and_sign =
+          EncodeAttributeResidual(coder, low, high_model, sign_model, length_model,
+                                  &top_models[std::min(k, kComponentBuckets - 1)], &last_length[at],
+                                  S(U(cur[at]) - U(predicted)));
     } else {
-      const int64_t residual = DecodeAttributeResidual(coder, low, high_model, sign_model, length_model, top,
-                                                       &last_length[at], &class_and_sign, &corrupt);
+      auto large = [&](RansDecoder& slow) {
+        const LargeResidual r = DecodeLarge<kPredictor>(slow, i, k, predicted, cur, prev, &corrupt);
+        class_and_sign = r.class_and_sign;
+        return r.value;
+      };
+      const int64_t residual = DecodeAttributeResidual(coder, low, large, &last_length[at], &class_and_sign);
       cur[at] = S(U(predicted) + U(residual));
     }
     previous_class[at] = ClassMemory(class_and_sign);
@@ -734,14 +778,16 @@ Status AttributeCodec::ShowKeyframeTail(const ByteSpan* streams, size_t num_stre
       const uint32_t high = HighContext(coding_.rate_caps, true, k, 0, 0, 0);
       uint8_t last_length = 0;
       // No neighbours: the sentinel's memories (0), and no side.
-      DecodeAttributeResidual(
-          decoders[single ? 0 : C == 1 ? i % 2 : k], low_models_[low], [&]() -> ResidualHighModel& { return high_models_[high]; },
-          [&]() {
-            return coding_.neighbour_contexts ? SignModelAt(sign_models_.data(), bucket, true, SignContext(0, 0, 0, 0))
-                                              : nullptr;
-          },
-          [&]() { return LengthModelAt(bucket, LengthContext(0, 0, 0)); }, &top_bit_models_[bucket], &last_length,
-          &class_and_sign, &corrupt);
+      auto large = [&](RansDecoder& slow) {
+        return DecodeLargeAttributeResidual(
+            slow, high_models_[high],
+            coding_.neighbour_contexts ? SignModelAt(sign_models_.data(), bucket, true, SignContext(0, 0, 0, 0))
+                                       : nullptr,
+            [&]() { return LengthModelAt(bucket, LengthContext(0, 0, 0)); }, &top_bit_models_[bucket], &last_length,
+            &class_and_sign, &corrupt);
+      };
+      DecodeAttributeResidual(decoders[single ? 0 : C == 1 ? i % 2 : k], low_models_[low], large, &last_length,
+                              &class_and_sign);
     }
   }
   for (const RansDecoder& d : decoders) ok = ok && d.Finished();

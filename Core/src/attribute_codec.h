@@ -186,6 +186,21 @@ class AttributeCodec {
   void ReplicaPredictions(const LoopElement& e, const int64_t* cur, const int64_t* prev, uint32_t i,
                           int64_t out[3]) const;
   LengthModel* LengthModelAt(uint32_t bucket, uint32_t context);  // made on first use
+  // A residual past the low model (the decoder's out-of-line path) and the
+  // models it reads, from the value's indices: element i, component k.
+  struct LargeResidual {
+    int64_t value;
+    uint8_t class_and_sign;
+  };
+  template <ValuePredictor kPredictor>
+  __attribute__((noinline)) LargeResidual DecodeLarge(RansDecoder& rc, uint32_t i, uint32_t k, int64_t predicted,
+                                                      const int64_t* cur, const int64_t* prev, bool* corrupt);
+  ResidualHighModel& HighModelOf(bool partial, uint32_t k, uint32_t own, uint32_t a, uint32_t b);
+  // 2.5: null before (the sign is then a raw bit); own, a, b: class memories.
+  template <ValuePredictor kPredictor>
+  AdaptiveModel<2>* SignModelOf(uint32_t i, uint32_t k, int64_t predicted, const int64_t* cur, const int64_t* prev,
+                                uint32_t own, uint32_t a, uint32_t b);
+  LengthModel* LengthModelOf(uint32_t i, uint32_t k);
   // Sets every model's finest rate (rows made later take it too).
   void SetRateCap(int cap);
   static void SetRowRateCap(std::vector<LengthModel>* row, int cap);

@@ -91,14 +91,12 @@ inline uint8_t EncodeAttributeResidual(RansEncoder& rc, ResidualLowModel& low, c
   return ClassAndSign(kEscapeClass, negative);
 }
 
-// The large-residual path of DecodeAttributeResidual, kept out of line so
-// that the small one stays tight.
+// A residual past the low model, after its low symbol: length_model() is
+// asked only for an escape.
 template <typename LengthModelOf>
-__attribute__((noinline)) int64_t DecodeLargeAttributeResidual(RansDecoder& rc, ResidualHighModel& high,
-                                                               AdaptiveModel<2>* sign,
-                                                               const LengthModelOf& length_model, TopBitModels* top,
-                                                               uint8_t* last_length, uint8_t* class_and_sign,
-                                                               bool* corrupt) {
+inline int64_t DecodeLargeAttributeResidual(RansDecoder& rc, ResidualHighModel& high, AdaptiveModel<2>* sign,
+                                            const LengthModelOf& length_model, TopBitModels* top,
+                                            uint8_t* last_length, uint8_t* class_and_sign, bool* corrupt) {
   const int cls = kFirstHighClass + rc.DecodeSymbol(high);
   if (cls < kEscapeClass) {
     *last_length = 0;
@@ -144,18 +142,20 @@ __attribute__((noinline)) int64_t DecodeLargeAttributeResidual(RansDecoder& rc, 
   return int64_t(negative ? uint64_t(0) - m : m);
 }
 
-template <typename HighModelOf, typename SignModelOf, typename LengthModelOf>
-inline int64_t DecodeAttributeResidual(RansDecoder& rc, ResidualLowModel& low, const HighModelOf& high_model,
-                                       const SignModelOf& sign_model, const LengthModelOf& length_model,
-                                       TopBitModels* top, uint8_t* last_length, uint8_t* class_and_sign,
-                                       bool* corrupt) {
+// Decodes a residual whose low model is `low`; large(slow) decodes the rest
+// of one past it (on a copy of the decoder, whose address then does not
+// escape: it stays in registers) and sets its class and sign, usually
+// through DecodeLargeAttributeResidual. A caller keeps the path out of line
+// so that the small residual's stays tight.
+template <typename Large>
+__attribute__((always_inline)) inline int64_t DecodeAttributeResidual(RansDecoder& rc, ResidualLowModel& low,
+                                                                      const Large& large, uint8_t* last_length,
+                                                                      uint8_t* class_and_sign) {
   const int s = rc.DecodeSymbol(low);
   if (__builtin_expect(s == kLowLarger, 0)) {
     rc.EndStep(0);
     RansDecoder slow = rc;
-    const int64_t r =
-        DecodeLargeAttributeResidual(slow, high_model(), sign_model(), length_model, top, last_length, class_and_sign,
-                                     corrupt);
+    const int64_t r = large(slow);
     rc = slow;
     return r;
   }

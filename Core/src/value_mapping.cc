@@ -50,8 +50,11 @@ void UnmapExact(const int64_t* codes, const std::vector<uint32_t>& order, uint32
   const uint32_t* const elements = order.data();
   const size_t n = order.size();
   WithComponents(components, [&](auto C) {
-    for (size_t i = 0; i < n; ++i)
-      for (uint32_t k = 0; k < C; ++k) Store<T>(values, size_t(elements[i]) * C + k, value_of(codes[i * C + k]));
+    for (size_t i = 0; i < n; ++i) {
+      // In a local: the stores would otherwise have it loaded for each.
+      const size_t to = size_t(elements[i]) * C;
+      for (uint32_t k = 0; k < C; ++k) Store<T>(values, to + k, value_of(codes[i * C + k]));
+    }
   });
 }
 

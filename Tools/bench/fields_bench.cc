@@ -48,6 +48,7 @@ const char kUsage[] =
     "  --write-pvd DIR write each generated case as a .pvd series of .vtp into DIR\n"
     "  --predictor P   the positions' predictor at a tolerance (default: the encoder's, auto\n"
     "                  for a file with arrays; elp, auto, ...)\n"
+    "  --runs N        decode timings: the median of N runs each, taken in turns (3)\n"
     "  --pieces LIST   also code each case and mode in these piece counts, and give\n"
     "                  their bytes and ratio to one piece (e.g. 2,4,16,64)\n";
 
@@ -289,8 +290,9 @@ struct DynapackResult {
   std::vector<double> bounds;
 };
 
+// decode_runs: the runs of each decode timing, whose median it takes.
 Status RunDynapack(const FieldAnimation& a, const std::vector<Stack>& stacks, double relative,
-                   Predictor predictor, uint32_t pieces, DynapackResult* out) {
+                   Predictor predictor, uint32_t pieces, int decode_runs, DynapackResult* out) {
   std::vector<AttributeSpec> specs;
   std::vector<size_t> coded_index;  // per spec: the frame array it is
   for (size_t i = 0; i < a.arrays[0].size(); ++i) {
@@ -392,35 +394,40 @@ Status RunDynapack(const FieldAnimation& a, const std::vector<Stack>& stacks, do
     }
     return decoder;
   };
-  // Decode times, each the median of three runs, on one thread: the
-  // positions alone, the positions with each array in turn (that array's
-  // time is the difference), and everything; then everything on the
-  // machine's cores.
-  auto timed_decode = [&](int only, uint32_t threads = 1) -> Result<double> {
+  // Decode times on one thread: the positions alone, the positions with
+  // each array in turn (that array's time is the difference), and
+  // everything; then everything on the machine's cores. Each is the median
+  // of decode_runs runs, taken in turns after one untimed round, so that
+  // a warm-up or a change in the machine's load falls on every setting
+  // alike (this machine is shared), not on whichever is timed first.
+  struct Setting {
+    int only;
+    uint32_t threads;
     std::vector<double> runs;
-    for (int run = 0; run < 3; ++run) {
+  };
+  std::vector<Setting> settings = {{-1, 1, {}}, {-2, 1, {}}};
+  for (size_t i = 0; i < specs.size(); ++i) settings.push_back({int(i), 1, {}});
+  settings.push_back({-2, 0, {}});
+  for (int round = 0; round <= decode_runs; ++round)
+    for (Setting& setting : settings) {
       double seconds;
       Result<std::unique_ptr<Decoder>> decoded = decode_all(
-          only, threads, [](const Decoder&, uint32_t, const std::vector<uint8_t>&, const std::vector<std::vector<uint8_t>>&) {},
+          setting.only, setting.threads,
+          [](const Decoder&, uint32_t, const std::vector<uint8_t>&, const std::vector<std::vector<uint8_t>>&) {},
           &seconds);
       if (!decoded.ok()) return decoded.status();
-      runs.push_back(seconds);
+      if (round > 0) setting.runs.push_back(seconds);
     }
+  auto median = [](std::vector<double> runs) {
     std::sort(runs.begin(), runs.end());
-    return runs[1];
+    return runs[runs.size() / 2];
   };
-  Result<double> timed = timed_decode(-1);
-  if (!timed.ok()) return timed.status();
-  out->positions_seconds = timed.value();
-  if (!(timed = timed_decode(-2)).ok()) return timed.status();
-  out->decode_seconds = timed.value();
+  out->positions_seconds = median(settings[0].runs);
+  out->decode_seconds = median(settings[1].runs);
   out->array_seconds.clear();
-  for (size_t i = 0; i < specs.size(); ++i) {
-    if (!(timed = timed_decode(int(i))).ok()) return timed.status();
-    out->array_seconds.push_back(std::max(0.0, timed.value() - out->positions_seconds));
-  }
-  if (!(timed = timed_decode(-2, 0)).ok()) return timed.status();
-  out->threaded_decode_seconds = timed.value();
+  for (size_t i = 0; i < specs.size(); ++i)
+    out->array_seconds.push_back(std::max(0.0, median(settings[2 + i].runs) - out->positions_seconds));
+  out->threaded_decode_seconds = median(settings.back().runs);
   out->threads = std::max(1u, std::thread::hardware_concurrency());
 
   // Then a pass that checks every value.
@@ -535,6 +542,7 @@ int Run(int argc, char** argv) {
   std::vector<uint32_t> piece_counts;
   bool small = false, tiny = false, targets = false;
   Predictor predictor = Predictor::kDefault;
+  int decode_runs = 3;
   std::string scratch, write_pvd;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -559,6 +567,10 @@ int Run(int argc, char** argv) {
         if (p < 1 || p > long(kMaxPieces)) { std::fprintf(stderr, "--pieces wants 1..%u\n%s", kMaxPieces, kUsage); return 1; }
         piece_counts.push_back(uint32_t(p));
       }
+    }
+    else if (a == "--runs") {
+      decode_runs = std::atoi(value().c_str());
+      if (decode_runs < 1 || decode_runs > 1000) { std::fprintf(stderr, "--runs wants 1..1000\n%s", kUsage); return 1; }
     }
     else if (a == "--predictor") {
       const std::optional<Predictor> p = ParsePredictor(value());
@@ -609,12 +621,12 @@ int Run(int argc, char** argv) {
     for (const std::string& mode : modes) {
       const double relative = mode == "lossless" ? 0 : std::atof(mode.c_str() + 4);
       DynapackResult d;
-      Status s = RunDynapack(a, stacks, relative, predictor, 1, &d);
+      Status s = RunDynapack(a, stacks, relative, predictor, 1, decode_runs, &d);
       if (!s.ok()) { std::fprintf(stderr, "%s %s: %s\n", a.name.c_str(), mode.c_str(), s.message().c_str()); return 2; }
       std::string piece_cost;
       for (uint32_t pieces : piece_counts) {
         DynapackResult p;
-        if (!(s = RunDynapack(a, stacks, relative, predictor, pieces, &p)).ok()) {
+        if (!(s = RunDynapack(a, stacks, relative, predictor, pieces, decode_runs, &p)).ok()) {
           std::fprintf(stderr, "%s %s, %u pieces: %s\n", a.name.c_str(), mode.c_str(), pieces, s.message().c_str());
           return 2;
         }

@@ -1,0 +1,80 @@
+#!/usr/bin/env bash
+# Issue 10's speed target, by instructions: what one array value costs to
+# decode beside one position coordinate, on the same values. The small
+# cloth (1,600 points, 30 frames) is copied twice: with only a point array
+# "coords" equal to the points, and with no array. Both are coded at the
+# positions' bound of its rel 1e-3 run, the positions by the frame codec
+# (--predictor elp) or the attribute codec (auto); Valgrind counts the
+# instructions of `decode --format null --threads 1` over frames 0-29 less
+# frame 0 alone, per value of frames 1-29:
+#   ELP coordinate       = none-elp / values
+#   auto coordinate      = none-auto / values
+#   array value          = (only-elp - none-elp) / values
+# (A copy with auto positions is not a fair third row: the kinematic rule
+# of 2.14 then predicts the positions from the array, which they equal.)
+#   Tools/bench/array_cost.sh [BUILD_DIR]   (a VTK build: it reads .pvd)
+# Needs valgrind and pvpython (Debian: paraview, python3-paraview).
+set -euo pipefail
+here=$(cd "$(dirname "$0")/../.." && pwd)
+build=${1:-$here/build}
+dynapack=$build/Tools/dynapack
+bench=$build/Tools/bench/dynapack-fields-bench
+for tool in "$dynapack" "$bench"; do [ -x "$tool" ] || { echo "no $tool: build first" >&2; exit 1; }; done
+command -v valgrind > /dev/null || { echo "needs valgrind" >&2; exit 1; }
+work=$(mktemp -d "${TMPDIR:-/tmp}/dynapack-array-cost-XXXXXX")
+trap 'rm -rf "$work"' EXIT
+
+"$bench" --small --cases cloth --modes rel:1e-3 --write-pvd "$work/cloth" > /dev/null
+pvd=$(ls "$work"/cloth/*/*.pvd | head -1)
+cat > "$work/copy.py" << 'EOF'
+# Two copies of the series: "only" with a point array "coords" equal to the
+# points and no other array, "none" with no array at all.
+import os, re, sys
+from vtkmodules.vtkIOXML import vtkXMLPolyDataReader, vtkXMLPolyDataWriter
+from vtkmodules.util.numpy_support import vtk_to_numpy, numpy_to_vtk
+import numpy as np
+src, work = sys.argv[1], sys.argv[2]
+text = open(src).read()
+for copy in ("only", "none"):
+    out = os.path.join(work, copy)
+    os.makedirs(out, exist_ok=True)
+    for name in re.findall(r'file="([^"]+)"', text):
+        reader = vtkXMLPolyDataReader()
+        reader.SetFileName(os.path.join(os.path.dirname(src), name))
+        reader.Update()
+        mesh = reader.GetOutput()
+        for data in (mesh.GetPointData(), mesh.GetCellData()):
+            while data.GetNumberOfArrays():
+                data.RemoveArray(0)
+        if copy == "only":
+            coords = numpy_to_vtk(vtk_to_numpy(mesh.GetPoints().GetData()).astype(np.float32).copy(), deep=1)
+            coords.SetName("coords")
+            mesh.GetPointData().AddArray(coords)
+        writer = vtkXMLPolyDataWriter()
+        writer.SetFileName(os.path.join(out, name))
+        writer.SetInputData(mesh)
+        writer.SetDataModeToBinary()
+        writer.Write()
+    open(os.path.join(out, "case.pvd"), "w").write(text)
+EOF
+pvpython "$work/copy.py" "$pvd" "$work" > /dev/null
+bound=0.0020628767  # the cloth's positions at rel 1e-3 (the bench's point bound)
+"$dynapack" encode -q "$work/none/case.pvd" -o "$work/none-elp.dpk" --max-error $bound --predictor elp
+"$dynapack" encode -q "$work/none/case.pvd" -o "$work/none-auto.dpk" --max-error $bound --predictor auto
+"$dynapack" encode -q "$work/only/case.pvd" -o "$work/only-elp.dpk" --max-error $bound --predictor elp \
+  --array-tolerance coords=$bound
+
+count() {  # count FILE FRAMES: instructions of one decode
+  valgrind --tool=cachegrind --cache-sim=no --cachegrind-out-file=/dev/null \
+    "$dynapack" decode -q "$1" --format null --threads 1 --frames "$2" 2>&1 |
+    awk '/I *refs/ {gsub(",", "", $NF); print $NF}'
+}
+span() { echo $(( $(count "$1" 0:30) - $(count "$1" 0:1) )); }
+values=$((1600 * 3 * 29))
+elp=$(span "$work/none-elp.dpk")
+auto=$(span "$work/none-auto.dpk")
+array=$(( $(span "$work/only-elp.dpk") - elp ))
+awk -v e="$elp" -v a="$auto" -v r="$array" -v n="$values" 'BEGIN {
+  printf "| instructions per value | ELP coordinate | auto coordinate | array value | array / ELP | array / auto |\n"
+  printf "|---|---:|---:|---:|---:|---:|\n"
+  printf "| cloth-1600, frames 1-29 | %.1f | %.1f | %.1f | %.2fx | %.3fx |\n", e / n, a / n, r / n, r / e, r / a }'
