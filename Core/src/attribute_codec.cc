@@ -171,11 +171,21 @@ AttributeCodec::AttributeCodec(const std::vector<VertexRecord>* records, uint32_
     : components_(components), coding_(coding) {
   SetFloats(floats);
   const uint32_t n = uint32_t(records->size());
+  // LowContext in two parts, so that the loops add them: the formula's,
+  // taken apart (it is a sum of the neighbourhood's, the class memories'
+  // and the bucket's and previous class's terms).
+  const uint32_t no_within = ContextWithin(0, 0, 0);
+  low_offsets_.resize(kComponentBuckets * 16);
+  for (uint32_t bucket = 0; bucket < kComponentBuckets; ++bucket)
+    for (uint32_t c = 0; c < 16; ++c)
+      low_offsets_[bucket * 16 + c] = uint16_t(LowContext(coding_.rate_caps, false, bucket, 0, 0, 0, c) - no_within);
   loop_.resize(n);
   for (uint32_t i = 0; i < n; ++i) {
     const VertexRecord& r = (*records)[i];
     LoopElement& e = loop_[i];
     e.level = r.level;
+    e.low_group = uint16_t(
+        LowContext(coding_.rate_caps, r.level != Neighbourhood::kTriangle, 0, 0, 0, 0, 0) - no_within);
     // Missing neighbours read the sentinel's class memory, which stays 0.
     e.a = r.level >= Neighbourhood::kOne ? r.a : n;
     e.b = r.level >= Neighbourhood::kEdge ? r.b : e.a;
@@ -196,7 +206,7 @@ void AttributeCodec::Reset() {
   length_rows_.resize(size_t(kLengthRows) * kComponentBuckets);
   top_bit_models_.assign(kComponentBuckets, TopBitModels());
   sign_models_.assign(coding_.neighbour_contexts ? kComponentBuckets * 2 * kSignContexts : 0, AdaptiveModel<2>());
-  last_length_.assign(size_t(components_) * (loop_.size() + 1), 0);  // and the sentinel's
+  last_length_.assign(size_t(components_) * (loop_.size() + 1), LengthMemory{0});  // and the sentinel's
   if (coding_.still_blocks) {
     still_models_.assign(kStillBuckets * 4, AdaptiveModel<2>());
     const size_t blocks = (loop_.size() + format::kStillBlockElements - 1) / format::kStillBlockElements;
@@ -410,9 +420,10 @@ AdaptiveModel<2>* AttributeCodec::SignModelOf(uint32_t i, uint32_t k, int64_t pr
 LengthModel* AttributeCodec::LengthModelOf(uint32_t i, uint32_t k) {
   const LoopElement& e = loop_[i];
   const uint32_t C = components_;
-  const uint8_t* last = last_length_.data();
+  const LengthMemory* last = last_length_.data();
   return LengthModelAt(std::min(k, kComponentBuckets - 1),
-                       LengthContext(last[size_t(i) * C + k], last[size_t(e.a) * C + k], last[size_t(e.b) * C + k]));
+                       LengthContext(uint32_t(last[size_t(i) * C + k]), uint32_t(last[size_t(e.a) * C + k]),
+                                     uint32_t(last[size_t(e.b) * C + k])));
 }
 
 template <ValuePredictor kPredictor>
@@ -440,12 +451,12 @@ bool AttributeCodec::Run(Coder* coders, int64_t* cur, const int64_t* prev, const
   // and its component's models fold into the loop.
   const uint32_t C = kComponents ? kComponents : components_;
   ClassMemory* previous_class = previous_class_.data();
-  uint8_t* last_length = last_length_.data();
+  LengthMemory* last_length = last_length_.data();
   ResidualLowModel* low_models = low_models_.data();
+  const uint16_t* low_offsets = low_offsets_.data();
   // The members the loops read, in locals: the loops' byte stores (class
   // memories, lengths) could alias the members, which would then be loaded
   // again for every value.
-  const bool rate_caps = coding_.rate_caps;
   const bool blocks = coding_.still_blocks;
   const FloatBits float_bits = float_bits_;
   const int64_t* const offsets = offsets_;
@@ -478,7 +489,6 @@ bool AttributeCodec::Run(Coder* coders, int64_t* cur, const int64_t* prev, const
   // common one, then keeps nothing in memory for them.
   auto value = [&](Coder& coder, uint32_t i, uint32_t k) __attribute__((always_inline)) {
     const LoopElement& e = loop[i];
-    const bool partial = e.level != Neighbourhood::kTriangle;
     int64_t predicted;
     if constexpr (kEncode)
       predicted = blocks ? looked_predictions[size_t(i - looked_begin) * C + k] : predict(i, k);
@@ -488,15 +498,20 @@ bool AttributeCodec::Run(Coder* coders, int64_t* cur, const int64_t* prev, const
     const uint32_t own = uint32_t(previous_class[at]);
     const uint32_t a = uint32_t(previous_class[size_t(e.a) * C + k]);
     const uint32_t b = uint32_t(previous_class[size_t(e.b) * C + k]);
-    ResidualLowModel& low = low_models[LowContext(rate_caps, partial, k, own, a, b, previous_component)];
+    // LowContext(rate_caps, partial, k, own, a, b, previous_component).
+    const uint32_t bucket = std::min(k, kComponentBuckets - 1);
+    ResidualLowModel& low = low_models[e.low_group + ContextWithin(own, a, b) +
+                                       (k > 0 ? low_offsets[bucket * 16 + (previous_component & 15)] : 0)];
     uint8_t class_and_sign;
     if constexpr (kEncode) {
-      auto high_model = [&]() -> ResidualHighModel& { return HighModelOf(partial, k, own, a, b); };
+      auto high_model = [&]() -> ResidualHighModel& {
+        return HighModelOf(e.level != Neighbourhood::kTriangle, k, own, a, b);
+      };
       auto sign_model = [&] { return SignModelOf<kPredictor>(i, k, predicted, cur, prev, own, a, b); };
       auto length_model = [&] { return LengthModelOf(i, k); };
       class_and_sign =
           EncodeAttributeResidual(coder, low, high_model, sign_model, length_model,
-                                  &top_models[std::min(k, kComponentBuckets - 1)], &last_length[at],
+                                  &top_models[bucket], &last_length[at],
                                   S(U(cur[at]) - U(predicted)));
     } else {
       auto large = [&](RansDecoder& slow) {
@@ -516,7 +531,7 @@ bool AttributeCodec::Run(Coder* coders, int64_t* cur, const int64_t* prev, const
     const size_t at = size_t(i) * C + k;
     if constexpr (!kEncode) cur[at] = predict(i, k);  // the encoder's look made it
     previous_class[at] = ClassMemory(0);
-    last_length[at] = 0;
+    last_length[at] = LengthMemory{0};
     previous_component = 0;
   };
   // 2.9: per component, whether the block is still (block 0's context:
@@ -776,7 +791,7 @@ Status AttributeCodec::ShowKeyframeTail(const ByteSpan* streams, size_t num_stre
       // The previous component's class and sign: this element's, just read.
       const uint32_t low = LowContext(coding_.rate_caps, true, k, 0, 0, 0, k > 0 ? class_and_sign : 0);
       const uint32_t high = HighContext(coding_.rate_caps, true, k, 0, 0, 0);
-      uint8_t last_length = 0;
+      LengthMemory last_length{0};
       // No neighbours: the sentinel's memories (0), and no side.
       auto large = [&](RansDecoder& slow) {
         return DecodeLargeAttributeResidual(

@@ -154,6 +154,7 @@ class AttributeCodec {
   struct LoopElement {
     uint32_t a, b, o;     // coding indices; the sentinel for missing ones
     Neighbourhood level;
+    uint16_t low_group;   // LowContext's first context for the element's neighbourhood
   };
   // kComponents: 1 or 3, or 0 for any other count.
   template <bool kEncode, ValuePredictor kPredictor, uint32_t kComponents, typename Coder>
@@ -238,6 +239,10 @@ class AttributeCodec {
   FloatBits replica_floats_ = FloatBits::kNone;  // the floats the integers are; kNone: integers
   std::vector<LoopElement> loop_;
   std::vector<ResidualLowModel> low_models_;
+  // LowContext's part from the component's bucket and the previous
+  // component's class (& 15), per bucket and class: with the element's
+  // low_group and the class memories' ContextWithin, it is LowContext.
+  std::vector<uint16_t> low_offsets_;
   std::vector<ResidualHighModel> high_models_;
   enum class ClassMemory : uint8_t {};
   std::vector<ClassMemory> previous_class_;  // per element and component, then the sentinel's
@@ -245,7 +250,7 @@ class AttributeCodec {
   std::vector<std::vector<LengthModel>> length_rows_;
   std::vector<TopBitModels> top_bit_models_;  // per component bucket
   std::vector<AdaptiveModel<2>> sign_models_;  // 2.5: per component bucket, group and SignContext
-  std::vector<uint8_t> last_length_;         // per element and component
+  std::vector<LengthMemory> last_length_;    // per element and component
   std::vector<AdaptiveModel<2>> still_models_;  // 2.9: kStillBuckets x 4
   std::vector<uint8_t> still_memory_;         // 2.9: per block and component, still when last coded
   // 2.9: per component, whether the block Run coded last was still (what

@@ -34,6 +34,10 @@ struct TopBitModels {
   AdaptiveModel<2> by_class[kEscapeClass];  // classes 4..14
 };
 constexpr int kLengthContexts = 65;  // the last length, 0..64
+// An element's length of its last escape (0: none), as the length models'
+// context reads it. A type of its own, not a byte: a byte's store may alias
+// anything, and the attribute loops would then load again what they hold.
+enum class LengthMemory : uint8_t {};
 
 // The models of a residual past the low model come from the codec's
 // contexts, through callables asked only when they are needed (the contexts
@@ -45,11 +49,11 @@ constexpr int kLengthContexts = 65;  // the last length, 0..64
 template <typename HighModelOf, typename SignModelOf, typename LengthModelOf>
 inline uint8_t EncodeAttributeResidual(RansEncoder& rc, ResidualLowModel& low, const HighModelOf& high_model,
                                        const SignModelOf& sign_model, const LengthModelOf& length_model,
-                                       TopBitModels* top, uint8_t* last_length, int64_t r) {
+                                       TopBitModels* top, LengthMemory* last_length, int64_t r) {
   ResidualHighModel& high = high_model();
   const uint64_t m = r < 0 ? uint64_t(0) - uint64_t(r) : uint64_t(r);
   if (m <= 4) {
-    *last_length = 0;
+    *last_length = LengthMemory{0};
     return EncodeResidual(rc, low, high, r);
   }
   AdaptiveModel<2>* const sign = sign_model();
@@ -58,7 +62,7 @@ inline uint8_t EncodeAttributeResidual(RansEncoder& rc, ResidualLowModel& low, c
   if (m <= kEscapeBase) {
     // Classes 4..14: the raw bits but the top one (and the sign, when it is
     // raw) in the class's step, then the top one as a symbol of the class.
-    *last_length = 0;
+    *last_length = LengthMemory{0};
     const int cls = ClassOf(m), bits = cls - 2;
     const uint32_t offset = uint32_t(m - 1 - (uint64_t(1) << bits));
     const uint32_t below = offset & ((1u << (bits - 1)) - 1);
@@ -87,7 +91,7 @@ inline uint8_t EncodeAttributeResidual(RansEncoder& rc, ResidualLowModel& low, c
     rc.Encode(*sign, negative);
   else
     rc.Put(negative, 1);
-  *last_length = uint8_t(n);
+  *last_length = LengthMemory(n);
   return ClassAndSign(kEscapeClass, negative);
 }
 
@@ -96,10 +100,10 @@ inline uint8_t EncodeAttributeResidual(RansEncoder& rc, ResidualLowModel& low, c
 template <typename LengthModelOf>
 inline int64_t DecodeLargeAttributeResidual(RansDecoder& rc, ResidualHighModel& high, AdaptiveModel<2>* sign,
                                             const LengthModelOf& length_model, TopBitModels* top,
-                                            uint8_t* last_length, uint8_t* class_and_sign, bool* corrupt) {
+                                            LengthMemory* last_length, uint8_t* class_and_sign, bool* corrupt) {
   const int cls = kFirstHighClass + rc.DecodeSymbol(high);
   if (cls < kEscapeClass) {
-    *last_length = 0;
+    *last_length = LengthMemory{0};
     const int bits = cls - 2;
     uint32_t raw, negative;
     if (sign) {
@@ -132,11 +136,11 @@ inline int64_t DecodeLargeAttributeResidual(RansDecoder& rc, ResidualHighModel& 
   const uint64_t x = (uint64_t(1) << (n - 1)) + rest;
   if (n == 64 || x > kMaxAttributeResidual - kEscapeBase) {
     *corrupt = true;
-    *last_length = 0;
+    *last_length = LengthMemory{0};
     *class_and_sign = ClassAndSign(kEscapeClass, false);
     return 0;
   }
-  *last_length = uint8_t(n);
+  *last_length = LengthMemory(n);
   *class_and_sign = ClassAndSign(kEscapeClass, negative);
   const uint64_t m = x + kEscapeBase;
   return int64_t(negative ? uint64_t(0) - m : m);
@@ -149,7 +153,7 @@ inline int64_t DecodeLargeAttributeResidual(RansDecoder& rc, ResidualHighModel& 
 // so that the small residual's stays tight.
 template <typename Large>
 __attribute__((always_inline)) inline int64_t DecodeAttributeResidual(RansDecoder& rc, ResidualLowModel& low,
-                                                                      const Large& large, uint8_t* last_length,
+                                                                      const Large& large, LengthMemory* last_length,
                                                                       uint8_t* class_and_sign) {
   const int s = rc.DecodeSymbol(low);
   if (__builtin_expect(s == kLowLarger, 0)) {
@@ -159,7 +163,7 @@ __attribute__((always_inline)) inline int64_t DecodeAttributeResidual(RansDecode
     rc = slow;
     return r;
   }
-  *last_length = 0;
+  *last_length = LengthMemory{0};
   return FinishSmallResidual(rc, s, class_and_sign);
 }
 
