@@ -3,10 +3,10 @@
 # decode beside one position coordinate, on the same values. The small
 # cloth (1,600 points, 30 frames) is copied twice: with only a point array
 # "coords" equal to the points, and with no array. Both are coded at the
-# positions' bound of its rel 1e-3 run, the positions by the frame codec
-# (--predictor elp) or the attribute codec (auto); Valgrind counts the
-# instructions of `decode --format null --threads 1` over frames 0-29 less
-# frame 0 alone, per value of frames 1-29:
+# positions' bound of its rel 1e-3 run (printed), the positions by the
+# frame codec (--predictor elp) or the attribute codec (auto). Valgrind
+# counts the instructions of `decode --format null --threads 1` over frames
+# 0-29 less frame 0 alone, per value of frames 1-29:
 #   ELP coordinate       = none-elp / values
 #   auto coordinate      = none-auto / values
 #   array value          = (only-elp - none-elp) / values
@@ -56,9 +56,20 @@ for copy in ("only", "none"):
         writer.SetDataModeToBinary()
         writer.Write()
     open(os.path.join(out, "case.pvd"), "w").write(text)
+# The positions' bound of the bench's rel 1e-3 run: 1e-3 x the largest
+# extent of the points' box over all frames.
+low, high = None, None
+for name in re.findall(r'file="([^"]+)"', text):
+    reader = vtkXMLPolyDataReader()
+    reader.SetFileName(os.path.join(os.path.dirname(src), name))
+    reader.Update()
+    points = vtk_to_numpy(reader.GetOutput().GetPoints().GetData()).astype(np.float64)
+    low = points.min(axis=0) if low is None else np.minimum(low, points.min(axis=0))
+    high = points.max(axis=0) if high is None else np.maximum(high, points.max(axis=0))
+open(os.path.join(work, "bound"), "w").write("%.17g" % (1e-3 * float((high - low).max())))
 EOF
 pvpython "$work/copy.py" "$pvd" "$work" > /dev/null
-bound=0.0020628767  # the cloth's positions at rel 1e-3 (the bench's point bound)
+bound=$(cat "$work/bound")
 "$dynapack" encode -q "$work/none/case.pvd" -o "$work/none-elp.dpk" --max-error $bound --predictor elp
 "$dynapack" encode -q "$work/none/case.pvd" -o "$work/none-auto.dpk" --max-error $bound --predictor auto
 "$dynapack" encode -q "$work/only/case.pvd" -o "$work/only-elp.dpk" --max-error $bound --predictor elp \
@@ -74,6 +85,7 @@ values=$((1600 * 3 * 29))
 elp=$(span "$work/none-elp.dpk")
 auto=$(span "$work/none-auto.dpk")
 array=$(( $(span "$work/only-elp.dpk") - elp ))
+echo "positions' bound: $bound"
 awk -v e="$elp" -v a="$auto" -v r="$array" -v n="$values" 'BEGIN {
   printf "| instructions per value | ELP coordinate | auto coordinate | array value | array / ELP | array / auto |\n"
   printf "|---|---:|---:|---:|---:|---:|\n"

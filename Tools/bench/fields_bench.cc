@@ -420,7 +420,8 @@ Status RunDynapack(const FieldAnimation& a, const std::vector<Stack>& stacks, do
     }
   auto median = [](std::vector<double> runs) {
     std::sort(runs.begin(), runs.end());
-    return runs[runs.size() / 2];
+    const size_t h = runs.size() / 2;
+    return runs.size() % 2 ? runs[h] : (runs[h - 1] + runs[h]) / 2;
   };
   out->positions_seconds = median(settings[0].runs);
   out->decode_seconds = median(settings[1].runs);
