@@ -16,17 +16,6 @@ constexpr uint32_t kContexts = 2 * kGroupContexts;  // full neighbourhood or not
 // of the element's previous component too (a vector's residuals are large
 // together): 0, 1..2, 3 and up.
 constexpr uint32_t kPreviousBuckets = 3;
-// The previous component's class (0..15) to its bucket's first context, as
-// a table: it is asked for most values.
-struct PreviousBucketTable {
-  uint16_t first[16];
-};
-constexpr PreviousBucketTable MakePreviousBucketTable() {
-  PreviousBucketTable t{};
-  for (uint32_t c = 0; c < 16; ++c) t.first[c] = uint16_t(kComponentContexts * (c == 0 ? 0 : c <= 2 ? 1 : 2));
-  return t;
-}
-constexpr PreviousBucketTable kPreviousBucketContexts = MakePreviousBucketTable();
 constexpr uint32_t kLowGroupContexts = kComponentContexts * (1 + (kComponentBuckets - 1) * kPreviousBuckets);
 constexpr uint32_t kLowContexts = 2 * kLowGroupContexts;
 // 2.7: the high models (a large residual's class) by the whole class of the
@@ -171,9 +160,10 @@ AttributeCodec::AttributeCodec(const std::vector<VertexRecord>* records, uint32_
     : components_(components), coding_(coding) {
   SetFloats(floats);
   const uint32_t n = uint32_t(records->size());
-  // LowContext in two parts, so that the loops add them: the formula's,
-  // taken apart (it is a sum of the neighbourhood's, the class memories'
-  // and the bucket's and previous class's terms).
+  // LowContext is a sum of three terms: the neighbourhood's (low_group),
+  // the class memories' (ContextWithin) and the bucket's and previous
+  // class's (low_offsets_). The loops add them; the first and last are
+  // taken from LowContext here.
   const uint32_t no_within = ContextWithin(0, 0, 0);
   low_offsets_.resize(kComponentBuckets * 16);
   for (uint32_t bucket = 0; bucket < kComponentBuckets; ++bucket)
@@ -253,20 +243,23 @@ void AttributeCodec::SetRowRateCap(std::vector<LengthModel>* row, int cap) {
   }
 }
 
-// Inlined into each value's step, where k and the file's features fold in.
-__attribute__((always_inline)) inline uint32_t AttributeCodec::LowContext(bool rate_caps, bool partial, uint32_t k,
-                                                                          uint32_t own, uint32_t a, uint32_t b,
-                                                                          uint32_t previous) {
+// The loops add its parts, which the constructor takes from it (low_group,
+// low_offsets_); ShowKeyframeTail asks it whole.
+uint32_t AttributeCodec::LowContext(bool rate_caps, bool partial, uint32_t k, uint32_t own, uint32_t a, uint32_t b,
+                                    uint32_t previous) {
   const uint32_t bucket = std::min(k, kComponentBuckets - 1);
   const uint32_t within = ContextWithin(own, a, b);
   if (!rate_caps) return (partial ? kGroupContexts : 0) + bucket * kComponentContexts + within;
   uint32_t low = (partial ? kLowGroupContexts : 0) + within;
-  if (bucket > 0)
-    low += kComponentContexts * (1 + (bucket - 1) * kPreviousBuckets) + kPreviousBucketContexts.first[previous & 15];
+  if (bucket > 0) {
+    const uint32_t c = previous & 15;
+    const uint32_t previous_bucket = c == 0 ? 0 : c <= 2 ? 1 : 2;
+    low += kComponentContexts * (1 + (bucket - 1) * kPreviousBuckets + previous_bucket);
+  }
   return low;
 }
 
-// Forced inline, as LowContext: these are asked in the attribute loops.
+// Forced inline: the encoder's loops ask it for every value.
 __attribute__((always_inline)) inline uint32_t AttributeCodec::HighContext(bool rate_caps, bool partial, uint32_t k,
                                                                            uint32_t own, uint32_t a, uint32_t b) {
   if (!rate_caps) return LowContext(false, partial, k, own, a, b, 0);  // one context for both before 2.7
@@ -454,9 +447,8 @@ bool AttributeCodec::Run(Coder* coders, int64_t* cur, const int64_t* prev, const
   LengthMemory* last_length = last_length_.data();
   ResidualLowModel* low_models = low_models_.data();
   const uint16_t* low_offsets = low_offsets_.data();
-  // The members the loops read, in locals: the loops' byte stores (class
-  // memories, lengths) could alias the members, which would then be loaded
-  // again for every value.
+  // The members the loops read, in locals: the loops' stores could alias
+  // the members, which would then be loaded again for every value.
   const bool blocks = coding_.still_blocks;
   const FloatBits float_bits = float_bits_;
   const int64_t* const offsets = offsets_;

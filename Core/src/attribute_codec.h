@@ -213,8 +213,7 @@ class AttributeCodec {
   // The contexts of a residual's low and high models (one before 2.7):
   // own, a, b are class memories, previous the class and sign of the
   // element's previous component this frame (read for k > 0); partial: no
-  // full neighbourhood.
-  // rate_caps: the file's (the loops pass a copy held in a register).
+  // full neighbourhood; rate_caps: the file's.
   static uint32_t LowContext(bool rate_caps, bool partial, uint32_t k, uint32_t own, uint32_t a, uint32_t b,
                              uint32_t previous);
   static uint32_t HighContext(bool rate_caps, bool partial, uint32_t k, uint32_t own, uint32_t a, uint32_t b);
