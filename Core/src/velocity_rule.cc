@@ -42,6 +42,13 @@ bool PlainCode(FloatBits type, int64_t code) {
   return exponent == 0 ? (bits & ((uint64_t(1) << 52) - 1)) == 0 : exponent != 0x7ff;
 }
 
+// What a value moved from the reference frame, as the fits read it: the
+// integers' difference, or the floats'.
+double ChangeOf(FloatBits target, int64_t cur, int64_t prev) {
+  return target == FloatBits::kNone ? double(int64_t(uint64_t(cur) - uint64_t(prev)))
+                                    : FloatValueOf(target, cur) - FloatValueOf(target, prev);
+}
+
 }  // namespace
 
 void NumbersOf(const ValueMapping& mapping, bool lossless_floats, const int64_t* codes, size_t count,
@@ -79,8 +86,7 @@ double FitVelocityWeight(FloatBits target, const int64_t* cur, const int64_t* pr
   double moved = 0, squares = 0;
   for (size_t i = 0; i < count; ++i) {
     const double u = source[i];
-    const double d = target == FloatBits::kNone ? double(int64_t(uint64_t(cur[i]) - uint64_t(prev[i])))
-                                                : FloatValueOf(target, cur[i]) - FloatValueOf(target, prev[i]);
+    const double d = ChangeOf(target, cur[i], prev[i]);
     if (!std::isfinite(u) || !std::isfinite(d)) continue;
     moved += u * d;
     squares += u * u;
@@ -104,8 +110,7 @@ bool FitKinematicWeights(FloatBits target, const int64_t* cur, const int64_t* pr
   double bb = 0, nn = 0, bn = 0, bd = 0, nd = 0;
   for (size_t i = 0; i < count; ++i) {
     const double b = before[i], n = now[i];
-    const double d = target == FloatBits::kNone ? double(int64_t(uint64_t(cur[i]) - uint64_t(prev[i])))
-                                                : FloatValueOf(target, cur[i]) - FloatValueOf(target, prev[i]);
+    const double d = ChangeOf(target, cur[i], prev[i]);
     if (!std::isfinite(b) || !std::isfinite(n) || !std::isfinite(d)) continue;
     bb += b * b;
     nn += n * n;
