@@ -308,6 +308,7 @@ ValueRule AttributeCodec::Choose(const int64_t* cur, const int64_t* prev, const 
       if (float_bits_ != FloatBits::kNone)
         cost_fixed[5] += MagnitudeBits(residual(Predict<ValuePredictor::kRatio>(e.level, e.a, e.b, e.o, cur, prev, i, k, C, none, float_bits_)));
       if (!prev) continue;
+      cost_fixed[1] += MagnitudeBits(residual(prev[i * C + k]));
       cost_fixed[2] += MagnitudeBits(residual(Predict<ValuePredictor::kElp>(e.level, e.a, e.b, e.o, cur, prev, i, k, C, none, float_bits_)));
       cost_fixed[3] += MagnitudeBits(residual(Predict<ValuePredictor::kMean>(e.level, e.a, e.b, e.o, cur, prev, i, k, C, none, float_bits_)));
       if (ReplicaApplies()) {
@@ -359,19 +360,30 @@ ValueRule AttributeCodec::Choose(const int64_t* cur, const int64_t* prev, const 
                                          : ValuePredictor::kTime;
     best.change_weight = best.space_weight = 0;
   }
-  if (ReplicaApplies() && cost_fixed[6] < best_cost) {
-    best_cost = cost_fixed[6];
-    best = ValueRule{ValuePredictor::kReplica, 0, 0};
-  }
+  // The fixed rules' best first; the blend's, if it is not a corner, waits
+  // (SlowRuleTaken).
+  const ValueRule blend = best;
+  const uint64_t blend_cost = best.predictor == ValuePredictor::kBlend ? best_cost : ~uint64_t(0);
+  if (best.predictor == ValuePredictor::kBlend) best_cost = ~uint64_t(0);
   if (velocity && cost_fixed[7] < best_cost) {
     best_cost = cost_fixed[7];
     best = ValueRule{ValuePredictor::kVelocity, 0, 0};
   }
-  for (ValuePredictor p : {ValuePredictor::kMean, ValuePredictor::kElp, ValuePredictor::kSpace})
+  for (ValuePredictor p : {ValuePredictor::kTime, ValuePredictor::kMean, ValuePredictor::kElp, ValuePredictor::kSpace})
     if (cost_fixed[int(p)] <= best_cost) {
       best_cost = cost_fixed[int(p)];
       best = ValueRule{p, 0, 0};
     }
+  const uint64_t fixed_best = best_cost;
+  const bool at_tolerance = float_bits_ == FloatBits::kNone;
+  if (SlowRuleTaken(blend_cost, best_cost, fixed_best, kBlendMargin, at_tolerance)) {
+    best_cost = blend_cost;
+    best = blend;
+  }
+  if (ReplicaApplies() && SlowRuleTaken(cost_fixed[6], best_cost, fixed_best, kReplicaMargin, at_tolerance)) {
+    best_cost = cost_fixed[6];
+    best = ValueRule{ValuePredictor::kReplica, 0, 0};
+  }
   if (ratio_wins(best_cost)) best = ValueRule{ValuePredictor::kRatio, 0, 0};
   return best;
 }

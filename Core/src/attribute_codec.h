@@ -71,6 +71,20 @@ struct ValueRule {
   double now_weight = 0;
 };
 
+// The chooser's test for a rule that decodes more slowly than the fixed
+// ones (the blend: about 1.5x their time per value; Replica: about 2.8x):
+// its estimated cost must be below the best so far and, on integer codes
+// (values quantized at a tolerance, integer arrays), below the fixed rules'
+// best by more than 1/margin of it. The estimate counts the residuals' magnitudes, not the bytes the
+// context coder makes of them, and is a few percent off either way there;
+// lossless floats' residuals are mostly raw bits, which it counts closely,
+// and they decode slowly whatever the rule.
+inline bool SlowRuleTaken(uint64_t cost, uint64_t best, uint64_t fixed_best, uint64_t margin, bool at_tolerance) {
+  return cost < best && cost < fixed_best - (at_tolerance ? fixed_best / margin : 0);
+}
+constexpr uint64_t kBlendMargin = 64;
+constexpr uint64_t kReplicaMargin = 16;
+
 // The attribute coding features a file has (HEAD's feature bits).
 struct AttributeCoding {
   bool neighbour_contexts = false;  // 2.5, kFeatureNeighbourContexts
@@ -121,7 +135,8 @@ class AttributeCodec {
   // fewer than format::kSingleStreamValues values.
   int num_streams() const { return SingleStream() ? 1 : int(coders_.size()); }
 
-  // The predictor that leaves the smallest residuals on a sample. prev is
+  // The predictor that leaves the smallest residuals on a sample (a slower
+  // one only where SlowRuleTaken). prev is
   // null at a keyframe; offsets, when not null, are the velocity rule's
   // (which is then a candidate).
   ValueRule Choose(const int64_t* cur, const int64_t* prev, const int64_t* offsets = nullptr) const;

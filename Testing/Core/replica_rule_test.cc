@@ -181,5 +181,31 @@ TEST(ReplicaRule, CodesTurningPositionsSmallerAndExactly) {
   EXPECT_FALSE(scalar.Decode(spans, 2, frames[0].data(), ValueRule{ValuePredictor::kReplica, 0, 0}, out.data()).ok());
 }
 
+// A rule slower to decode than the fixed ones is taken on integer codes only
+// where the estimate puts it ahead by the margin; on lossless floats, and
+// against the best so far, wherever it is strictly smaller.
+TEST(ReplicaRule, SlowRulesNeedAMarginOnIntegerCodes) {
+  EXPECT_TRUE(SlowRuleTaken(900, 1000, 1000, kReplicaMargin, true));    // 10 % ahead
+  EXPECT_FALSE(SlowRuleTaken(950, 1000, 1000, kReplicaMargin, true));   // 5 %: within the estimate's error
+  EXPECT_TRUE(SlowRuleTaken(950, 1000, 1000, kReplicaMargin, false));   // lossless floats
+  EXPECT_FALSE(SlowRuleTaken(1000, 1000, 1000, kReplicaMargin, false)); // a tie goes to the fixed rule
+  EXPECT_FALSE(SlowRuleTaken(900, 880, 1000, kReplicaMargin, true));    // the blend is smaller still
+  EXPECT_TRUE(SlowRuleTaken(980, 1000, 1000, kBlendMargin, true));      // the blend's margin is smaller
+  EXPECT_FALSE(SlowRuleTaken(990, 1000, 1000, kBlendMargin, true));
+  EXPECT_FALSE(SlowRuleTaken(~uint64_t(0), ~uint64_t(0), 5, kBlendMargin, false));  // no blend
+}
+
+// On integer codes (a tolerance's quantized values) a turning, scaling
+// sphere, which Replica follows exactly, still chooses it in every frame.
+TEST(ReplicaRule, IsChosenOnTurningIntegerCodes) {
+  const testing::TestMesh m = testing::SphereLike(16);
+  const CodingOrder order = testing::CodingOrderOf(m.mesh);
+  const std::vector<std::vector<int64_t>> frames = RigidCodes(m, order, FloatBits::kNone, 5);
+  AttributeCodec encoder(&order.records, 3, AttributeCoding{true, true, true}, FloatBits::kNone);
+  for (size_t f = 1; f < frames.size(); ++f)
+    EXPECT_EQ(encoder.Choose(frames[f].data(), frames[f - 1].data()).predictor, ValuePredictor::kReplica)
+        << "frame " << f;
+}
+
 }  // namespace
 }  // namespace dynapack
