@@ -396,12 +396,14 @@ void AttributeCodec::ReplicaPredictions(const LoopElement& e, const int64_t* cur
     out[k] = Predict<ValuePredictor::kElp>(e.level, e.a, e.b, e.o, cur, prev, i, k, 3, none, replica_floats_);
 }
 
-ResidualHighModel& AttributeCodec::HighModelOf(bool partial, uint32_t k, uint32_t own, uint32_t a, uint32_t b) {
+// Forced inline, as the two below: DecodeLarge's calls to them cost a fifth
+// of its time.
+__attribute__((always_inline)) inline ResidualHighModel& AttributeCodec::HighModelOf(bool partial, uint32_t k, uint32_t own, uint32_t a, uint32_t b) {
   return high_models_[HighContext(coding_.rate_caps, partial, k, own, a, b)];
 }
 
 template <ValuePredictor kPredictor>
-AdaptiveModel<2>* AttributeCodec::SignModelOf(uint32_t i, uint32_t k, int64_t predicted, const int64_t* cur,
+__attribute__((always_inline)) inline AdaptiveModel<2>* AttributeCodec::SignModelOf(uint32_t i, uint32_t k, int64_t predicted, const int64_t* cur,
                                               const int64_t* prev, uint32_t own, uint32_t a, uint32_t b) {
   if (!coding_.neighbour_contexts) return nullptr;
   const LoopElement& e = loop_[i];
@@ -422,7 +424,7 @@ AdaptiveModel<2>* AttributeCodec::SignModelOf(uint32_t i, uint32_t k, int64_t pr
                      SignContext(side == 0 ? 0 : side > 0 ? 1 : 2, own, a, b));
 }
 
-LengthModel* AttributeCodec::LengthModelOf(uint32_t i, uint32_t k) {
+__attribute__((always_inline)) inline LengthModel* AttributeCodec::LengthModelOf(uint32_t i, uint32_t k) {
   const LoopElement& e = loop_[i];
   const uint32_t C = components_;
   const LengthMemory* last = last_length_.data();
