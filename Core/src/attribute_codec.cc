@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "blend_rule.h"
+#include "mean_rule.h"
 #include "replica_rule.h"
 #include "residual_contexts.h"
 
@@ -38,9 +39,6 @@ constexpr size_t kChooserMinSamples = 1024;
 
 inline uint64_t U(int64_t v) { return uint64_t(v); }
 inline int64_t S(uint64_t v) { return int64_t(v); }
-// floor((x + y) / 2) without overflow, for any int64 pair: x + y is
-// 2 (x & y) + (x ^ y), and >> floors.
-inline int64_t Mean(int64_t x, int64_t y) { return (x & y) + ((x ^ y) >> 1); }
 
 // The space rule on `values` (this frame's or the reference frame's).
 inline int64_t SpaceRule(Neighbourhood level, size_t ia, size_t ib, size_t io, const int64_t* values,
@@ -75,11 +73,9 @@ inline int64_t Predict(Neighbourhood level, uint32_t a, uint32_t b, uint32_t o, 
   } else {
     const int64_t before = prev[i * C + k];
     auto change = [&](size_t j) { return S(U(cur[j]) - U(prev[j])); };
-    if constexpr (kPredictor == ValuePredictor::kMean) {
-      // One formula for every level with a neighbour (without an edge, b is
-      // a, and the mean of a change with itself is that change): one branch.
-      return level == Neighbourhood::kNone ? before : S(U(before) + U(Mean(change(ia), change(ib))));
-    }
+    // One formula for every level with a neighbour (without an edge, b is
+    // a, and the mean of a change with itself is that change): one branch.
+    if constexpr (kPredictor == ValuePredictor::kMean) return MeanRule(level, cur, prev, ia, ib, i * C + k);
     switch (level) {
       case Neighbourhood::kTriangle:
         if constexpr (kPredictor == ValuePredictor::kElp)
@@ -93,6 +89,7 @@ inline int64_t Predict(Neighbourhood level, uint32_t a, uint32_t b, uint32_t o, 
     return before;
   }
 }
+
 
 
 }  // namespace
@@ -470,15 +467,20 @@ bool AttributeCodec::Run(Coder* coders, int64_t* cur, const int64_t* prev, const
   const ValueRule weights = rule;  // the blend's
   bool corrupt = false;
   int64_t replica[3];  // kReplica: the element's three predictions, made at component 0
+  int64_t means[3];    // kMean of three components: the same
   uint32_t previous_component = 0;  // the class and sign of the element's component k - 1
   // The prediction of element i, component k; asked once per value, in
-  // coding order (Replica's three are made at component 0).
+  // coding order (Replica's three, and the mean rule's of three components,
+  // are made at component 0).
   auto predict = [&](uint32_t i, uint32_t k) __attribute__((always_inline)) -> int64_t {
     if constexpr (kPredictor == ValuePredictor::kReplica) {
       if (k == 0) ReplicaPredictions(loop[i], cur, prev, i, replica);
       return replica[k];
     } else if constexpr (kPredictor == ValuePredictor::kVelocity) {
       return S(U(prev[size_t(i) * C + k]) + U(offsets[size_t(i) * C + k]));
+    } else if constexpr (kPredictor == ValuePredictor::kMean && kComponents == 3) {
+      if (k == 0) MeanRule3(loop[i].level, loop[i].a, loop[i].b, cur, prev, i, means);
+      return means[k];
     } else {
       const LoopElement& e = loop[i];
       return Predict<kPredictor>(e.level, e.a, e.b, e.o, cur, prev, i, k, C, weights, float_bits);

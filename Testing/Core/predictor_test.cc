@@ -12,6 +12,7 @@
 #include "blend_rule.h"
 #include "codec_helpers.h"
 #include "connectivity_codec.h"
+#include "mean_rule.h"
 #include "test_meshes.h"
 
 namespace dynapack {
@@ -255,6 +256,39 @@ TEST(RatioRule, CodesAGeometricFieldSmallerAndExactly) {
   ByteSpan spans[2] = {{empty.data(), 0}, {empty.data(), 0}};
   std::vector<int64_t> out(n);
   EXPECT_FALSE(plain.Decode(spans, 2, nullptr, ValueRule{ValuePredictor::kRatio, 0, 0}, out.data()).ok());
+}
+
+// The mean rule's three predictions at once (SSE2 for two of them) are
+// MeanRule's for each component, at every neighbourhood, on values whose
+// changes wrap modulo 2^64 and whose means are odd and negative.
+TEST(MeanRule, ThreeAtOnceEqualOneByOne) {
+  std::mt19937_64 random(5);
+  const int64_t extremes[] = {INT64_MIN, INT64_MIN + 1, -3, -1, 0, 1, 2, INT64_MAX - 1, INT64_MAX};
+  auto draw = [&]() -> int64_t {
+    switch (random() % 4) {
+      case 0: return extremes[random() % 9];
+      case 1: return int64_t(random() % 2001) - 1000;
+      default: return int64_t(random());
+    }
+  };
+  for (int trial = 0; trial < 20000; ++trial) {
+    int64_t cur[9], prev[9];  // elements a = 0, b = 1, i = 2
+    for (int j = 0; j < 9; ++j) cur[j] = draw(), prev[j] = draw();
+    const Neighbourhood level = Neighbourhood(trial % 4);
+    const uint32_t b = level == Neighbourhood::kOne ? 0 : 1;
+    int64_t three[3];
+    MeanRule3(level, 0, b, cur, prev, 2, three);
+    for (uint32_t k = 0; k < 3; ++k)
+      ASSERT_EQ(three[k], MeanRule(level, cur, prev, k, 3 * b + k, 6 + k)) << "trial " << trial << ", component " << k;
+  }
+  // And the formula: floor of the mean change, exact where nothing wraps.
+  const int64_t cur[3] = {7, -4, 100}, prev[3] = {2, 1, 40};  // changes 5 and -5 around 60
+  EXPECT_EQ(MeanRule(Neighbourhood::kEdge, cur, prev, 0, 1, 2), 40);
+  const int64_t odd[3] = {8, -4, 100};  // changes 6 and -5: floor(1 / 2) = 0
+  EXPECT_EQ(MeanRule(Neighbourhood::kEdge, odd, prev, 0, 1, 2), 40);
+  const int64_t down[3] = {6, -5, 100};  // changes 4 and -6: floor(-2 / 2) = -1
+  EXPECT_EQ(MeanRule(Neighbourhood::kEdge, down, prev, 0, 1, 2), 39);
+  EXPECT_EQ(MeanRule(Neighbourhood::kNone, down, prev, 0, 1, 2), 40);
 }
 
 }  // namespace
