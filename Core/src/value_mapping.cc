@@ -5,6 +5,10 @@
 #include <string>
 #include <type_traits>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "rounding.h"
 
 namespace dynapack {
@@ -57,6 +61,42 @@ void UnmapExact(const int64_t* codes, const std::vector<uint32_t>& order, uint32
     }
   });
 }
+
+#if defined(__SSE2__)
+// Quantized values of three components to T (float or double), each
+// element's x and y in one SSE2 register: a tenth of an array value's
+// decoding went to this conversion, one value at a time. SSE2 has no int64
+// to double; a code below 2^51 in magnitude becomes its double exactly as
+// the bits of 1.5 x 2^52 plus the code, less 1.5 x 2^52. The products and
+// their rounding to float are those of one value at a time. False when a
+// code of x or y was not below 2^51: the caller then maps the frame again.
+template <typename T>
+bool UnmapQuantized3(const int64_t* codes, const std::vector<uint32_t>& order, void* values, double step) {
+  const uint32_t* const elements = order.data();
+  const size_t n = order.size();
+  const __m128i bias = _mm_set1_epi64x(int64_t(1) << 51);
+  const __m128i to_magic = _mm_set1_epi64x(int64_t(0x4338000000000000) - (int64_t(1) << 51));
+  const __m128d magic = _mm_set1_pd(0x1.8p52);
+  const __m128d steps = _mm_set1_pd(step);
+  __m128i seen = _mm_setzero_si128();  // the biased codes or-ed: all in range while below 2^52
+  for (size_t i = 0; i < n; ++i) {
+    uint8_t* const to = static_cast<uint8_t*>(values) + size_t(elements[i]) * 3 * sizeof(T);
+    const __m128i biased =
+        _mm_add_epi64(_mm_loadu_si128(reinterpret_cast<const __m128i*>(codes + 3 * i)), bias);
+    seen = _mm_or_si128(seen, biased);
+    const __m128d xy = _mm_mul_pd(_mm_sub_pd(_mm_castsi128_pd(_mm_add_epi64(biased, to_magic)), magic), steps);
+    if constexpr (std::is_same_v<T, float>)
+      _mm_storel_pi(reinterpret_cast<__m64*>(to), _mm_cvtpd_ps(xy));
+    else
+      _mm_storeu_pd(reinterpret_cast<double*>(to), xy);
+    const T z = T(double(codes[3 * i + 2]) * step);
+    std::memcpy(to + 2 * sizeof(T), &z, sizeof(T));
+  }
+  alignas(16) uint64_t lanes[2];
+  _mm_store_si128(reinterpret_cast<__m128i*>(lanes), seen);
+  return ((lanes[0] | lanes[1]) >> 52) == 0;
+}
+#endif
 
 }  // namespace
 
@@ -120,6 +160,11 @@ Status ValueMapping::ToCodes(const void* values, const std::vector<uint32_t>& or
 void ValueMapping::FromCodes(const int64_t* codes, const std::vector<uint32_t>& order,
                              uint32_t components, void* values) const {
   if (step > 0) {
+#if defined(__SSE2__)
+    if (components == 3 && (type == ValueType::kFloat32 ? UnmapQuantized3<float>(codes, order, values, step)
+                                                         : UnmapQuantized3<double>(codes, order, values, step)))
+      return;
+#endif
     if (type == ValueType::kFloat32)
       UnmapExact<float>(codes, order, components, values, [s = step](int64_t q) { return float(double(q) * s); });
     else

@@ -2,6 +2,7 @@
 // positions through the encoder and the decoder.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -539,6 +540,44 @@ TEST(Attributes, DamageBehindValidCrcsIsAnErrorNotACrash) {
         full, 40, 23, [](const std::vector<uint8_t>& bad) { return DecodeEverything(bad).ok(); }, &tries);
     EXPECT_GT(errors, tries / 4) << name;
   }
+}
+
+// Quantized three-component values come back as Dequantized gives each, in
+// float32 and float64 and in any element order, on the fast path (codes
+// below 2^51) and when a code lies beyond it, which maps the frame again.
+TEST(ValueMapping, QuantizedVectorsComeBackAsEachValueAlone) {
+  std::mt19937_64 random(9);
+  const size_t n = 777;
+  std::vector<uint32_t> order(n);
+  for (uint32_t i = 0; i < n; ++i) order[i] = i;
+  std::shuffle(order.begin(), order.end(), random);
+  const int64_t edge = int64_t(1) << 51;
+  for (ValueType type : {ValueType::kFloat64, ValueType::kFloat32})
+    for (int64_t far : {edge - 1, -edge, -edge - 1, edge + 3, int64_t(1) << 61}) {
+      ValueMapping mapping;
+      mapping.type = type;
+      mapping.step = 0.37e-3;
+      std::vector<int64_t> codes(3 * n);
+      for (size_t j = 0; j < codes.size(); ++j)
+        codes[j] = j % 5 == 0 ? int64_t(random() % 20001) - 10000 : int64_t(random() % uint64_t(edge)) - edge / 2;
+      codes[3 * 500 + (far % 2 == 0 ? 0 : 1)] = far;  // an x or a y
+      std::vector<uint8_t> out(3 * n * (type == ValueType::kFloat32 ? 4 : 8));
+      mapping.FromCodes(codes.data(), order, 3, out.data());
+      for (size_t i = 0; i < n; ++i)
+        for (int k = 0; k < 3; ++k) {
+          const int64_t q = codes[3 * i + k];
+          const size_t at = 3 * size_t(order[i]) + k;
+          if (type == ValueType::kFloat32) {
+            float v;
+            std::memcpy(&v, out.data() + 4 * at, 4);
+            ASSERT_EQ(double(v), mapping.Dequantized(q)) << "element " << i << " code " << q;
+          } else {
+            double v;
+            std::memcpy(&v, out.data() + 8 * at, 8);
+            ASSERT_EQ(v, mapping.Dequantized(q)) << "element " << i << " code " << q;
+          }
+        }
+    }
 }
 
 }  // namespace
