@@ -222,15 +222,21 @@ LengthModel* AttributeCodec::LengthModelAt(uint32_t bucket, uint32_t context) {
 void AttributeCodec::SetRateCap(int cap) {
   if (cap == rate_cap_) return;
   rate_cap_ = cap;
-  for (ResidualLowModel& m : low_models_) m.SetRateCap(cap);
-  for (ResidualHighModel& m : high_models_) m.SetRateCap(cap);
+  // Every model of every kind has the same limit (a frame's cap costs a
+  // visit to each of some thousands of models).
+  const uint16_t limit = ResidualLowModel::CountLimitOf(cap);
+  auto set = [limit](auto& models) {
+    for (auto& m : models) m.SetCountLimit(limit);
+  };
+  set(low_models_);
+  set(high_models_);
   for (std::vector<LengthModel>& row : length_rows_) SetRowRateCap(&row, cap);
   for (TopBitModels& t : top_bit_models_) {
-    for (AdaptiveModel<2>& m : t.by_length) m.SetRateCap(cap);
-    for (AdaptiveModel<2>& m : t.by_class) m.SetRateCap(cap);
+    set(t.by_length);
+    set(t.by_class);
   }
-  for (AdaptiveModel<2>& m : sign_models_) m.SetRateCap(cap);
-  for (AdaptiveModel<2>& m : still_models_) m.SetRateCap(cap);
+  set(sign_models_);
+  set(still_models_);
 }
 
 void AttributeCodec::SetRowRateCap(std::vector<LengthModel>* row, int cap) {
@@ -400,11 +406,11 @@ __attribute__((always_inline)) inline ResidualHighModel& AttributeCodec::HighMod
 }
 
 template <ValuePredictor kPredictor>
-__attribute__((always_inline)) inline AdaptiveModel<2>* AttributeCodec::SignModelOf(uint32_t i, uint32_t k, int64_t predicted, const int64_t* cur,
-                                              const int64_t* prev, uint32_t own, uint32_t a, uint32_t b) {
+__attribute__((always_inline)) inline AdaptiveModel<2>* AttributeCodec::SignModelOf(
+    uint32_t C, uint32_t i, uint32_t k, int64_t predicted, const int64_t* cur, const int64_t* prev, uint32_t own,
+    uint32_t a, uint32_t b) {
   if (!coding_.neighbour_contexts) return nullptr;
   const LoopElement& e = loop_[i];
-  const uint32_t C = components_;
   // The side of the prediction the alternative lies on: the space rule, or
   // for the space predictor the element's value in the reference; none for
   // an element without neighbours (whose keyframe residuals
@@ -421,20 +427,19 @@ __attribute__((always_inline)) inline AdaptiveModel<2>* AttributeCodec::SignMode
                      SignContext(side == 0 ? 0 : side > 0 ? 1 : 2, own, a, b));
 }
 
-__attribute__((always_inline)) inline LengthModel* AttributeCodec::LengthModelOf(uint32_t i, uint32_t k) {
+__attribute__((always_inline)) inline LengthModel* AttributeCodec::LengthModelOf(uint32_t C, uint32_t i, uint32_t k) {
   const LoopElement& e = loop_[i];
-  const uint32_t C = components_;
   const LengthMemory* last = last_length_.data();
   return LengthModelAt(std::min(k, kComponentBuckets - 1),
                        LengthContext(uint32_t(last[size_t(i) * C + k]), uint32_t(last[size_t(e.a) * C + k]),
                                      uint32_t(last[size_t(e.b) * C + k])));
 }
 
-template <ValuePredictor kPredictor>
+template <ValuePredictor kPredictor, uint32_t kComponents>
 AttributeCodec::LargeResidual AttributeCodec::DecodeLarge(RansDecoder& rc, uint32_t i, uint32_t k, int64_t predicted,
                                                           const int64_t* cur, const int64_t* prev, bool* corrupt) {
   const LoopElement& e = loop_[i];
-  const uint32_t C = components_;
+  const uint32_t C = kComponents ? kComponents : components_;
   const size_t at = size_t(i) * C + k;
   const uint32_t own = uint32_t(previous_class_[at]);
   const uint32_t a = uint32_t(previous_class_[size_t(e.a) * C + k]);
@@ -442,7 +447,7 @@ AttributeCodec::LargeResidual AttributeCodec::DecodeLarge(RansDecoder& rc, uint3
   LargeResidual r;
   r.value = DecodeLargeAttributeResidual(
       rc, HighModelOf(e.level != Neighbourhood::kTriangle, k, own, a, b),
-      SignModelOf<kPredictor>(i, k, predicted, cur, prev, own, a, b), [&] { return LengthModelOf(i, k); },
+      SignModelOf<kPredictor>(C, i, k, predicted, cur, prev, own, a, b), [&] { return LengthModelOf(C, i, k); },
       &top_bit_models_[std::min(k, kComponentBuckets - 1)], &last_length_[at], &r.class_and_sign, corrupt);
   return r;
 }
@@ -515,15 +520,15 @@ bool AttributeCodec::Run(Coder* coders, int64_t* cur, const int64_t* prev, const
       auto high_model = [&]() -> ResidualHighModel& {
         return HighModelOf(e.level != Neighbourhood::kTriangle, k, own, a, b);
       };
-      auto sign_model = [&] { return SignModelOf<kPredictor>(i, k, predicted, cur, prev, own, a, b); };
-      auto length_model = [&] { return LengthModelOf(i, k); };
+      auto sign_model = [&] { return SignModelOf<kPredictor>(C, i, k, predicted, cur, prev, own, a, b); };
+      auto length_model = [&] { return LengthModelOf(C, i, k); };
       class_and_sign =
           EncodeAttributeResidual(coder, low, high_model, sign_model, length_model,
                                   &top_models[bucket], &last_length[at],
                                   S(U(cur[at]) - U(predicted)));
     } else {
       auto large = [&](RansDecoder& slow) {
-        const LargeResidual r = DecodeLarge<kPredictor>(slow, i, k, predicted, cur, prev, &corrupt);
+        const LargeResidual r = DecodeLarge<kPredictor, kComponents>(slow, i, k, predicted, cur, prev, &corrupt);
         class_and_sign = r.class_and_sign;
         return r.value;
       };

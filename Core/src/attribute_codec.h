@@ -208,15 +208,17 @@ class AttributeCodec {
     int64_t value;
     uint8_t class_and_sign;
   };
-  template <ValuePredictor kPredictor>
+  // kComponents: Run's (0: any count).
+  template <ValuePredictor kPredictor, uint32_t kComponents>
   __attribute__((noinline)) LargeResidual DecodeLarge(RansDecoder& rc, uint32_t i, uint32_t k, int64_t predicted,
                                                       const int64_t* cur, const int64_t* prev, bool* corrupt);
   ResidualHighModel& HighModelOf(bool partial, uint32_t k, uint32_t own, uint32_t a, uint32_t b);
-  // 2.5: null before (the sign is then a raw bit); own, a, b: class memories.
+  // 2.5: null before (the sign is then a raw bit); own, a, b: class
+  // memories. C: the component count, which the callers know.
   template <ValuePredictor kPredictor>
-  AdaptiveModel<2>* SignModelOf(uint32_t i, uint32_t k, int64_t predicted, const int64_t* cur, const int64_t* prev,
-                                uint32_t own, uint32_t a, uint32_t b);
-  LengthModel* LengthModelOf(uint32_t i, uint32_t k);
+  AdaptiveModel<2>* SignModelOf(uint32_t C, uint32_t i, uint32_t k, int64_t predicted, const int64_t* cur,
+                                const int64_t* prev, uint32_t own, uint32_t a, uint32_t b);
+  LengthModel* LengthModelOf(uint32_t C, uint32_t i, uint32_t k);
   // Sets every model's finest rate (rows made later take it too).
   void SetRateCap(int cap);
   static void SetRowRateCap(std::vector<LengthModel>* row, int cap);

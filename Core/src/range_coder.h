@@ -66,9 +66,14 @@ class alignas(32) AdaptiveModel {
   // allows (so the rate is one table lookup, as before 2.7).
   static constexpr int kBaseRate = 5;
   static constexpr int kFinestRate = 7;
-  constexpr void SetRateCap(int cap) {
-    count_limit_ = uint16_t(cap <= kBaseRate ? kLastRate5 : cap == kBaseRate + 1 ? kLastRate6 : kRateSteps - 1);
-    count_ = std::min(count_, count_limit_);
+  constexpr void SetRateCap(int cap) { SetCountLimit(CountLimitOf(cap)); }
+  // The same in two steps, for a caller that sets many models to one cap.
+  static constexpr uint16_t CountLimitOf(int cap) {
+    return uint16_t(cap <= kBaseRate ? kLastRate5 : cap == kBaseRate + 1 ? kLastRate6 : kRateSteps - 1);
+  }
+  constexpr void SetCountLimit(uint16_t limit) {
+    count_limit_ = limit;
+    count_ = std::min(count_, limit);
   }
   // Cumulative frequency of the symbols below s; low_[N] holds 32768, which
   // wraps to -32768 in int16 and unwraps here.
