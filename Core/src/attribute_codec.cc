@@ -162,10 +162,16 @@ AttributeCodec::AttributeCodec(const std::vector<VertexRecord>* records, uint32_
   // class's (low_offsets_). The loops add them; the first and last are
   // taken from LowContext here.
   const uint32_t no_within = ContextWithin(0, 0, 0);
-  low_offsets_.resize(kComponentBuckets * 16);
+  low_offsets_.resize(kComponentBuckets * kLowOffsetRow);
   for (uint32_t bucket = 0; bucket < kComponentBuckets; ++bucket)
-    for (uint32_t c = 0; c < 16; ++c)
-      low_offsets_[bucket * 16 + c] = uint16_t(LowContext(coding_.rate_caps, false, bucket, 0, 0, 0, c) - no_within);
+    for (uint32_t c = 0; c < 16; ++c) {
+      const uint16_t offset = uint16_t(LowContext(coding_.rate_caps, false, bucket, 0, 0, 0, c) - no_within);
+      low_offsets_[bucket * kLowOffsetRow + kLowOffsetOfClass + c] = offset;
+      // By the low symbol too, for the decoder: the class is then one
+      // table lookup fewer away.
+      for (uint32_t symbol = 0; symbol < kLowOffsetOfClass; ++symbol)
+        if ((kLowSymbols[symbol].class_and_sign & 15) == c) low_offsets_[bucket * kLowOffsetRow + symbol] = offset;
+    }
   loop_.resize(n);
   for (uint32_t i = 0; i < n; ++i) {
     const VertexRecord& r = (*records)[i];
@@ -473,7 +479,10 @@ bool AttributeCodec::Run(Coder* coders, int64_t* cur, const int64_t* prev, const
   bool corrupt = false;
   int64_t replica[3];  // kReplica: the element's three predictions, made at component 0
   int64_t means[3];    // kMean of three components: the same
-  uint32_t previous_component = 0;  // the class and sign of the element's component k - 1
+  // The low models' offset for the element's next component, by the class
+  // of this one (LowContext's previous): set by each value of component k
+  // for k + 1.
+  uint32_t next_low_offset = 0;
   // The prediction of element i, component k; asked once per value, in
   // coding order (Replica's three, and the mean rule's of three components,
   // are made at component 0).
@@ -511,10 +520,11 @@ bool AttributeCodec::Run(Coder* coders, int64_t* cur, const int64_t* prev, const
     const uint32_t own = uint32_t(previous_class[at]);
     const uint32_t a = uint32_t(previous_class[size_t(e.a) * C + k]);
     const uint32_t b = uint32_t(previous_class[size_t(e.b) * C + k]);
-    // LowContext(rate_caps, partial, k, own, a, b, previous_component).
+    // LowContext(rate_caps, partial, k, own, a, b, component k - 1's class).
     const uint32_t bucket = std::min(k, kComponentBuckets - 1);
-    ResidualLowModel& low = low_models[e.low_group + ContextWithin(own, a, b) +
-                                       (k > 0 ? low_offsets[bucket * 16 + (previous_component & 15)] : 0)];
+    const uint32_t next_bucket = std::min(k + 1, kComponentBuckets - 1);
+    const bool has_next = k + 1 < C;
+    ResidualLowModel& low = low_models[e.low_group + ContextWithin(own, a, b) + (k > 0 ? next_low_offset : 0)];
     uint8_t class_and_sign;
     if constexpr (kEncode) {
       auto high_model = [&]() -> ResidualHighModel& {
@@ -526,17 +536,23 @@ bool AttributeCodec::Run(Coder* coders, int64_t* cur, const int64_t* prev, const
           EncodeAttributeResidual(coder, low, high_model, sign_model, length_model,
                                   &top_models[bucket], &last_length[at],
                                   S(U(cur[at]) - U(predicted)));
+      if (has_next) next_low_offset = low_offsets[next_bucket * kLowOffsetRow + kLowOffsetOfClass + (class_and_sign & 15)];
     } else {
+      // Where component k + 1's low offset is in its row: by this low
+      // symbol, or past it by the class.
+      uint32_t offset_index;
       auto large = [&](RansDecoder& slow) {
         const LargeResidual r = DecodeLarge<kPredictor, kComponents>(slow, i, k, predicted, cur, prev, &corrupt);
         class_and_sign = r.class_and_sign;
+        offset_index = kLowOffsetOfClass + (r.class_and_sign & 15);
         return r.value;
       };
-      const int64_t residual = DecodeAttributeResidual(coder, low, large, &last_length[at], &class_and_sign);
+      auto small = [&](int symbol) { offset_index = uint32_t(symbol); };
+      const int64_t residual = DecodeAttributeResidual(coder, low, large, small, &last_length[at], &class_and_sign);
       cur[at] = S(U(predicted) + U(residual));
+      if (has_next) next_low_offset = low_offsets[next_bucket * kLowOffsetRow + offset_index];
     }
     previous_class[at] = ClassMemory(class_and_sign);
-    previous_component = class_and_sign;
   };
   // A value of a still block (2.9): its prediction, and memories of a zero
   // residual, as value() would leave them.
@@ -545,7 +561,7 @@ bool AttributeCodec::Run(Coder* coders, int64_t* cur, const int64_t* prev, const
     if constexpr (!kEncode) cur[at] = predict(i, k);  // the encoder's look made it
     previous_class[at] = ClassMemory(0);
     last_length[at] = LengthMemory{0};
-    previous_component = 0;
+    if (k + 1 < C) next_low_offset = low_offsets[std::min(k + 1, kComponentBuckets - 1) * kLowOffsetRow + kLowOffsetOfClass];
   };
   // 2.9: per component, whether the block is still (block 0's context:
   // the block before it was not).
@@ -814,8 +830,8 @@ Status AttributeCodec::ShowKeyframeTail(const ByteSpan* streams, size_t num_stre
             [&]() { return LengthModelAt(bucket, LengthContext(0, 0, 0)); }, &top_bit_models_[bucket], &last_length,
             &class_and_sign, &corrupt);
       };
-      DecodeAttributeResidual(decoders[single ? 0 : C == 1 ? i % 2 : k], low_models_[low], large, &last_length,
-                              &class_and_sign);
+      DecodeAttributeResidual(decoders[single ? 0 : C == 1 ? i % 2 : k], low_models_[low], large, [](int) {},
+                              &last_length, &class_and_sign);
     }
   }
   for (const RansDecoder& d : decoders) ok = ok && d.Finished();

@@ -256,8 +256,10 @@ class AttributeCodec {
   std::vector<LoopElement> loop_;
   std::vector<ResidualLowModel> low_models_;
   // LowContext's part from the component's bucket and the previous
-  // component's class (& 15), per bucket and class: with the element's
-  // low_group and the class memories' ContextWithin, it is LowContext.
+  // component's class (& 15): with the element's low_group and the class
+  // memories' ContextWithin, it is LowContext. A row per bucket: by the
+  // previous component's low symbol (a small residual's), then by its class.
+  static constexpr uint32_t kLowOffsetOfClass = 8, kLowOffsetRow = kLowOffsetOfClass + 16;
   std::vector<uint16_t> low_offsets_;
   std::vector<ResidualHighModel> high_models_;
   enum class ClassMemory : uint8_t {};

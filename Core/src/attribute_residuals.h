@@ -150,10 +150,13 @@ __attribute__((always_inline)) inline int64_t DecodeLargeAttributeResidual(RansD
 // of one past it (on a copy of the decoder, whose address then does not
 // escape: it stays in registers) and sets its class and sign, usually
 // through DecodeLargeAttributeResidual. A caller keeps the path out of line
-// so that the small residual's stays tight.
-template <typename Large>
+// so that the small residual's stays tight. small(s) is told the low
+// symbol of a small residual, from which the caller can look up what the
+// class decides one load sooner than from the class.
+template <typename Large, typename Small>
 __attribute__((always_inline)) inline int64_t DecodeAttributeResidual(RansDecoder& rc, ResidualLowModel& low,
-                                                                      const Large& large, LengthMemory* last_length,
+                                                                      const Large& large, const Small& small,
+                                                                      LengthMemory* last_length,
                                                                       uint8_t* class_and_sign) {
   const int s = rc.DecodeSymbol(low);
   if (__builtin_expect(s == kLowLarger, 0)) {
@@ -163,6 +166,7 @@ __attribute__((always_inline)) inline int64_t DecodeAttributeResidual(RansDecode
     rc = slow;
     return r;
   }
+  small(s);
   *last_length = LengthMemory{0};
   return FinishSmallResidual(rc, s, class_and_sign);
 }
