@@ -34,6 +34,10 @@ target_link_libraries(dynapack-paper PRIVATE dynapack_io CLI11::CLI11)
 add_executable(dynapack-speed speed_bench.cc)
 target_link_libraries(dynapack-speed PRIVATE dynapack_io CLI11::CLI11)
 
+# Decoding speed of .dpk files, positions and arrays (Tools/bench/array_cost.sh).
+add_executable(dynapack-decode-speed decode_speed.cc)
+target_link_libraries(dynapack-decode-speed PRIVATE dynapack_io CLI11::CLI11)
+
 if(DYNAPACK_BUILD_TESTS)
   # The CLI's --help per command, CLI11's errors, progress in a log and on a
   # terminal.

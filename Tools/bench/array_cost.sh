@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Issue 10's speed target, by instructions: what one array value costs to
-# decode beside one position coordinate, on the same values. The small
+# Issue 10's speed target, by instructions and by time: what one array
+# value costs to decode beside one position coordinate, on the same values. The small
 # cloth (1,600 points, 30 frames) is copied twice: with only a point array
 # "coords" equal to the points, and with no array. Both are coded at the
 # positions' bound of its rel 1e-3 run (printed), the positions by the
@@ -12,6 +12,8 @@
 #   array value          = (only-elp - none-elp) / values
 # (A copy with auto positions is not a fair third row: the kinematic rule
 # of 2.14 then predicts the positions from the array, which they equal.)
+# The second table is the same in nanoseconds: dynapack-decode-speed's
+# median time of frames 1-29 in one process, caches warm, files in turns.
 #   Tools/bench/array_cost.sh [BUILD_DIR]   (a VTK build: it reads .pvd)
 # Needs valgrind and pvpython (Debian: paraview, python3-paraview).
 set -euo pipefail
@@ -19,7 +21,8 @@ here=$(cd "$(dirname "$0")/../.." && pwd)
 build=${1:-$here/build}
 dynapack=$build/Tools/dynapack
 bench=$build/Tools/bench/dynapack-fields-bench
-for tool in "$dynapack" "$bench"; do [ -x "$tool" ] || { echo "no $tool: build first" >&2; exit 1; }; done
+timer=$build/Tools/dynapack-decode-speed
+for tool in "$dynapack" "$bench" "$timer"; do [ -x "$tool" ] || { echo "no $tool: build first" >&2; exit 1; }; done
 command -v valgrind > /dev/null || { echo "needs valgrind" >&2; exit 1; }
 work=$(mktemp -d "${TMPDIR:-/tmp}/dynapack-array-cost-XXXXXX")
 trap 'rm -rf "$work"' EXIT
@@ -89,4 +92,11 @@ echo "positions' bound: $bound"
 awk -v e="$elp" -v a="$auto" -v r="$array" -v n="$values" 'BEGIN {
   printf "| instructions per value | ELP coordinate | auto coordinate | array value | array / ELP | array / auto |\n"
   printf "|---|---:|---:|---:|---:|---:|\n"
-  printf "| cloth-1600, frames 1-29 | %.1f | %.1f | %.1f | %.2fx | %.3fx |\n", e / n, a / n, r / n, r / e, r / a }'
+  printf "| cloth-1600, frames 1-29 | %.2f | %.2f | %.2f | %.3fx | %.3fx |\n", e / n, a / n, r / n, r / e, r / a }'
+"$timer" "$work/none-elp.dpk" "$work/only-elp.dpk" "$work/none-auto.dpk" --runs 201 |
+  awk -F'|' -v n="$values" 'NR > 2 {gsub(/ /, "", $5); t[NR - 2] = $5 * 1000}
+    END {
+      printf "\n| ns per value, median | ELP coordinate | auto coordinate | array value | array / ELP | array / auto |\n"
+      printf "|---|---:|---:|---:|---:|---:|\n"
+      e = t[1] / n; a = t[3] / n; r = (t[2] - t[1]) / n
+      printf "| cloth-1600, frames 1-29 | %.2f | %.2f | %.2f | %.3fx | %.3fx |\n", e, a, r, r / e, r / a }'
