@@ -6,8 +6,11 @@
 //   dynapack-decode-speed FILE.dpk... [--runs N]
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "bench_common.h"
 #include "tool_options.h"

@@ -90,8 +90,6 @@ inline int64_t Predict(Neighbourhood level, uint32_t a, uint32_t b, uint32_t o, 
   }
 }
 
-
-
 }  // namespace
 
 AttributeStream::AttributeStream(const AttributeInfo& attribute, const std::vector<uint32_t>* coding_order,
@@ -168,7 +166,8 @@ AttributeCodec::AttributeCodec(const std::vector<VertexRecord>* records, uint32_
       const uint16_t offset = uint16_t(LowContext(coding_.rate_caps, false, bucket, 0, 0, 0, c) - no_within);
       low_offsets_[bucket * kLowOffsetRow + kLowOffsetOfClass + c] = offset;
       // By the low symbol too, for the decoder: the class is then one
-      // table lookup fewer away.
+      // table lookup fewer away. (Symbol kLowLarger's entry, class 0, is
+      // never read: a large residual's offset goes by its class.)
       for (uint32_t symbol = 0; symbol < kLowOffsetOfClass; ++symbol)
         if ((kLowSymbols[symbol].class_and_sign & 15) == c) low_offsets_[bucket * kLowOffsetRow + symbol] = offset;
     }
@@ -230,7 +229,7 @@ void AttributeCodec::SetRateCap(int cap) {
   rate_cap_ = cap;
   // Every model of every kind has the same limit (a frame's cap costs a
   // visit to each of some thousands of models).
-  const uint16_t limit = ResidualLowModel::CountLimitOf(cap);
+  const uint16_t limit = AdaptiveModel<2>::CountLimitOf(cap);  // the same for every alphabet
   auto set = [limit](auto& models) {
     for (auto& m : models) m.SetCountLimit(limit);
   };
@@ -407,7 +406,9 @@ void AttributeCodec::ReplicaPredictions(const LoopElement& e, const int64_t* cur
 
 // Forced inline, as the two below: DecodeLarge's calls to them cost a fifth
 // of its time.
-__attribute__((always_inline)) inline ResidualHighModel& AttributeCodec::HighModelOf(bool partial, uint32_t k, uint32_t own, uint32_t a, uint32_t b) {
+__attribute__((always_inline)) inline ResidualHighModel& AttributeCodec::HighModelOf(bool partial, uint32_t k,
+                                                                                   uint32_t own, uint32_t a,
+                                                                                   uint32_t b) {
   return high_models_[HighContext(coding_.rate_caps, partial, k, own, a, b)];
 }
 
@@ -536,11 +537,12 @@ bool AttributeCodec::Run(Coder* coders, int64_t* cur, const int64_t* prev, const
           EncodeAttributeResidual(coder, low, high_model, sign_model, length_model,
                                   &top_models[bucket], &last_length[at],
                                   S(U(cur[at]) - U(predicted)));
-      if (has_next) next_low_offset = low_offsets[next_bucket * kLowOffsetRow + kLowOffsetOfClass + (class_and_sign & 15)];
+      if (has_next)
+        next_low_offset = low_offsets[next_bucket * kLowOffsetRow + kLowOffsetOfClass + (class_and_sign & 15)];
     } else {
       // Where component k + 1's low offset is in its row: by this low
       // symbol, or past it by the class.
-      uint32_t offset_index;
+      uint32_t offset_index = kLowOffsetOfClass;
       auto large = [&](RansDecoder& slow) {
         const LargeResidual r = DecodeLarge<kPredictor, kComponents>(slow, i, k, predicted, cur, prev, &corrupt);
         class_and_sign = r.class_and_sign;
@@ -561,7 +563,8 @@ bool AttributeCodec::Run(Coder* coders, int64_t* cur, const int64_t* prev, const
     if constexpr (!kEncode) cur[at] = predict(i, k);  // the encoder's look made it
     previous_class[at] = ClassMemory(0);
     last_length[at] = LengthMemory{0};
-    if (k + 1 < C) next_low_offset = low_offsets[std::min(k + 1, kComponentBuckets - 1) * kLowOffsetRow + kLowOffsetOfClass];
+    if (k + 1 < C)
+      next_low_offset = low_offsets[std::min(k + 1, kComponentBuckets - 1) * kLowOffsetRow + kLowOffsetOfClass];
   };
   // 2.9: per component, whether the block is still (block 0's context:
   // the block before it was not).

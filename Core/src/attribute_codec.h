@@ -72,12 +72,13 @@ struct ValueRule {
 };
 
 // The chooser's test for a rule that decodes more slowly than the fixed
-// ones (the blend: about 1.5x their time per value; Replica: about 2.8x):
-// its estimated cost must be below the best so far and, on integer codes
-// (values quantized at a tolerance, integer arrays), below the fixed rules'
-// best by more than 1/margin of it. The estimate counts the residuals' magnitudes, not the bytes the
-// context coder makes of them, and is a few percent off either way there;
-// lossless floats' residuals are mostly raw bits, which it counts closely,
+// ones (the blend: about 1.5x their instructions per value; Replica: about
+// 2.8x): its estimated cost must be below the best so far and, on integer
+// codes (values quantized at a tolerance, integer arrays), below the fixed
+// rules' best by more than 1/margin of it. The estimate counts the
+// residuals' magnitudes, not the bytes the context coder makes of them,
+// and is a few percent off either way there; lossless floats' residuals
+// are mostly raw bits, which it counts closely,
 // and they decode slowly whatever the rule.
 inline bool SlowRuleTaken(uint64_t cost, uint64_t best, uint64_t fixed_best, uint64_t margin, bool at_tolerance) {
   return cost < best && cost < fixed_best - (at_tolerance ? fixed_best / margin : 0);
@@ -136,9 +137,8 @@ class AttributeCodec {
   int num_streams() const { return SingleStream() ? 1 : int(coders_.size()); }
 
   // The predictor that leaves the smallest residuals on a sample (a slower
-  // one only where SlowRuleTaken). prev is
-  // null at a keyframe; offsets, when not null, are the velocity rule's
-  // (which is then a candidate).
+  // one only where SlowRuleTaken). prev is null at a keyframe; offsets,
+  // when not null, are the velocity rule's (which is then a candidate).
   ValueRule Choose(const int64_t* cur, const int64_t* prev, const int64_t* offsets = nullptr) const;
 
   // cur and prev (null at a keyframe): components x elements in coding
@@ -212,13 +212,13 @@ class AttributeCodec {
   template <ValuePredictor kPredictor, uint32_t kComponents>
   __attribute__((noinline)) LargeResidual DecodeLarge(RansDecoder& rc, uint32_t i, uint32_t k, int64_t predicted,
                                                       const int64_t* cur, const int64_t* prev, bool* corrupt);
-  ResidualHighModel& HighModelOf(bool partial, uint32_t k, uint32_t own, uint32_t a, uint32_t b);
+  inline ResidualHighModel& HighModelOf(bool partial, uint32_t k, uint32_t own, uint32_t a, uint32_t b);
   // 2.5: null before (the sign is then a raw bit); own, a, b: class
   // memories. C: the component count, which the callers know.
   template <ValuePredictor kPredictor>
-  AdaptiveModel<2>* SignModelOf(uint32_t C, uint32_t i, uint32_t k, int64_t predicted, const int64_t* cur,
+  inline AdaptiveModel<2>* SignModelOf(uint32_t C, uint32_t i, uint32_t k, int64_t predicted, const int64_t* cur,
                                 const int64_t* prev, uint32_t own, uint32_t a, uint32_t b);
-  LengthModel* LengthModelOf(uint32_t C, uint32_t i, uint32_t k);
+  inline LengthModel* LengthModelOf(uint32_t C, uint32_t i, uint32_t k);
   // Sets every model's finest rate (rows made later take it too).
   void SetRateCap(int cap);
   static void SetRowRateCap(std::vector<LengthModel>* row, int cap);

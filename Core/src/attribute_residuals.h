@@ -98,9 +98,9 @@ inline uint8_t EncodeAttributeResidual(RansEncoder& rc, ResidualLowModel& low, c
 // A residual past the low model, after its low symbol: length_model() is
 // asked only for an escape.
 template <typename LengthModelOf>
-__attribute__((always_inline)) inline int64_t DecodeLargeAttributeResidual(RansDecoder& rc, ResidualHighModel& high, AdaptiveModel<2>* sign,
-                                            const LengthModelOf& length_model, TopBitModels* top,
-                                            LengthMemory* last_length, uint8_t* class_and_sign, bool* corrupt) {
+__attribute__((always_inline)) inline int64_t DecodeLargeAttributeResidual(
+    RansDecoder& rc, ResidualHighModel& high, AdaptiveModel<2>* sign, const LengthModelOf& length_model,
+    TopBitModels* top, LengthMemory* last_length, uint8_t* class_and_sign, bool* corrupt) {
   const int cls = kFirstHighClass + rc.DecodeSymbol(high);
   if (cls < kEscapeClass) {
     *last_length = LengthMemory{0};

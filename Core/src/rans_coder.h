@@ -92,12 +92,13 @@ class RansDecoder {
       x_ = freq * (x_ >> kProbabilityBits) + slot - start;
       model.Update(int(s));
       return int(s);
+    } else {
+      const unsigned s = unsigned(model.Find(slot));
+      const uint32_t start = model.Low(s), freq = model.Low(s + 1) - start;
+      x_ = freq * (x_ >> kProbabilityBits) + slot - start;
+      model.Update(int(s));
+      return int(s);
     }
-    const unsigned s = unsigned(model.Find(slot));
-    const uint32_t start = model.Low(s), freq = model.Low(s + 1) - start;
-    x_ = freq * (x_ >> kProbabilityBits) + slot - start;
-    model.Update(int(s));
-    return int(s);
   }
   // The step's n <= 16 raw bits (a step of raw bits alone is just this).
   __attribute__((always_inline)) uint32_t EndStep(int n) {

@@ -5,7 +5,10 @@
 #include <string>
 #include <type_traits>
 
-#if defined(__SSE2__)
+// The two-at-once conversion below only where scalar doubles are SSE2's
+// too (not i386's x87), so that both round alike.
+#if defined(__SSE2__) && (defined(__x86_64__) || defined(__SSE2_MATH__))
+#define DYNAPACK_UNMAP_SSE2 1
 #include <emmintrin.h>
 #endif
 
@@ -62,7 +65,7 @@ void UnmapExact(const int64_t* codes, const std::vector<uint32_t>& order, uint32
   });
 }
 
-#if defined(__SSE2__)
+#if defined(DYNAPACK_UNMAP_SSE2)
 // Quantized values of three components to T (float or double), each
 // element's x and y in one SSE2 register: a tenth of an array value's
 // decoding went to this conversion, one value at a time. SSE2 has no int64
@@ -160,7 +163,7 @@ Status ValueMapping::ToCodes(const void* values, const std::vector<uint32_t>& or
 void ValueMapping::FromCodes(const int64_t* codes, const std::vector<uint32_t>& order,
                              uint32_t components, void* values) const {
   if (step > 0) {
-#if defined(__SSE2__)
+#if defined(DYNAPACK_UNMAP_SSE2)
     if (components == 3 && (type == ValueType::kFloat32 ? UnmapQuantized3<float>(codes, order, values, step)
                                                          : UnmapQuantized3<double>(codes, order, values, step)))
       return;

@@ -1,12 +1,13 @@
 #!/usr/bin/env bash
 # Issue 10's speed target, by instructions and by time: what one array
-# value costs to decode beside one position coordinate, on the same values. The small
-# cloth (1,600 points, 30 frames) is copied twice: with only a point array
-# "coords" equal to the points, and with no array. Both are coded at the
-# positions' bound of its rel 1e-3 run (printed), the positions by the
-# frame codec (--predictor elp) or the attribute codec (auto). Valgrind
-# counts the instructions of `decode --format null --threads 1` over frames
-# 0-29 less frame 0 alone, per value of frames 1-29:
+# value costs to decode beside one position coordinate, on the same
+# values. The small cloth (1,600 points, 30 frames) is copied twice: with
+# only a point array "coords" equal to the points, and with no array. Both
+# are coded at the positions' bound of its rel 1e-3 run (printed), the
+# positions by the frame codec (--predictor elp) or the attribute codec
+# (auto). Valgrind counts the instructions of `decode --format null
+# --threads 1` over frames 0-29 less frame 0 alone, per value of frames
+# 1-29:
 #   ELP coordinate       = none-elp / values
 #   auto coordinate      = none-auto / values
 #   array value          = (only-elp - none-elp) / values
