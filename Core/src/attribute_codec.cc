@@ -478,24 +478,30 @@ bool AttributeCodec::Run(Coder* coders, int64_t* cur, const int64_t* prev, const
   TopBitModels* const top_models = top_bit_models_.data();
   const ValueRule weights = rule;  // the blend's
   bool corrupt = false;
-  int64_t replica[3];  // kReplica: the element's three predictions, made at component 0
-  int64_t means[3];    // kMean of three components: the same
+  // kReplica, and kMean of three components: the element's three
+  // predictions, made at component 0.
+  int64_t three[3];
   // The low models' offset for the element's next component, by the class
   // of this one (LowContext's previous): set by each value of component k
   // for k + 1.
   uint32_t next_low_offset = 0;
+  // The offset for component k + 1 after component k of class `cls` (its
+  // class and sign; a still value's is 0).
+  auto offset_after_class = [low_offsets](uint32_t k, uint32_t cls) __attribute__((always_inline)) {
+    return low_offsets[std::min(k + 1, kComponentBuckets - 1) * kLowOffsetRow + kLowOffsetOfClass + (cls & 15)];
+  };
   // The prediction of element i, component k; asked once per value, in
   // coding order (Replica's three, and the mean rule's of three components,
   // are made at component 0).
   auto predict = [&](uint32_t i, uint32_t k) __attribute__((always_inline)) -> int64_t {
     if constexpr (kPredictor == ValuePredictor::kReplica) {
-      if (k == 0) ReplicaPredictions(loop[i], cur, prev, i, replica);
-      return replica[k];
+      if (k == 0) ReplicaPredictions(loop[i], cur, prev, i, three);
+      return three[k];
     } else if constexpr (kPredictor == ValuePredictor::kVelocity) {
       return S(U(prev[size_t(i) * C + k]) + U(offsets[size_t(i) * C + k]));
     } else if constexpr (kPredictor == ValuePredictor::kMean && kComponents == 3) {
-      if (k == 0) MeanRule3(loop[i].level, loop[i].a, loop[i].b, cur, prev, i, means);
-      return means[k];
+      if (k == 0) MeanRule3(loop[i].level, loop[i].a, loop[i].b, cur, prev, i, three);
+      return three[k];
     } else {
       const LoopElement& e = loop[i];
       return Predict<kPredictor>(e.level, e.a, e.b, e.o, cur, prev, i, k, C, weights, float_bits);
@@ -523,7 +529,6 @@ bool AttributeCodec::Run(Coder* coders, int64_t* cur, const int64_t* prev, const
     const uint32_t b = uint32_t(previous_class[size_t(e.b) * C + k]);
     // LowContext(rate_caps, partial, k, own, a, b, component k - 1's class).
     const uint32_t bucket = std::min(k, kComponentBuckets - 1);
-    const uint32_t next_bucket = std::min(k + 1, kComponentBuckets - 1);
     const bool has_next = k + 1 < C;
     ResidualLowModel& low = low_models[e.low_group + ContextWithin(own, a, b) + (k > 0 ? next_low_offset : 0)];
     uint8_t class_and_sign;
@@ -537,8 +542,7 @@ bool AttributeCodec::Run(Coder* coders, int64_t* cur, const int64_t* prev, const
           EncodeAttributeResidual(coder, low, high_model, sign_model, length_model,
                                   &top_models[bucket], &last_length[at],
                                   S(U(cur[at]) - U(predicted)));
-      if (has_next)
-        next_low_offset = low_offsets[next_bucket * kLowOffsetRow + kLowOffsetOfClass + (class_and_sign & 15)];
+      if (has_next) next_low_offset = offset_after_class(k, class_and_sign);
     } else {
       // Where component k + 1's low offset is in its row: by this low
       // symbol, or past it by the class.
@@ -552,7 +556,8 @@ bool AttributeCodec::Run(Coder* coders, int64_t* cur, const int64_t* prev, const
       auto small = [&](int symbol) { offset_index = uint32_t(symbol); };
       const int64_t residual = DecodeAttributeResidual(coder, low, large, small, &last_length[at], &class_and_sign);
       cur[at] = S(U(predicted) + U(residual));
-      if (has_next) next_low_offset = low_offsets[next_bucket * kLowOffsetRow + offset_index];
+      if (has_next)
+        next_low_offset = low_offsets[std::min(k + 1, kComponentBuckets - 1) * kLowOffsetRow + offset_index];
     }
     previous_class[at] = ClassMemory(class_and_sign);
   };
@@ -563,8 +568,7 @@ bool AttributeCodec::Run(Coder* coders, int64_t* cur, const int64_t* prev, const
     if constexpr (!kEncode) cur[at] = predict(i, k);  // the encoder's look made it
     previous_class[at] = ClassMemory(0);
     last_length[at] = LengthMemory{0};
-    if (k + 1 < C)
-      next_low_offset = low_offsets[std::min(k + 1, kComponentBuckets - 1) * kLowOffsetRow + kLowOffsetOfClass];
+    if (k + 1 < C) next_low_offset = offset_after_class(k, 0);
   };
   // 2.9: per component, whether the block is still (block 0's context:
   // the block before it was not).

@@ -78,8 +78,8 @@ struct ValueRule {
 // rules' best by more than 1/margin of it. The estimate counts the
 // residuals' magnitudes, not the bytes the context coder makes of them,
 // and is a few percent off either way there; lossless floats' residuals
-// are mostly raw bits, which it counts closely,
-// and they decode slowly whatever the rule.
+// are mostly raw bits, which it counts closely, and they decode slowly
+// whatever the rule.
 inline bool SlowRuleTaken(uint64_t cost, uint64_t best, uint64_t fixed_best, uint64_t margin, bool at_tolerance) {
   return cost < best && cost < fixed_best - (at_tolerance ? fixed_best / margin : 0);
 }
@@ -217,7 +217,7 @@ class AttributeCodec {
   // memories. C: the component count, which the callers know.
   template <ValuePredictor kPredictor>
   inline AdaptiveModel<2>* SignModelOf(uint32_t C, uint32_t i, uint32_t k, int64_t predicted, const int64_t* cur,
-                                const int64_t* prev, uint32_t own, uint32_t a, uint32_t b);
+                                       const int64_t* prev, uint32_t own, uint32_t a, uint32_t b);
   inline LengthModel* LengthModelOf(uint32_t C, uint32_t i, uint32_t k);
   // Sets every model's finest rate (rows made later take it too).
   void SetRateCap(int cap);

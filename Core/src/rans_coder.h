@@ -83,22 +83,23 @@ class RansDecoder {
   template <int N>
   __attribute__((always_inline)) int DecodeSymbol(AdaptiveModel<N>& model) {
     const uint32_t slot = uint32_t(x_) & (kProbabilityOne - 1);
+    unsigned s;
+    uint32_t start, freq;
     if constexpr (N == 2) {
       // The same step with the one split read once: the attribute codec's
       // still, sign and top-bit symbols are binary.
       const uint32_t split = model.Low(1);
-      const unsigned s = slot >= split;
-      const uint32_t start = s ? split : 0, freq = s ? kProbabilityOne - split : split;
-      x_ = freq * (x_ >> kProbabilityBits) + slot - start;
-      model.Update(int(s));
-      return int(s);
+      s = slot >= split;
+      start = s ? split : 0;
+      freq = s ? kProbabilityOne - split : split;
     } else {
-      const unsigned s = unsigned(model.Find(slot));
-      const uint32_t start = model.Low(s), freq = model.Low(s + 1) - start;
-      x_ = freq * (x_ >> kProbabilityBits) + slot - start;
-      model.Update(int(s));
-      return int(s);
+      s = unsigned(model.Find(slot));
+      start = model.Low(s);
+      freq = model.Low(s + 1) - start;
     }
+    x_ = freq * (x_ >> kProbabilityBits) + slot - start;
+    model.Update(int(s));
+    return int(s);
   }
   // The step's n <= 16 raw bits (a step of raw bits alone is just this).
   __attribute__((always_inline)) uint32_t EndStep(int n) {
