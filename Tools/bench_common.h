@@ -96,9 +96,11 @@ inline Result<std::vector<uint8_t>> EncodeInMemory(const io::Animation& a,
   return sink.TakeBytes();
 }
 
+// Of an even count, the mean of the middle two.
 inline double Median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
-  return v.empty() ? 0 : v[v.size() / 2];
+  const size_t n = v.size();
+  return n == 0 ? 0 : n % 2 ? v[n / 2] : (v[n / 2 - 1] + v[n / 2]) / 2;
 }
 
 inline double SecondsSince(std::chrono::steady_clock::time_point start) {

@@ -18,6 +18,9 @@ target_link_libraries(dynapack-bench PRIVATE dynapack_io)
 add_executable(dynapack-fields-bench fields_bench.cc field_cases.cc byte_compressors.cc)
 target_link_libraries(dynapack-fields-bench PRIVATE dynapack_io)
 target_compile_options(dynapack-fields-bench PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra>)
+# Both take bench_common.h's helpers (Tools/).
+target_include_directories(dynapack-bench PRIVATE ${PROJECT_SOURCE_DIR}/Tools)
+target_include_directories(dynapack-fields-bench PRIVATE ${PROJECT_SOURCE_DIR}/Tools)
 target_compile_options(dynapack-bench PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra>)
 
 # Adds a peer's source and macro when its imported target exists.

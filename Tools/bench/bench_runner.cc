@@ -3,22 +3,10 @@
 #include <algorithm>
 #include <chrono>
 
+#include "bench_common.h"
 #include "error_metrics.h"
 
 namespace dynapack::bench {
-namespace {
-
-double Median(std::vector<double> values) {
-  std::sort(values.begin(), values.end());
-  const size_t n = values.size();
-  return n % 2 ? values[n / 2] : (values[n / 2 - 1] + values[n / 2]) / 2;
-}
-
-double SecondsSince(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
-}  // namespace
 
 BenchAnimation MakeBenchAnimation(io::Animation animation) {
   BenchAnimation out;

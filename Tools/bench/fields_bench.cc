@@ -19,6 +19,7 @@
 #include <thread>
 #include <vector>
 
+#include "bench_common.h"
 #include "byte_compressors.h"
 #include "field_cases.h"
 #include "frame_files.h"
@@ -418,17 +419,12 @@ Status RunDynapack(const FieldAnimation& a, const std::vector<Stack>& stacks, do
       if (!decoded.ok()) return decoded.status();
       if (round > 0) setting.runs.push_back(seconds);
     }
-  auto median = [](std::vector<double> runs) {
-    std::sort(runs.begin(), runs.end());
-    const size_t h = runs.size() / 2;
-    return runs.size() % 2 ? runs[h] : (runs[h - 1] + runs[h]) / 2;
-  };
-  out->positions_seconds = median(settings[0].runs);
-  out->decode_seconds = median(settings[1].runs);
+  out->positions_seconds = Median(settings[0].runs);
+  out->decode_seconds = Median(settings[1].runs);
   out->array_seconds.clear();
   for (size_t i = 0; i < specs.size(); ++i)
-    out->array_seconds.push_back(std::max(0.0, median(settings[2 + i].runs) - out->positions_seconds));
-  out->threaded_decode_seconds = median(settings.back().runs);
+    out->array_seconds.push_back(std::max(0.0, Median(settings[2 + i].runs) - out->positions_seconds));
+  out->threaded_decode_seconds = Median(settings.back().runs);
   out->threads = std::max(1u, std::thread::hardware_concurrency());
 
   // Then a pass that checks every value.
