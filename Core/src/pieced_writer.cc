@@ -3,6 +3,7 @@
 // its first frame (kept whole in a PHDR) and its frame chunks.
 #include <dynapack/dynapack.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -114,9 +115,11 @@ struct PiecedFileWriter::Impl {
     AppendChunk(format::kTagPieces, table_payload, out);
     for (uint32_t k = 0; k < pieces; ++k) {
       std::vector<uint8_t> payload;
-      ByteWriter w(&payload);
-      w.U32(k);
-      w.Bytes(header_chunks[k].data(), header_chunks[k].size());
+      ByteWriter(&payload).U32(k);
+      // Copied into place, not appended (ByteWriter::Bytes): GCC 12 warns
+      // falsely (-Wstringop-overread) of that append here.
+      payload.resize(4 + header_chunks[k].size());
+      std::copy(header_chunks[k].begin(), header_chunks[k].end(), payload.begin() + 4);
       if (payload.size() > format::kMaxChunkPayload) return Invalid("piece " + std::to_string(k) + ": header too large");
       AppendChunk(format::kTagPieceHeader, payload, out);
     }
