@@ -104,7 +104,7 @@ std::vector<uint8_t> FileHeader::Serialize() const {
 Result<FileHeader> FileHeader::Parse(const std::vector<uint8_t>& payload) {
   ByteReader r(payload.data(), payload.size());
   FileHeader h;
-  uint8_t predictor, point_type, bits, reserved;
+  uint8_t predictor = 0, point_type = 0, bits = 0, reserved = 0;  // a short payload leaves them unread
   r.U32(&h.num_vertices);
   r.U32(&h.num_triangles);
   r.U8(&predictor);

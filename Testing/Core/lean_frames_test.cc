@@ -112,7 +112,9 @@ TEST(LeanFrames, SmallArraysShareAFramesStream) {
       EXPECT_TRUE(c.streams.empty());  // each of them has fewer than 4096 values
     }
     EXPECT_EQ(s.shared.size > 0, coded);
-    if (f > 0) EXPECT_EQ(s.coded[2].storage, AttributeStorage::kSameAsReference);  // the zones hold still
+    if (f > 0) {
+      EXPECT_EQ(s.coded[2].storage, AttributeStorage::kSameAsReference);  // the zones hold still
+    }
   }
   // Every frame comes back: heat bit for bit, flow within its bound.
   for (int f = kFrames - 1; f >= 0; --f) {
