@@ -26,21 +26,19 @@ struct Timed {
   uint64_t coordinates = 0, array_values = 0;  // over frames 1 to the last
 };
 
-// Frame 0, then the timed frames 1 to the last; false on an error.
-bool DecodeOnce(Timed* t, std::vector<float>* xyz, std::vector<uint8_t>* values, bool timed) {
+// Frame 0, then the timed frames 1 to the last.
+Status DecodeOnce(Timed* t, std::vector<float>* xyz, std::vector<uint8_t>* values, bool timed) {
   Decoder& d = *t->decoder;
   auto frame = [&](uint32_t f) {
-    if (!d.DecodeFrame(f, xyz->data()).ok()) return false;
-    for (size_t a = 0; a < d.attributes().size(); ++a)
-      if (!d.DecodeAttribute(f, a, values->data()).ok()) return false;
-    return true;
+    Status s = d.DecodeFrame(f, xyz->data());
+    for (size_t a = 0; s.ok() && a < d.attributes().size(); ++a) s = d.DecodeAttribute(f, a, values->data());
+    return s;
   };
-  if (!frame(0)) return false;
+  Status s = frame(0);
   const auto start = std::chrono::steady_clock::now();
-  for (uint32_t f = 1; f < d.info().num_frames; ++f)
-    if (!frame(f)) return false;
-  if (timed) t->seconds.push_back(bench::SecondsSince(start));
-  return true;
+  for (uint32_t f = 1; s.ok() && f < d.info().num_frames; ++f) s = frame(f);
+  if (s.ok() && timed) t->seconds.push_back(bench::SecondsSince(start));
+  return s;
 }
 
 }  // namespace
@@ -77,17 +75,17 @@ int main(int argc, char** argv) {
     t.coordinates = 3ull * info.num_vertices * frames;
     xyz_size = std::max<size_t>(xyz_size, 3ull * info.num_vertices);
     for (const AttributeInfo& a : t.decoder->attributes()) {
-      const uint64_t elements = a.spec.association == Association::kPoint ? info.num_vertices : info.num_cells;  // values of up to 8 bytes
+      const uint64_t elements = a.spec.association == Association::kPoint ? info.num_vertices : info.num_cells;
       t.array_values += uint64_t(a.spec.components) * elements * frames;
-      values_size = std::max<size_t>(values_size, size_t(a.spec.components) * elements * 8);
+      values_size = std::max<size_t>(values_size, size_t(a.spec.components) * elements * ValueTypeSize(a.spec.type));
     }
   }
   std::vector<float> xyz(xyz_size);
   std::vector<uint8_t> values(values_size);
   for (int r = 0; r <= runs; ++r)
     for (Timed& t : files)
-      if (!DecodeOnce(&t, &xyz, &values, r > 0)) {
-        std::fprintf(stderr, "dynapack-decode-speed: %s: a frame failed to decode\n", t.path.c_str());
+      if (Status s = DecodeOnce(&t, &xyz, &values, r > 0); !s.ok()) {
+        std::fprintf(stderr, "dynapack-decode-speed: %s: %s\n", t.path.c_str(), s.message().c_str());
         return 1;
       }
   std::printf("| file | coordinates | array values | median us | ns per coordinate and value |\n");

@@ -485,11 +485,13 @@ bool AttributeCodec::Run(Coder* coders, int64_t* cur, const int64_t* prev, const
   // of this one (LowContext's previous): set by each value of component k
   // for k + 1.
   uint32_t next_low_offset = 0;
-  // The offset for component k + 1 after component k of class `cls` (its
-  // class and sign; a still value's is 0).
-  auto offset_after_class = [low_offsets](uint32_t k, uint32_t cls) __attribute__((always_inline)) {
-    return low_offsets[std::min(k + 1, kComponentBuckets - 1) * kLowOffsetRow + kLowOffsetOfClass + (cls & 15)];
+  // Component k + 1's offset at `index` of its row: a small residual's low
+  // symbol, or class_index of component k's class and sign (a still
+  // value's is 0).
+  auto next_low_offset_at = [low_offsets](uint32_t k, uint32_t index) __attribute__((always_inline)) {
+    return low_offsets[std::min(k + 1, kComponentBuckets - 1) * kLowOffsetRow + index];
   };
+  auto class_index = [](uint32_t class_and_sign) { return kLowOffsetOfClass + (class_and_sign & 15); };
   // The prediction of element i, component k; asked once per value, in
   // coding order (Replica's three, and the mean rule's of three components,
   // are made at component 0).
@@ -542,7 +544,7 @@ bool AttributeCodec::Run(Coder* coders, int64_t* cur, const int64_t* prev, const
           EncodeAttributeResidual(coder, low, high_model, sign_model, length_model,
                                   &top_models[bucket], &last_length[at],
                                   S(U(cur[at]) - U(predicted)));
-      if (has_next) next_low_offset = offset_after_class(k, class_and_sign);
+      if (has_next) next_low_offset = next_low_offset_at(k, class_index(class_and_sign));
     } else {
       // Where component k + 1's low offset is in its row: by this low
       // symbol, or past it by the class.
@@ -550,14 +552,13 @@ bool AttributeCodec::Run(Coder* coders, int64_t* cur, const int64_t* prev, const
       auto large = [&](RansDecoder& slow) {
         const LargeResidual r = DecodeLarge<kPredictor, kComponents>(slow, i, k, predicted, cur, prev, &corrupt);
         class_and_sign = r.class_and_sign;
-        offset_index = kLowOffsetOfClass + (r.class_and_sign & 15);
+        offset_index = class_index(r.class_and_sign);
         return r.value;
       };
       auto small = [&](int symbol) { offset_index = uint32_t(symbol); };
       const int64_t residual = DecodeAttributeResidual(coder, low, large, small, &last_length[at], &class_and_sign);
       cur[at] = S(U(predicted) + U(residual));
-      if (has_next)
-        next_low_offset = low_offsets[std::min(k + 1, kComponentBuckets - 1) * kLowOffsetRow + offset_index];
+      if (has_next) next_low_offset = next_low_offset_at(k, offset_index);
     }
     previous_class[at] = ClassMemory(class_and_sign);
   };
@@ -568,7 +569,7 @@ bool AttributeCodec::Run(Coder* coders, int64_t* cur, const int64_t* prev, const
     if constexpr (!kEncode) cur[at] = predict(i, k);  // the encoder's look made it
     previous_class[at] = ClassMemory(0);
     last_length[at] = LengthMemory{0};
-    if (k + 1 < C) next_low_offset = offset_after_class(k, 0);
+    if (k + 1 < C) next_low_offset = next_low_offset_at(k, class_index(0));
   };
   // 2.9: per component, whether the block is still (block 0's context:
   // the block before it was not).
