@@ -206,22 +206,9 @@ void AttributeCodec::Reset() {
   }
 }
 
-uint32_t AttributeCodec::LengthContext(uint32_t own, uint32_t a, uint32_t b) const {
-  if (!coding_.neighbour_contexts) return own;
-  const uint32_t near = std::max(a, b);
-  if (own == 0) return near;  // row 0: the neighbours' length
-  if (near == 0) return kLengthContexts + own;  // row 1: own, small neighbours
-  const int d = std::clamp(int(near) - int(own), -6, 6);
-  return uint32_t(2 + d + 6) * kLengthContexts + own;  // rows 2..14
-}
-
-LengthModel* AttributeCodec::LengthModelAt(uint32_t bucket, uint32_t context) {
-  std::vector<LengthModel>& row = length_rows_[bucket * kLengthRows + context / kLengthContexts];
-  if (row.empty()) {
-    row.resize(kLengthContexts);
-    if (rate_cap_ != format::kBaseRateCap) SetRowRateCap(&row, rate_cap_);
-  }
-  return &row[context % kLengthContexts];
+void AttributeCodec::MakeLengthRow(std::vector<LengthModel>* row) {
+  row->resize(kLengthContexts);
+  if (rate_cap_ != format::kBaseRateCap) SetRowRateCap(row, rate_cap_);
 }
 
 void AttributeCodec::SetRateCap(int cap) {
@@ -436,10 +423,10 @@ __attribute__((always_inline)) inline AdaptiveModel<2>* AttributeCodec::SignMode
 
 __attribute__((always_inline)) inline LengthModel* AttributeCodec::LengthModelOf(uint32_t C, uint32_t i, uint32_t k) {
   const LoopElement& e = loop_[i];
-  const LengthMemory* last = last_length_.data();
+  auto length_at = [this](size_t at) { return LengthOfLast(uint8_t(previous_class_[at]), last_length_[at]); };
   return LengthModelAt(std::min(k, kComponentBuckets - 1),
-                       LengthContext(uint32_t(last[size_t(i) * C + k]), uint32_t(last[size_t(e.a) * C + k]),
-                                     uint32_t(last[size_t(e.b) * C + k])));
+                       LengthContext(length_at(size_t(i) * C + k), length_at(size_t(e.a) * C + k),
+                                     length_at(size_t(e.b) * C + k)));
 }
 
 template <ValuePredictor kPredictor, uint32_t kComponents>
@@ -556,7 +543,7 @@ bool AttributeCodec::Run(Coder* coders, int64_t* cur, const int64_t* prev, const
         return r.value;
       };
       auto small = [&](int symbol) { offset_index = uint32_t(symbol); };
-      const int64_t residual = DecodeAttributeResidual(coder, low, large, small, &last_length[at], &class_and_sign);
+      const int64_t residual = DecodeAttributeResidual(coder, low, large, small, &class_and_sign);
       cur[at] = S(U(predicted) + U(residual));
       if (has_next) next_low_offset = next_low_offset_at(k, offset_index);
     }
@@ -568,7 +555,6 @@ bool AttributeCodec::Run(Coder* coders, int64_t* cur, const int64_t* prev, const
     const size_t at = size_t(i) * C + k;
     if constexpr (!kEncode) cur[at] = predict(i, k);  // the encoder's look made it
     previous_class[at] = ClassMemory(0);
-    last_length[at] = LengthMemory{0};
     if (k + 1 < C) next_low_offset = next_low_offset_at(k, class_index(0));
   };
   // 2.9: per component, whether the block is still (block 0's context:
@@ -839,7 +825,7 @@ Status AttributeCodec::ShowKeyframeTail(const ByteSpan* streams, size_t num_stre
             &class_and_sign, &corrupt);
       };
       DecodeAttributeResidual(decoders[single ? 0 : C == 1 ? i % 2 : k], low_models_[low], large, [](int) {},
-                              &last_length, &class_and_sign);
+                              &class_and_sign);
     }
   }
   for (const RansDecoder& d : decoders) ok = ok && d.Finished();

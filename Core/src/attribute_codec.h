@@ -187,7 +187,15 @@ class AttributeCodec {
 
   // The model row and column of a residual's length: its own last length,
   // and in format 2.5 its neighbours' (a noisy region is noisy around).
-  uint32_t LengthContext(uint32_t own, uint32_t a, uint32_t b) const;
+  // Inline, as LengthModelAt: most values of a lossless float escape.
+  __attribute__((always_inline)) uint32_t LengthContext(uint32_t own, uint32_t a, uint32_t b) const {
+    if (!coding_.neighbour_contexts) return own;
+    const uint32_t near = std::max(a, b);
+    if (own == 0) return near;                    // row 0: the neighbours' length
+    if (near == 0) return kLengthContexts + own;  // row 1: own, small neighbours
+    const int d = std::clamp(int(near) - int(own), -6, 6);
+    return uint32_t(2 + d + 6) * kLengthContexts + own;  // rows 2..14
+  }
   // A predictor this codec cannot apply: unknown, or the ratio rule without
   // its floats (a file without kFeatureRatioRule, or not a lossless float).
   bool UnknownPredictor(ValuePredictor p) const {
@@ -201,7 +209,13 @@ class AttributeCodec {
   // rule does not apply.
   void ReplicaPredictions(const LoopElement& e, const int64_t* cur, const int64_t* prev, uint32_t i,
                           int64_t out[3]) const;
-  LengthModel* LengthModelAt(uint32_t bucket, uint32_t context);  // made on first use
+  // The row is made on first use (MakeLengthRow, out of line).
+  __attribute__((always_inline)) LengthModel* LengthModelAt(uint32_t bucket, uint32_t context) {
+    std::vector<LengthModel>& row = length_rows_[bucket * kLengthRows + context / kLengthContexts];
+    if (__builtin_expect(row.empty(), 0)) MakeLengthRow(&row);
+    return &row[context % kLengthContexts];
+  }
+  __attribute__((noinline)) void MakeLengthRow(std::vector<LengthModel>* row);
   // A residual past the low model (the decoder's out-of-line path) and the
   // models it reads, from the value's indices: element i, component k.
   struct LargeResidual {

@@ -34,10 +34,18 @@ struct TopBitModels {
   AdaptiveModel<2> by_class[kEscapeClass];  // classes 4..14
 };
 constexpr int kLengthContexts = 65;  // the last length, 0..64
-// An element's length of its last escape (0: none), as the length models'
-// context reads it. A type of its own, not a byte: a byte's store may alias
-// anything, and the attribute loops would then load again what they hold.
+// An element's length of its last escape, as the length models' context
+// reads it. It is valid only while the element's class memory is the escape
+// class (LengthOfLast): only an escape writes it, so that a small residual,
+// the common one, stores nothing here. A type of its own, not a byte: a
+// byte's store may alias anything, and the attribute loops would then load
+// again what they hold.
 enum class LengthMemory : uint8_t {};
+// The length of the element's last escape, 0 when its last residual (class
+// and sign `last_class`) was not one.
+inline uint32_t LengthOfLast(uint8_t last_class, LengthMemory length) {
+  return (last_class & 15) == kEscapeClass ? uint32_t(length) : 0;
+}
 
 // The models of a residual past the low model come from the codec's
 // contexts, through callables asked only when they are needed (the contexts
@@ -45,24 +53,21 @@ enum class LengthMemory : uint8_t {};
 // high_model() gives the high model (format 2.7: its own context),
 // sign_model() the sign's model of a residual past the low model (format
 // 2.5; null: the sign is a raw bit), length_model() the length's of an
-// escape (from *last_length, and from 2.5 also the neighbours').
+// escape (from the element's last length, and from 2.5 also the
+// neighbours'). An escape sets *last_length.
 template <typename HighModelOf, typename SignModelOf, typename LengthModelOf>
 inline uint8_t EncodeAttributeResidual(RansEncoder& rc, ResidualLowModel& low, const HighModelOf& high_model,
                                        const SignModelOf& sign_model, const LengthModelOf& length_model,
                                        TopBitModels* top, LengthMemory* last_length, int64_t r) {
   ResidualHighModel& high = high_model();
   const uint64_t m = r < 0 ? uint64_t(0) - uint64_t(r) : uint64_t(r);
-  if (m <= 4) {
-    *last_length = LengthMemory{0};
-    return EncodeResidual(rc, low, high, r);
-  }
+  if (m <= 4) return EncodeResidual(rc, low, high, r);
   AdaptiveModel<2>* const sign = sign_model();
   const bool negative = r < 0;
   rc.Encode(low, kLowLarger);
   if (m <= kEscapeBase) {
     // Classes 4..14: the raw bits but the top one (and the sign, when it is
     // raw) in the class's step, then the top one as a symbol of the class.
-    *last_length = LengthMemory{0};
     const int cls = ClassOf(m), bits = cls - 2;
     const uint32_t offset = uint32_t(m - 1 - (uint64_t(1) << bits));
     const uint32_t below = offset & ((1u << (bits - 1)) - 1);
@@ -103,7 +108,6 @@ __attribute__((always_inline)) inline int64_t DecodeLargeAttributeResidual(
     TopBitModels* top, LengthMemory* last_length, uint8_t* class_and_sign, bool* corrupt) {
   const int cls = kFirstHighClass + rc.DecodeSymbol(high);
   if (cls < kEscapeClass) {
-    *last_length = LengthMemory{0};
     const int bits = cls - 2;
     uint32_t raw, negative;
     if (sign) {
@@ -156,7 +160,6 @@ __attribute__((always_inline)) inline int64_t DecodeLargeAttributeResidual(
 template <typename Large, typename Small>
 __attribute__((always_inline)) inline int64_t DecodeAttributeResidual(RansDecoder& rc, ResidualLowModel& low,
                                                                       const Large& large, const Small& small,
-                                                                      LengthMemory* last_length,
                                                                       uint8_t* class_and_sign) {
   const int s = rc.DecodeSymbol(low);
   if (__builtin_expect(s == kLowLarger, 0)) {
@@ -167,7 +170,6 @@ __attribute__((always_inline)) inline int64_t DecodeAttributeResidual(RansDecode
     return r;
   }
   small(s);
-  *last_length = LengthMemory{0};
   return FinishSmallResidual(rc, s, class_and_sign);
 }
 
