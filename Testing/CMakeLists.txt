@@ -11,6 +11,7 @@ add_executable(dynapack_core_tests
   Core/replica_rule_test.cc
   Core/rate_caps_test.cc
   Core/still_blocks_test.cc
+  Core/compact_frames_test.cc
   Core/velocity_rule_test.cc
   Core/trend_rule_test.cc
   Core/value_table_test.cc

@@ -446,7 +446,7 @@ AttributeCodec::LargeResidual AttributeCodec::DecodeLarge(RansDecoder& rc, uint3
   return r;
 }
 
-template <bool kEncode, ValuePredictor kPredictor, uint32_t kComponents, typename Coder>
+template <bool kEncode, ValuePredictor kPredictor, uint32_t kComponents, bool kSingle, typename Coder>
 bool AttributeCodec::Run(Coder* coders, int64_t* cur, const int64_t* prev, const ValueRule& rule) {
   const LoopElement* loop = loop_.data();
   const uint32_t n = uint32_t(loop_.size());
@@ -599,8 +599,11 @@ bool AttributeCodec::Run(Coder* coders, int64_t* cur, const int64_t* prev, const
 
   // Local coders, not an array: the compiler then keeps the decoders' state
   // in registers (as the frame codec does).
+  // (2.10) A small frame on one stream runs the same loops, with its one
+  // coder as each of theirs: the values are in the same order.
   if constexpr (kComponents == 1) {
-    Coder even = std::move(coders[0]), odd = std::move(coders[1]);
+    Coder even = std::move(coders[0]), odd_own = std::move(coders[kSingle ? 0 : 1]);
+    Coder& odd = kSingle ? even : odd_own;
     for (uint32_t begin = 0; begin < n; begin += span) {
       const uint32_t end = std::min(n, begin + span);
       if (blocks) {
@@ -618,9 +621,12 @@ bool AttributeCodec::Run(Coder* coders, int64_t* cur, const int64_t* prev, const
       if (i < end) value(even, i, 0);
     }
     coders[0] = std::move(even);
-    coders[1] = std::move(odd);
+    if constexpr (!kSingle) coders[1] = std::move(odd);
   } else if constexpr (kComponents == 3) {
-    Coder x = std::move(coders[0]), y = std::move(coders[1]), z = std::move(coders[2]);
+    Coder x = std::move(coders[0]), y_own = std::move(coders[kSingle ? 0 : 1]),
+          z_own = std::move(coders[kSingle ? 0 : 2]);
+    Coder& y = kSingle ? x : y_own;
+    Coder& z = kSingle ? x : z_own;
     for (uint32_t begin = 0; begin < n; begin += span) {
       const uint32_t end = std::min(n, begin + span);
       if (blocks) {
@@ -643,22 +649,29 @@ bool AttributeCodec::Run(Coder* coders, int64_t* cur, const int64_t* prev, const
       }
     }
     coders[0] = std::move(x);
-    coders[1] = std::move(y);
-    coders[2] = std::move(z);
+    if constexpr (!kSingle) {
+      coders[1] = std::move(y);
+      coders[2] = std::move(z);
+    }
   } else {
-    // Any other count, and (2.10) a small frame on one stream (RunFor
-    // sends it here, so that the loops above stay as they were).
-    const bool single = single_;
+    // Any other count. Coder 0 in a local, as the loops above: with one
+    // stream its state then stays in registers (through `coders` each
+    // step stored and loaded it).
+    Coder first = std::move(coders[0]);
+    auto coder_of = [&](uint32_t k) __attribute__((always_inline)) -> Coder& {
+      return kSingle || k == 0 ? first : coders[k];
+    };
     for (uint32_t begin = 0; begin < n; begin += span) {
       const uint32_t end = std::min(n, begin + span);
-      if (blocks) open_block(begin, end, [&](uint32_t k) -> Coder& { return coders[single ? 0 : k]; });
+      if (blocks) open_block(begin, end, coder_of);
       for (uint32_t i = begin; i < end; ++i)
         for (uint32_t k = 0; k < C; ++k)
           if (blocks && block_still[k])
             still(i, k);
           else
-            value(coders[single ? 0 : k], i, k);
+            value(coder_of(k), i, k);
     }
+    coders[0] = std::move(first);
   }
   return !corrupt;
 }
@@ -667,16 +680,14 @@ template <bool kEncode, ValuePredictor kPredictor, typename Coder>
 bool AttributeCodec::RunFor(Coder* coders, int64_t* cur, const int64_t* prev, const ValueRule& rule) {
   if constexpr (kPredictor == ValuePredictor::kReplica) {  // three components only
     if (components_ != 3) return false;
-    return single_ ? Run<kEncode, kPredictor, 0>(coders, cur, prev, rule)
-                   : Run<kEncode, kPredictor, 3>(coders, cur, prev, rule);
+    return RunOn<kEncode, kPredictor, 3>(coders, cur, prev, rule);
   }
   // Three components, or any with the trend rule.
   if (kPredictor == ValuePredictor::kVelocity && !VelocityApplies()) return false;
-  if (single_) return Run<kEncode, kPredictor, 0>(coders, cur, prev, rule);
   switch (components_) {
-    case 1: return Run<kEncode, kPredictor, 1>(coders, cur, prev, rule);
-    case 3: return Run<kEncode, kPredictor, 3>(coders, cur, prev, rule);
-    default: return Run<kEncode, kPredictor, 0>(coders, cur, prev, rule);
+    case 1: return RunOn<kEncode, kPredictor, 1>(coders, cur, prev, rule);
+    case 3: return RunOn<kEncode, kPredictor, 3>(coders, cur, prev, rule);
+    default: return RunOn<kEncode, kPredictor, 0>(coders, cur, prev, rule);
   }
 }
 

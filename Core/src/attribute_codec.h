@@ -171,9 +171,15 @@ class AttributeCodec {
     Neighbourhood level;
     uint16_t low_group;   // LowContext's first context for the element's neighbourhood
   };
-  // kComponents: 1 or 3, or 0 for any other count.
-  template <bool kEncode, ValuePredictor kPredictor, uint32_t kComponents, typename Coder>
+  // kComponents: 1 or 3, or 0 for any other count; kSingle: (2.10) the
+  // frame is on one stream. RunOn picks kSingle by single_.
+  template <bool kEncode, ValuePredictor kPredictor, uint32_t kComponents, bool kSingle, typename Coder>
   bool Run(Coder* coders, int64_t* cur, const int64_t* prev, const ValueRule& rule);
+  template <bool kEncode, ValuePredictor kPredictor, uint32_t kComponents, typename Coder>
+  bool RunOn(Coder* coders, int64_t* cur, const int64_t* prev, const ValueRule& rule) {
+    return single_ ? Run<kEncode, kPredictor, kComponents, true>(coders, cur, prev, rule)
+                   : Run<kEncode, kPredictor, kComponents, false>(coders, cur, prev, rule);
+  }
   template <bool kEncode, ValuePredictor kPredictor, typename Coder>
   bool RunFor(Coder* coders, int64_t* cur, const int64_t* prev, const ValueRule& rule);
   template <bool kEncode, typename Coder>

@@ -15,11 +15,15 @@
 # of 2.14 then predicts the positions from the array, which they equal.)
 # The second table is the same in nanoseconds: dynapack-decode-speed's
 # median time of frames 1-29 in one process, caches warm, files in turns.
-#   Tools/bench/array_cost.sh [BUILD_DIR]   (a VTK build: it reads .pvd)
+# With --tiny the cloth is the 256-point one (40 frames; frames 1-39), whose
+# array frames are small enough for one stream (format 2.10).
+#   Tools/bench/array_cost.sh [BUILD_DIR] [--tiny]   (a VTK build: it reads .pvd)
 # Needs valgrind and pvpython (Debian: paraview, python3-paraview).
 set -euo pipefail
 here=$(cd "$(dirname "$0")/../.." && pwd)
 build=${1:-$here/build}
+size=--small
+[ "${2:-}" = --tiny ] && size=--tiny
 dynapack=$build/Tools/dynapack
 bench=$build/Tools/bench/dynapack-fields-bench
 timer=$build/Tools/dynapack-decode-speed
@@ -28,7 +32,7 @@ command -v valgrind > /dev/null || { echo "needs valgrind" >&2; exit 1; }
 work=$(mktemp -d "${TMPDIR:-/tmp}/dynapack-array-cost-XXXXXX")
 trap 'rm -rf "$work"' EXIT
 
-"$bench" --small --cases cloth --modes rel:1e-3 --write-pvd "$work/cloth" > /dev/null
+"$bench" $size --cases cloth --modes rel:1e-3 --write-pvd "$work/cloth" > /dev/null
 pvd=$(ls "$work"/cloth/*/*.pvd | head -1)
 cat > "$work/copy.py" << 'EOF'
 # Two copies of the series: "only" with a point array "coords" equal to the
@@ -84,20 +88,24 @@ count() {  # count FILE FRAMES: instructions of one decode
     "$dynapack" decode -q "$1" --format null --threads 1 --frames "$2" 2>&1 |
     awk '/I *refs/ {gsub(",", "", $NF); print $NF}'
 }
-span() { echo $(( $(count "$1" 0:30) - $(count "$1" 0:1) )); }
-values=$((1600 * 3 * 29))
+info() { "$dynapack" info "$work/none-elp.dpk" | awk -v key="$1" '$1 == key {print $2}'; }
+frames=$(info frames:)
+points=$(info vertices:)
+label="cloth-$points, frames 1-$((frames - 1))"
+span() { echo $(( $(count "$1" 0:$frames) - $(count "$1" 0:1) )); }
+values=$((points * 3 * (frames - 1)))
 elp=$(span "$work/none-elp.dpk")
 auto=$(span "$work/none-auto.dpk")
 array=$(( $(span "$work/only-elp.dpk") - elp ))
 echo "positions' bound: $bound"
-awk -v e="$elp" -v a="$auto" -v r="$array" -v n="$values" 'BEGIN {
+awk -v e="$elp" -v a="$auto" -v r="$array" -v n="$values" -v label="$label" 'BEGIN {
   printf "| instructions per value | ELP coordinate | auto coordinate | array value | array / ELP | array / auto |\n"
   printf "|---|---:|---:|---:|---:|---:|\n"
-  printf "| cloth-1600, frames 1-29 | %.2f | %.2f | %.2f | %.3fx | %.3fx |\n", e / n, a / n, r / n, r / e, r / a }'
+  printf "| %s | %.2f | %.2f | %.2f | %.3fx | %.3fx |\n", label, e / n, a / n, r / n, r / e, r / a }'
 "$timer" "$work/none-elp.dpk" "$work/only-elp.dpk" "$work/none-auto.dpk" --runs 201 |
-  awk -F'|' -v n="$values" 'NR > 2 {gsub(/ /, "", $5); t[NR - 2] = $5 * 1000}
+  awk -F'|' -v n="$values" -v label="$label" 'NR > 2 {gsub(/ /, "", $5); t[NR - 2] = $5 * 1000}
     END {
       printf "\n| ns per value, median | ELP coordinate | auto coordinate | array value | array / ELP | array / auto |\n"
       printf "|---|---:|---:|---:|---:|---:|\n"
       e = t[1] / n; a = t[3] / n; r = (t[2] - t[1]) / n
-      printf "| cloth-1600, frames 1-29 | %.2f | %.2f | %.2f | %.3fx | %.3fx |\n", e, a, r, r / e, r / a }'
+      printf "| %s | %.2f | %.2f | %.2f | %.3fx | %.3fx |\n", label, e, a, r, r / e, r / a }'
