@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <random>
 #include <vector>
 
 #include "attribute_codec.h"
@@ -35,6 +36,25 @@ inline size_t CodedAttributeBytes(const CodingOrder& order, uint32_t C, const At
     before = decoded;
   }
   return bytes;
+}
+
+// Frames of a C-component field as quantized codes: noise of up to
+// `first` at frame 0, then each frame adds noise of up to 40 to the values
+// `moves(i, k)` names and leaves the others as they were (a field that
+// changes in one region only, or everywhere).
+template <typename Moves>
+std::vector<std::vector<int64_t>> NoisyFrames(size_t elements, uint32_t C, int frames, Moves moves, int first = 40) {
+  std::mt19937 random(11);
+  std::uniform_int_distribution<int> noise(-40, 40), start(-first, first);
+  std::vector<std::vector<int64_t>> out(1, std::vector<int64_t>(C * elements));
+  for (int64_t& v : out[0]) v = start(random);
+  for (int f = 1; f < frames; ++f) {
+    out.push_back(out.back());
+    for (size_t i = 0; i < elements; ++i)
+      for (uint32_t k = 0; k < C; ++k)
+        if (moves(i, k)) out.back()[i * C + k] += noise(random);
+  }
+  return out;
 }
 
 }  // namespace dynapack::testing

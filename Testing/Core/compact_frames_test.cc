@@ -7,8 +7,6 @@
 // with still blocks and without.
 #include <gtest/gtest.h>
 
-#include <random>
-
 #include "attribute_codec.h"
 #include "attribute_coding_helpers.h"
 #include "coding_order_of.h"
@@ -25,20 +23,11 @@ AttributeCoding Coding(bool still_blocks) {
   return coding;
 }
 
-// Frames of a C-component field that drifts and jitters, and holds still
-// in a third of the elements (so that still blocks occur), as int64 codes.
+// Frames of a C-component field that holds still in a third of the
+// elements (so that still blocks occur), with residuals past the low model
+// and escapes in frame 0.
 std::vector<std::vector<int64_t>> Frames(size_t elements, uint32_t C, int frames) {
-  std::mt19937 random(5);
-  std::uniform_int_distribution<int> noise(-30, 30), large(-5000, 5000);
-  std::vector<std::vector<int64_t>> out(1, std::vector<int64_t>(C * elements));
-  for (int64_t& v : out[0]) v = large(random);
-  for (int f = 1; f < frames; ++f) {
-    out.push_back(out.back());
-    for (size_t i = 0; i < elements; ++i)
-      for (uint32_t k = 0; k < C; ++k)
-        if (i % 3 != 0) out.back()[i * C + k] += 7 * int64_t(k + 1) + noise(random) + (i % 97 == 1 ? large(random) : 0);
-  }
-  return out;
+  return testing::NoisyFrames(elements, C, frames, [](size_t i, uint32_t) { return i % 3 != 0; }, 20000);
 }
 
 // Codes `frames` with the fixed rule `rule` and checks that each decodes

@@ -6,7 +6,6 @@
 // through whole files (vertices no face uses among them).
 #include <gtest/gtest.h>
 
-#include <random>
 
 #include "attribute_codec.h"
 #include "attribute_coding_helpers.h"
@@ -32,22 +31,9 @@ size_t CodedBytes(const CodingOrder& order, uint32_t C, const std::vector<std::v
   return testing::CodedAttributeBytes(order, C, Coding(still_blocks), frames);
 }
 
-// Frames of a C-component field: noise at frame 0, then each frame adds
-// noise to the elements `moves(i, k)` names and leaves the others as they
-// were (a quantized field that changes in one region only).
 template <typename Moves>
 std::vector<std::vector<int64_t>> Frames(size_t elements, uint32_t C, int frames, Moves moves) {
-  std::mt19937 random(11);
-  std::uniform_int_distribution<int> noise(-40, 40);
-  std::vector<std::vector<int64_t>> out(1, std::vector<int64_t>(C * elements));
-  for (int64_t& v : out[0]) v = noise(random);
-  for (int f = 1; f < frames; ++f) {
-    out.push_back(out.back());
-    for (size_t i = 0; i < elements; ++i)
-      for (uint32_t k = 0; k < C; ++k)
-        if (moves(i, k)) out.back()[i * C + k] += noise(random);
-  }
-  return out;
+  return testing::NoisyFrames(elements, C, frames, moves);
 }
 
 // (Where it holds still the context models already make a zero residual
