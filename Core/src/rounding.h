@@ -1,4 +1,5 @@
-// Rounding shared by the quantizer and the Replica predictor.
+// Rounding shared by the quantizer, the Replica predictor and the velocity
+// rule.
 #ifndef DYNAPACK_ROUNDING_H_
 #define DYNAPACK_ROUNDING_H_
 

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstring>
 
+#include "rounding.h"
+
 namespace dynapack {
 namespace {
 
@@ -132,7 +134,7 @@ void VelocityOffsets(FloatBits target, const int64_t* prev, const double* source
     constexpr double kLimit = 4611686018427387904.0;  // 2^62
     for (size_t i = 0; i < count; ++i) {
       const double d = weight * source[i];
-      offsets[i] = std::fabs(d) < kLimit ? int64_t(std::floor(d + 0.5)) : 0;
+      offsets[i] = std::fabs(d) < kLimit ? FloorToInt64(d + 0.5) : 0;
     }
     return;
   }
