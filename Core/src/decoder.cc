@@ -1253,6 +1253,12 @@ void Decoder::SetAttributeEnabled(size_t attribute, bool enabled) {
   if (enabled) d.ForgetFrames();  // it has no values for the frames held
 }
 
+bool Decoder::AttributeDecoded(size_t attribute) const {
+  if (impl_->pieced) return impl_->pieced->AttributeDecoded(attribute);
+  const Impl& d = *impl_;
+  return attribute < d.attribute_infos.size() && d.coded[d.FirstAttribute() + attribute].Decoded();
+}
+
 Status Decoder::DecodeAttribute(uint32_t frame, size_t attribute, void* values) {
   return Guarded([&] {
     return impl_->pieced ? impl_->pieced->DecodeAttribute(frame, attribute, values)

@@ -348,6 +348,12 @@ void PiecedDecoder::SetAttributeEnabled(size_t attribute, bool enabled) {
   for (auto& p : pieces_) p->SetAttributeEnabled(attribute, enabled);
 }
 
+bool PiecedDecoder::AttributeDecoded(size_t attribute) const {
+  for (const auto& p : pieces_)
+    if (p->AttributeDecoded(attribute)) return true;
+  return false;
+}
+
 Result<std::vector<uint64_t>> PiecedDecoder::MeasureAttributeBytes() {
   std::vector<uint64_t> total(attributes().size() + 1, 0);
   for (uint32_t k = 0; k < pieces_.size(); ++k) {

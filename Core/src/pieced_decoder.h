@@ -42,6 +42,7 @@ class PiecedDecoder {
   Status DecodeFrameQuantized(uint32_t frame, int32_t* xyz);
   Status DecodeAttribute(uint32_t frame, size_t attribute, void* values);
   void SetAttributeEnabled(size_t attribute, bool enabled);
+  bool AttributeDecoded(size_t attribute) const;  // in any piece
   Result<std::vector<LooseArray>> DecodeLooseArrays(uint32_t frame) { return pieces_[0]->DecodeLooseArrays(frame); }
   Result<std::vector<uint8_t>> FrameExtra(uint32_t frame) { return pieces_[0]->FrameExtra(frame); }
   Result<std::vector<uint64_t>> MeasureAttributeBytes();

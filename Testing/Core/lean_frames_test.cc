@@ -142,14 +142,19 @@ TEST_P(LeanFramesSelection, ArraysOfASharedStreamCanBeLeftOutAndComeBack) {
   Decoder& d = *opened.value();
   std::vector<float> heat(kPoints), xyz(3 * kPoints);
   std::vector<double> flow(3 * kPoints);
-  // Heat left out: the others still decode, heat is refused.
+  // Heat left out: the others still decode, heat is refused, though its
+  // stream's other members keep it decoded (AttributeDecoded).
   d.SetAttributeEnabled(0, false);
   ASSERT_TRUE(d.DecodeAttribute(3, 1, flow.data()).ok());
   EXPECT_FALSE(d.DecodeAttribute(3, 0, heat.data()).ok());
-  // All left out: the positions alone.
+  EXPECT_TRUE(d.AttributeDecoded(0));
+  EXPECT_FALSE(d.AttributeDecoded(3));  // no such attribute
+  // All left out: the positions alone, which decode the shared stream only
+  // when they are on it (auto).
   d.SetAttributeEnabled(1, false);
   d.SetAttributeEnabled(2, false);
   ASSERT_TRUE(d.DecodeFrame(5, xyz.data()).ok());
+  for (size_t i = 0; i < 3; ++i) EXPECT_EQ(d.AttributeDecoded(i), GetParam() == Predictor::kAuto) << i;
   // Heat back, mid-run and then backwards.
   d.SetAttributeEnabled(0, true);
   for (uint32_t f : {6u, 2u, 7u}) {

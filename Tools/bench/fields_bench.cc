@@ -288,6 +288,14 @@ struct DynapackResult {
   double threaded_encode_seconds = 0, threaded_decode_seconds = 0;
   unsigned threads = 1;
   std::vector<double> array_seconds;  // per coded array: its decode time over the positions'
+  // Per coded array: decoded with the positions even when left out (their
+  // rule reads it, or it shares their frames' stream), so that its time is
+  // in the positions' and array_seconds says nothing of it.
+  std::vector<bool> with_points;
+  // Per coded array: the arrays decoded with it alone enabled (itself, and
+  // those that share its frames' stream), not counting those with_points.
+  // array_seconds is theirs together.
+  std::vector<std::vector<size_t>> decoded_with;
   std::vector<double> bounds;
 };
 
@@ -418,6 +426,17 @@ Status RunDynapack(const FieldAnimation& a, const std::vector<Stack>& stacks, do
           &seconds);
       if (!decoded.ok()) return decoded.status();
       if (round > 0) setting.runs.push_back(seconds);
+      if (round > 0) continue;
+      // The settings run in order: the positions alone first.
+      const Decoder& used = *decoded.value();
+      if (setting.only == -1)
+        for (size_t i = 0; i < specs.size(); ++i) out->with_points.push_back(used.AttributeDecoded(i));
+      if (setting.only >= 0 && setting.threads == 1) {
+        std::vector<size_t> together;
+        for (size_t j = 0; j < specs.size(); ++j)
+          if (used.AttributeDecoded(j) && !out->with_points[j]) together.push_back(j);
+        out->decoded_with.push_back(together);
+      }
     }
   out->positions_seconds = Median(settings[0].runs);
   out->decode_seconds = Median(settings[1].runs);
@@ -642,6 +661,8 @@ int Run(int argc, char** argv) {
       uint64_t all_arrays = 0;
       for (uint64_t b : d.array_bytes) all_arrays += b;  // the loose arrays' too
       uint64_t baseline_total = 0, fpzip_total = 0, zfp_total = 0, arrays_dpk = 0;
+      std::string with_points;     // the arrays decoded with the positions
+      double separate_values = 0;  // and the values of the others, over all frames
       for (size_t k = 0; k < stacks.size(); ++k) {
         const Stack& st = stacks[k];
         const double tolerance = st.is_points ? d.point_bound : ToleranceOf(st, relative);
@@ -659,12 +680,15 @@ int Run(int argc, char** argv) {
 #endif
         fpzip_total += fp_bytes;
         zfp_total += zf_bytes;
-        std::string ours = "", error = "";
-        double seconds = 0, bits = 0;
+        std::string ours = "", error = "", time = "";
+        double seconds = 0, bits = 0, group_values = 0;
         if (st.is_points) {
           ours = "(rest of file)";
           error = Num(d.point_error);
           seconds = d.positions_seconds;
+          // Arrays decoded along are in this time (named below the table).
+          for (bool along : d.with_points)
+            if (along) time = " with arrays";
           bits = 8.0 * double(d.bytes - all_arrays) / double(st.values());
         } else {
           const size_t i = k - 1;
@@ -673,11 +697,28 @@ int Run(int argc, char** argv) {
           error = Num(d.max_error[i]);
           seconds = d.array_seconds[i];
           bits = 8.0 * double(d.array_bytes[i]) / double(st.values());
+          if (d.with_points[i]) {
+            time = "with points";
+            with_points += (with_points.empty() ? "" : ", ") + st.name;
+          } else {
+            separate_values += double(st.values());
+            // Arrays on one stream decode together: their time is per value
+            // of them all, named after the number.
+            group_values = 0;
+            for (size_t j : d.decoded_with[i]) {
+              group_values += double(stacks[j + 1].values());
+              if (j != i) time += (time.empty() ? " with " : ", ") + stacks[j + 1].name;
+            }
+          }
         }
-        std::printf("| %s%s | %zu | %s | %s | %.2f | %s | %.1f | %s | %s | %s |\n", st.name.c_str(),
+        char number[32];
+        std::snprintf(number, sizeof number, "%.1f", 1e9 * seconds / (group_values > 0 ? group_values : double(st.values())));
+        const std::string ns = number;
+        std::printf("| %s%s | %zu | %s | %s | %.2f | %s | %s | %s | %s | %s |\n", st.name.c_str(),
                     st.association == Association::kCell ? " (cell)" : "", st.values(),
                     tolerance > 0 ? Num(tolerance).c_str() : "lossless", ours.c_str(), bits, error.c_str(),
-                    1e9 * seconds / double(st.values()), Bytes(base).c_str(), fp.c_str(), zf.c_str());
+                    (time == "with points" ? time : ns + time).c_str(), Bytes(base).c_str(),
+                    fp.c_str(), zf.c_str());
       }
       const double values = double(values_per_frame) * double(a.num_frames());
       const double array_seconds = std::max(0.0, d.decode_seconds - d.positions_seconds);
@@ -688,15 +729,18 @@ int Run(int argc, char** argv) {
       if (vtp_zlib) std::printf(" | vtp zlib %s (%s smaller) | vtp lzma %s", Bytes(vtp_zlib).c_str(),
                                 Ratio(double(vtp_zlib), double(d.bytes)).c_str(), Bytes(vtp_lzma).c_str());
       if (!piece_cost.empty()) std::printf("\npieces: 1 piece %s bytes%s", Bytes(d.bytes).c_str(), piece_cost.c_str());
-      // With the velocity rule (2.8) the positions alone decode the velocity
-      // they read too, so the split is rough; the whole frame's cost per
-      // value (coordinates and array values) is exact.
+      // The arrays the positions decode along (their rule reads them, or
+      // they share a stream) are in the positions' time; the split is of
+      // the others. The whole frame's cost per value is exact.
       const double coordinates = 3.0 * a.num_points * a.num_frames();
-      std::printf("\ndecode checked: %s; encode %.2fs; decode %.3fs (%.1f ns per array value, %.1f ns per position "
-                  "coordinate; %.1f ns per value of the whole frame); on %u threads: encode %.2fs, decode %.3fs (%.2fx "
-                  "one thread's)\n",
+      char per_array[32] = "n/a";
+      if (separate_values > 0) std::snprintf(per_array, sizeof per_array, "%.1f", 1e9 * array_seconds / separate_values);
+      const std::string along = with_points.empty() ? "" : " with " + with_points + " decoded along";
+      std::printf("\ndecode checked: %s; encode %.2fs; decode %.3fs (%s ns per array value, %.1f ns per position "
+                  "coordinate%s; %.1f ns per value of the whole frame); on %u threads: encode %.2fs, decode %.3fs "
+                  "(%.2fx one thread's)\n",
                   d.exact && d.within ? "exact / within every bound" : "FAILED", d.encode_seconds, d.decode_seconds,
-                  values > 0 ? 1e9 * array_seconds / values : 0.0, 1e9 * d.positions_seconds / coordinates,
+                  per_array, 1e9 * d.positions_seconds / coordinates, along.c_str(),
                   1e9 * d.decode_seconds / (values + coordinates), d.threads, d.threaded_encode_seconds,
                   d.threaded_decode_seconds,
                   d.decode_seconds / std::max(1e-9, d.threaded_decode_seconds));

@@ -465,6 +465,11 @@ class Decoder {
   const std::vector<AttributeInfo>& attributes() const;
   // An attribute not enabled is not decoded (all are, at first).
   void SetAttributeEnabled(size_t attribute, bool enabled);
+  // Whether frames decode the attribute, enabled or not: one not enabled
+  // still is when another's rule reads it (format 2.8, once a frame named
+  // it) or when it shares its frames' stream with one that is decoded
+  // (2.13), so leaving it out then saves no time.
+  bool AttributeDecoded(size_t attribute) const;
   // Frame `frame`'s values of an enabled attribute, in its type: tuples x
   // components, the input's point or cell order.
   Status DecodeAttribute(uint32_t frame, size_t attribute, void* values);
