@@ -314,8 +314,7 @@ struct vtkDynapackReader::vtkInternals
       vtkSmartPointer<vtkAbstractArray> array = NewArray(spec.type, spec.app_type);
       array->SetName(spec.name.c_str());
       array->SetNumberOfComponents(int(spec.components));
-      array->SetNumberOfTuples(vtkIdType(
-        spec.association == dynapack::Association::kPoint ? info.num_vertices : info.num_cells));
+      array->SetNumberOfTuples(vtkIdType(info.TuplesOf(spec.association)));
       if (vtkBitArray::SafeDownCast(array))
       {
         bits.resize(size_t(array->GetNumberOfValues()));

@@ -75,7 +75,7 @@ int main(int argc, char** argv) {
     t.coordinates = 3ull * info.num_vertices * frames;
     xyz_size = std::max<size_t>(xyz_size, 3ull * info.num_vertices);
     for (const AttributeInfo& a : t.decoder->attributes()) {
-      const uint64_t elements = a.spec.association == Association::kPoint ? info.num_vertices : info.num_cells;
+      const uint64_t elements = info.TuplesOf(a.spec.association);
       t.array_values += uint64_t(a.spec.components) * elements * frames;
       values_size = std::max<size_t>(values_size, size_t(a.spec.components) * elements * ValueTypeSize(a.spec.type));
     }

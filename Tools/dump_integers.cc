@@ -176,7 +176,7 @@ int main(int argc, char** argv) {
     std::vector<std::vector<unsigned long long>> all_bits;
     for (size_t i = 0; i < attributes.size(); ++i) {
       const dynapack::AttributeInfo& a = attributes[i];
-      const size_t tuples = a.spec.association == dynapack::Association::kPoint ? nv : d.cells().num_cells();
+      const size_t tuples = size_t(info.TuplesOf(a.spec.association));
       const size_t n = tuples * a.spec.components;
       std::vector<uint8_t> bytes(n * dynapack::ValueTypeSize(a.spec.type));
       dynapack::Status s = d.DecodeAttribute(f, i, bytes.data());

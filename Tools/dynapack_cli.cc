@@ -428,7 +428,7 @@ int DecodeToNothing(const DecodeArgs& args, Decoder* decoder, uint32_t a, uint32
   std::vector<std::vector<uint8_t>> arrays;
   for (const AttributeInfo& attribute : decoder->attributes()) {
     const AttributeSpec& spec = attribute.spec;
-    const uint64_t tuples = spec.association == Association::kPoint ? info.num_vertices : info.num_cells;
+    const uint64_t tuples = info.TuplesOf(spec.association);
     arrays.emplace_back();
     if (!Allocate(&arrays.back(), tuples * spec.components * ValueTypeSize(spec.type)))
       return Fail("not enough memory for array '" + spec.name + "' of " + args.input);
@@ -506,7 +506,7 @@ int Decode(const DecodeArgs& args) {
         const AttributeSpec& spec = decoder.attributes()[i].spec;
         LooseArray a;
         static_cast<ArrayDescription&>(a) = spec;
-        a.tuples = spec.association == Association::kPoint ? info.num_vertices : info.num_cells;
+        a.tuples = info.TuplesOf(spec.association);
         a.values.resize(size_t(a.tuples) * a.components * ValueTypeSize(a.type));
         if (!(s = decoder.DecodeAttribute(f, i, a.values.data())).ok())
           return Fail(args.input + ": " + s.message());

@@ -169,7 +169,7 @@ AttributeCodec::AttributeCodec(const std::vector<VertexRecord>* records, uint32_
       // table lookup fewer away. (Symbol kLowLarger's entry, class 0, is
       // never read: a large residual's offset goes by its class.)
       for (uint32_t symbol = 0; symbol < kLowOffsetOfClass; ++symbol)
-        if ((kLowSymbols[symbol].class_and_sign & 15) == c) low_offsets_[bucket * kLowOffsetRow + symbol] = offset;
+        if (ClassPart(kLowSymbols[symbol].class_and_sign) == c) low_offsets_[bucket * kLowOffsetRow + symbol] = offset;
     }
   loop_.resize(n);
   for (uint32_t i = 0; i < n; ++i) {
@@ -247,7 +247,7 @@ uint32_t AttributeCodec::LowContext(bool rate_caps, bool partial, uint32_t k, ui
   if (!rate_caps) return (partial ? kGroupContexts : 0) + bucket * kComponentContexts + within;
   uint32_t low = (partial ? kLowGroupContexts : 0) + within;
   if (bucket > 0) {
-    const uint32_t c = previous & 15;
+    const uint32_t c = ClassPart(previous);
     const uint32_t previous_bucket = c == 0 ? 0 : c <= 2 ? 1 : 2;
     low += kComponentContexts * (1 + (bucket - 1) * kPreviousBuckets + previous_bucket);
   }
@@ -259,9 +259,9 @@ __attribute__((always_inline)) inline uint32_t AttributeCodec::HighContext(bool 
                                                                            uint32_t own, uint32_t a, uint32_t b) {
   if (!rate_caps) return LowContext(false, partial, k, own, a, b, 0);  // one context for both before 2.7
   const uint32_t bucket = std::min(k, kComponentBuckets - 1);
-  const int near = int(std::max(a & 15, b & 15)) - int(own & 15);
+  const int near = int(std::max(ClassPart(a), ClassPart(b))) - int(ClassPart(own));
   return (partial ? kComponentBuckets * kHighComponentContexts : 0) + bucket * kHighComponentContexts +
-         (own & 15) * (2 * kNeighbourReach + 1) + uint32_t(kNeighbourReach + std::clamp(near, -kNeighbourReach,
+         ClassPart(own) * (2 * kNeighbourReach + 1) + uint32_t(kNeighbourReach + std::clamp(near, -kNeighbourReach,
                                                                                          kNeighbourReach));
 }
 
@@ -274,7 +274,7 @@ __attribute__((always_inline)) inline AdaptiveModel<2>* AttributeCodec::SignMode
 __attribute__((always_inline)) inline uint32_t AttributeCodec::SignContext(uint32_t side, uint32_t own, uint32_t a,
                                                                            uint32_t b) {
   // Per class memory: still, positive or negative.
-  auto way = [](uint32_t m) { return (m & 15) == 0 ? 0u : 1u + (m >> 4); };
+  auto way = [](uint32_t m) { return ClassPart(m) == 0 ? 0u : 1u + SignPart(m); };
   return side * 27 + way(own) * 9 + way(a) * 3 + way(b);
 }
 
@@ -478,7 +478,7 @@ bool AttributeCodec::Run(Coder* coders, int64_t* cur, const int64_t* prev, const
   auto next_low_offset_at = [low_offsets](uint32_t k, uint32_t index) __attribute__((always_inline)) {
     return low_offsets[std::min(k + 1, kComponentBuckets - 1) * kLowOffsetRow + index];
   };
-  auto class_index = [](uint32_t class_and_sign) { return kLowOffsetOfClass + (class_and_sign & 15); };
+  auto class_index = [](uint32_t class_and_sign) { return kLowOffsetOfClass + ClassPart(class_and_sign); };
   // The prediction of element i, component k; asked once per value, in
   // coding order (Replica's three, and the mean rule's of three components,
   // are made at component 0).

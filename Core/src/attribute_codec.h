@@ -276,7 +276,7 @@ class AttributeCodec {
   std::vector<LoopElement> loop_;
   std::vector<ResidualLowModel> low_models_;
   // LowContext's part from the component's bucket and the previous
-  // component's class (& 15): with the element's low_group and the class
+  // component's class (ClassPart): with the element's low_group and the class
   // memories' ContextWithin, it is LowContext. A row per bucket: by the
   // previous component's low symbol (a small residual's), then by its class.
   static constexpr uint32_t kLowOffsetOfClass = 8, kLowOffsetRow = kLowOffsetOfClass + 16;

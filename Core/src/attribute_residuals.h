@@ -44,7 +44,7 @@ enum class LengthMemory : uint8_t {};
 // The length of the element's last escape, 0 when its last residual (class
 // and sign `last_class`) was not one.
 inline uint32_t LengthOfLast(uint8_t last_class, LengthMemory length) {
-  return (last_class & 15) == kEscapeClass ? uint32_t(length) : 0;
+  return ClassPart(last_class) == kEscapeClass ? uint32_t(length) : 0;
 }
 
 // The models of a residual past the low model come from the codec's

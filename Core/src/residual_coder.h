@@ -150,6 +150,9 @@ constexpr uint64_t kMaxAttributeResidual = uint64_t(1) << 63;
 // What the frame coder's contexts remember of a residual: its class and
 // whether it was negative, in one byte.
 constexpr uint8_t ClassAndSign(int cls, bool negative) { return uint8_t(cls | negative << 4); }
+// Such a byte's class, and its sign (1: negative).
+constexpr uint32_t ClassPart(uint32_t class_and_sign) { return class_and_sign & 15; }
+constexpr uint32_t SignPart(uint32_t class_and_sign) { return class_and_sign >> 4; }
 
 // The escape's raw bits after class 15 (m > 8192): a 6-bit length n - 1 of
 // x = m - 8192, the n - 1 bits of x below its leading one, in steps of at

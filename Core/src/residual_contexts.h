@@ -11,6 +11,8 @@
 #include <algorithm>
 #include <cstdint>
 
+#include "residual_coder.h"
+
 namespace dynapack {
 
 constexpr int kClassBuckets = 6;      // previous frame's class, capped
@@ -32,12 +34,12 @@ constexpr ContextTables MakeContextTables() {
   for (int x = 0; x < 32; ++x) {
     for (int y = 0; y < 32; ++y) {
       // x = own, y = a: which way a moved this frame, else the element last frame.
-      const int hint = (y & 15) ? y : x;
-      const int direction = (hint & 15) == 0 ? 0 : 1 + (hint >> 4);
-      const int own = std::min(x & 15, kClassBuckets - 1);
+      const int hint = ClassPart(y) ? y : x;
+      const int direction = ClassPart(hint) == 0 ? 0 : 1 + int(SignPart(hint));
+      const int own = std::min(int(ClassPart(x)), kClassBuckets - 1);
       t.own_and_hint[x][y] = uint8_t(own * kNeighbourBuckets * kSignStates + direction);
       // x = a, y = b.
-      const int bucket = std::min(std::max(x & 15, y & 15), kNeighbourBuckets - 1);
+      const int bucket = std::min(int(std::max(ClassPart(x), ClassPart(y))), kNeighbourBuckets - 1);
       t.neighbours[x][y] = uint8_t(bucket * kSignStates);
     }
   }

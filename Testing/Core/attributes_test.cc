@@ -515,7 +515,7 @@ Status DecodeEverything(const std::vector<uint8_t>& bytes) {
     if (!s.ok()) last = s;
     for (size_t i = 0; i < decoder.attributes().size(); ++i) {
       const AttributeSpec& spec = decoder.attributes()[i].spec;
-      const uint64_t tuples = spec.association == Association::kPoint ? info.num_vertices : info.num_cells;
+      const uint64_t tuples = info.TuplesOf(spec.association);
       std::vector<uint8_t> values(size_t(tuples) * spec.components * ValueTypeSize(spec.type));
       if (!(s = decoder.DecodeAttribute(f, i, values.data())).ok()) last = s;
     }

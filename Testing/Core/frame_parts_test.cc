@@ -46,7 +46,7 @@ std::vector<std::string> DecodeAll(const std::vector<uint8_t>& bytes, uint32_t t
     out.push_back(s.ok() ? std::string(reinterpret_cast<const char*>(xyz.data()), 8 * xyz.size()) : s.message());
     for (size_t i = 0; i < decoder.attributes().size(); ++i) {
       const AttributeSpec& spec = decoder.attributes()[i].spec;
-      const uint64_t tuples = spec.association == Association::kPoint ? info.num_vertices : info.num_cells;
+      const uint64_t tuples = info.TuplesOf(spec.association);
       std::string values(size_t(tuples) * spec.components * ValueTypeSize(spec.type), '\0');
       s = decoder.DecodeAttribute(f, i, values.data());
       out.push_back(s.ok() ? values : s.message());

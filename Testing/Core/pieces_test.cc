@@ -41,7 +41,7 @@ Decoded DecodeAll(Decoder& d) {
     std::vector<std::vector<uint8_t>> arrays;
     for (size_t a = 0; a < d.attributes().size(); ++a) {
       const AttributeSpec& spec = d.attributes()[a].spec;
-      const uint64_t tuples = spec.association == Association::kPoint ? d.info().num_vertices : d.info().num_cells;
+      const uint64_t tuples = d.info().TuplesOf(spec.association);
       std::vector<uint8_t> values(tuples * spec.components * ValueTypeSize(spec.type));
       s = d.DecodeAttribute(f, a, values.data());
       EXPECT_TRUE(s.ok()) << s.message();

@@ -425,6 +425,11 @@ struct FileInfo : CodingParameters {
   uint64_t shared_points = 0;  // points coded in more than one piece (each counted once)
   // bits per coordinate = 8 x file bytes / (3 x vertices x frames)
   double BitsPerCoordinate() const;
+  // The tuples a frame's attribute of `association` has: one per vertex or
+  // per cell (0 for field data, which is never coded).
+  uint64_t TuplesOf(Association association) const {
+    return association == Association::kPoint ? num_vertices : association == Association::kCell ? num_cells : 0;
+  }
 };
 
 // A coded attribute as a file holds it.
