@@ -65,6 +65,13 @@ void UnmapExact(const int64_t* codes, const std::vector<uint32_t>& order, uint32
   });
 }
 
+// A quantized code's value in T: the code times the step, in double, then
+// rounded to T (float or double) once.
+template <typename T>
+T ScaledCode(int64_t q, double step) {
+  return T(double(q) * step);
+}
+
 #if defined(DYNAPACK_UNMAP_SSE2)
 // Quantized values of three components to T (float or double), each
 // element's x and y in one SSE2 register: a tenth of an array value's
@@ -92,7 +99,7 @@ bool UnmapQuantized3(const int64_t* codes, const std::vector<uint32_t>& order, v
       _mm_storel_pi(reinterpret_cast<__m64*>(to), _mm_cvtpd_ps(xy));
     else
       _mm_storeu_pd(reinterpret_cast<double*>(to), xy);
-    const T z = T(double(codes[3 * i + 2]) * step);
+    const T z = ScaledCode<T>(codes[3 * i + 2], step);
     std::memcpy(to + 2 * sizeof(T), &z, sizeof(T));
   }
   alignas(16) uint64_t lanes[2];
@@ -104,8 +111,7 @@ bool UnmapQuantized3(const int64_t* codes, const std::vector<uint32_t>& order, v
 }  // namespace
 
 double ValueMapping::Dequantized(int64_t q) const {
-  const double v = double(q) * step;
-  return type == ValueType::kFloat32 ? double(float(v)) : v;
+  return type == ValueType::kFloat32 ? double(ScaledCode<float>(q, step)) : ScaledCode<double>(q, step);
 }
 
 Status ValueMapping::ToCodes(const void* values, const std::vector<uint32_t>& order,
@@ -169,9 +175,9 @@ void ValueMapping::FromCodes(const int64_t* codes, const std::vector<uint32_t>& 
       return;
 #endif
     if (type == ValueType::kFloat32)
-      UnmapExact<float>(codes, order, components, values, [s = step](int64_t q) { return float(double(q) * s); });
+      UnmapExact<float>(codes, order, components, values, [s = step](int64_t q) { return ScaledCode<float>(q, s); });
     else
-      UnmapExact<double>(codes, order, components, values, [s = step](int64_t q) { return double(q) * s; });
+      UnmapExact<double>(codes, order, components, values, [s = step](int64_t q) { return ScaledCode<double>(q, s); });
     return;
   }
   switch (type) {
