@@ -600,7 +600,8 @@ bool AttributeCodec::Run(Coder* coders, int64_t* cur, const int64_t* prev, const
   // Local coders, not an array: the compiler then keeps the decoders' state
   // in registers (as the frame codec does).
   // (2.10) A small frame on one stream runs the same loops, with its one
-  // coder as each of theirs: the values are in the same order.
+  // coder as each of theirs: the values are in the same order (the *_own
+  // coders are then left unused).
   if constexpr (kComponents == 1) {
     Coder even = std::move(coders[0]), odd_own = std::move(coders[kSingle ? 0 : 1]);
     Coder& odd = kSingle ? even : odd_own;
