@@ -425,9 +425,12 @@ Status RunDynapack(const FieldAnimation& a, const std::vector<Stack>& stacks, do
           [](const Decoder&, uint32_t, const std::vector<uint8_t>&, const std::vector<std::vector<uint8_t>>&) {},
           &seconds);
       if (!decoded.ok()) return decoded.status();
-      if (round > 0) setting.runs.push_back(seconds);
-      if (round > 0) continue;
-      // The settings run in order: the positions alone first.
+      if (round > 0) {
+        setting.runs.push_back(seconds);
+        continue;
+      }
+      // The untimed round tells which arrays each setting decodes; the
+      // settings run in order, the positions alone first.
       const Decoder& used = *decoded.value();
       if (setting.only == -1)
         for (size_t i = 0; i < specs.size(); ++i) out->with_points.push_back(used.AttributeDecoded(i));
@@ -687,8 +690,8 @@ int Run(int argc, char** argv) {
           error = Num(d.point_error);
           seconds = d.positions_seconds;
           // Arrays decoded along are in this time (named below the table).
-          for (bool along : d.with_points)
-            if (along) time = " with arrays";
+          if (std::find(d.with_points.begin(), d.with_points.end(), true) != d.with_points.end())
+            time = " with arrays";
           bits = 8.0 * double(d.bytes - all_arrays) / double(st.values());
         } else {
           const size_t i = k - 1;
@@ -712,7 +715,8 @@ int Run(int argc, char** argv) {
           }
         }
         char number[32];
-        std::snprintf(number, sizeof number, "%.1f", 1e9 * seconds / (group_values > 0 ? group_values : double(st.values())));
+        const double timed_values = group_values > 0 ? group_values : double(st.values());
+        std::snprintf(number, sizeof number, "%.1f", 1e9 * seconds / timed_values);
         const std::string ns = number;
         std::printf("| %s%s | %zu | %s | %s | %.2f | %s | %s | %s | %s | %s |\n", st.name.c_str(),
                     st.association == Association::kCell ? " (cell)" : "", st.values(),
@@ -734,7 +738,8 @@ int Run(int argc, char** argv) {
       // the others. The whole frame's cost per value is exact.
       const double coordinates = 3.0 * a.num_points * a.num_frames();
       char per_array[32] = "n/a";
-      if (separate_values > 0) std::snprintf(per_array, sizeof per_array, "%.1f", 1e9 * array_seconds / separate_values);
+      if (separate_values > 0)
+        std::snprintf(per_array, sizeof per_array, "%.1f", 1e9 * array_seconds / separate_values);
       const std::string along = with_points.empty() ? "" : " with " + with_points + " decoded along";
       std::printf("\ndecode checked: %s; encode %.2fs; decode %.3fs (%s ns per array value, %.1f ns per position "
                   "coordinate%s; %.1f ns per value of the whole frame); on %u threads: encode %.2fs, decode %.3fs "
