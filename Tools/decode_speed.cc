@@ -1,7 +1,11 @@
 // Decoding speed of .dpk files, single thread, caches warm: the time to
 // decode frames 1 to the last (the positions and every array, as a reader
 // asks for them), after frame 0, median of --runs; the files in turns, so
-// that a shared machine's noise falls on each alike.
+// that a shared machine's noise falls on each alike. A turn is one decode:
+// a file decoded straight after itself runs faster than after another file
+// (cloth-1600's positions by 11-16 %: the core learns the stream it has
+// just seen), and a larger file gains less, so longer turns would favour
+// the smaller files (docs/BENCH.md, stop 31).
 //
 //   dynapack-decode-speed FILE.dpk... [--runs N]
 #include <CLI/CLI.hpp>
