@@ -229,7 +229,7 @@ void ExpectSameFields(const std::vector<uint8_t>& a_bytes, const std::vector<uin
     EXPECT_EQ(pa, pb) << "frame " << f;
     for (size_t i = 0; i < a.value()->attributes().size(); ++i) {
       const AttributeSpec& spec = a.value()->attributes()[i].spec;
-      const size_t tuples = spec.association == Association::kPoint ? n : a.value()->info().num_cells;
+      const size_t tuples = size_t(a.value()->info().TuplesOf(spec.association));
       std::vector<uint8_t> va(tuples * spec.components * ValueTypeSize(spec.type)), vb(va.size());
       ASSERT_TRUE(a.value()->DecodeAttribute(f, i, va.data()).ok() && b.value()->DecodeAttribute(f, i, vb.data()).ok());
       EXPECT_EQ(va, vb) << "frame " << f << ", array " << i;

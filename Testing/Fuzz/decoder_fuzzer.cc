@@ -34,7 +34,7 @@ class FrameChecker {
   explicit FrameChecker(Decoder* decoder) : d_(*decoder), info_(decoder->info()) {
     xyz_.resize(3ull * info_.num_vertices);
     for (const AttributeInfo& a : d_.attributes()) {
-      const uint64_t tuples = a.spec.association == Association::kPoint ? info_.num_vertices : info_.num_cells;
+      const uint64_t tuples = info_.TuplesOf(a.spec.association);
       values_.emplace_back(size_t(tuples) * a.spec.components * ValueTypeSize(a.spec.type));
     }
   }
